@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(ctrlsweep VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CTRLSWEEP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(CTRLSWEEP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CTRLSWEEP_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(fmt 9 REQUIRED)
+
+include(cmake/ctrlsweep_warnings.cmake)
+
+add_subdirectory(engine)
+add_subdirectory(sweeps)
+
+if(CTRLSWEEP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(cmake/ctrlsweep_add_test.cmake)
+  add_subdirectory(tests)
+endif()
+
+if(CTRLSWEEP_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

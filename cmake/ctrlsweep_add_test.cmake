@@ -1,0 +1,10 @@
+# ctrlsweep_add_test(NAME name SOURCES a.cpp ... [LIBS lib ...] [LABELS l ...])
+# Declares one GoogleTest executable and registers each of its tests with ctest.
+include(GoogleTest)
+function(ctrlsweep_add_test)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  ctrlsweep_set_warnings(${ARG_NAME})
+  gtest_discover_tests(${ARG_NAME} PROPERTIES LABELS "${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()

@@ -1,0 +1,24 @@
+# ctrlsweep_engine: models, numerics, simulation and metrics. Pure: no I/O, no global
+# state; depends only on Eigen (and, from the disturbance issue on, SUNDIALS). fmt is
+# used for exception messages only.
+add_library(ctrlsweep_engine
+  polynomial.cpp
+  transfer_function.cpp
+  state_space.cpp
+  characteristic_ratios.cpp
+  cdm.cpp
+  cra.cpp
+  k_scaling.cpp
+  pole_placement.cpp
+  step_response.cpp
+  signal_track.cpp
+  step_metrics.cpp
+  frequency_metrics.cpp
+  pole_metrics.cpp
+  pendubot.cpp
+  transient_analysis.cpp
+)
+target_include_directories(ctrlsweep_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ctrlsweep_engine PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
+target_compile_definitions(ctrlsweep_engine PUBLIC EIGEN_MPL2_ONLY)
+ctrlsweep_set_warnings(ctrlsweep_engine)

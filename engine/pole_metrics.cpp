@@ -1,0 +1,24 @@
+#include "pole_metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ctrlsweep {
+
+PoleMetrics pole_metrics(const std::vector<std::complex<double>>& poles) {
+  PoleMetrics m;
+  m.max_real_part = -std::numeric_limits<double>::infinity();
+  for (const auto& p : poles) {
+    m.max_real_part = std::max(m.max_real_part, p.real());
+    const double magnitude = std::abs(p);
+    m.max_natural_frequency = std::max(m.max_natural_frequency, magnitude);
+    const double zeta = magnitude > 0.0 ? -p.real() / magnitude : 0.0;
+    m.min_damping_ratio = std::min(m.min_damping_ratio, zeta);
+  }
+  m.stable = !poles.empty() && m.max_real_part < 0.0;
+  if (poles.empty()) m.max_real_part = std::numeric_limits<double>::quiet_NaN();
+  return m;
+}
+
+}  // namespace ctrlsweep

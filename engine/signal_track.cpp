@@ -1,0 +1,200 @@
+#include "signal_track.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace ctrlsweep {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Cubic Hermite on theta in [0, 1] with end values v0, v1 and end slopes (per unit
+// theta) m0, m1: p(theta) = ((a theta + b) theta + m0) theta + v0.
+struct HermiteCubic {
+  double a, b, c, d;
+  HermiteCubic(double v0, double v1, double m0, double m1)
+      : a(2.0 * v0 - 2.0 * v1 + m0 + m1), b(-3.0 * v0 + 3.0 * v1 - 2.0 * m0 - m1), c(m0), d(v0) {}
+  double operator()(double theta) const { return ((a * theta + b) * theta + c) * theta + d; }
+  double slope(double theta) const { return (3.0 * a * theta + 2.0 * b) * theta + c; }
+  // Root of p(theta) - level in [lo, hi] by bisection, given a sign change there.
+  double root(double level, double lo, double hi) const {
+    double f_lo = (*this)(lo) - level;
+    for (int i = 0; i < 60 && hi - lo > 1e-15; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      const double f_mid = (*this)(mid) - level;
+      if ((f_mid < 0.0) == (f_lo < 0.0)) {
+        lo = mid;
+        f_lo = f_mid;
+      } else {
+        hi = mid;
+      }
+    }
+    return 0.5 * (lo + hi);
+  }
+};
+
+// Safeguarded Newton for g(t) = 0 on [lo, hi] with a sign change, g and g' exact.
+template <typename Evaluate>
+double solve_bracketed(Evaluate evaluate, double lo, double hi, double g_lo, double guess,
+                       double time_tolerance, double newton_accept) {
+  double t = std::clamp(guess, lo, hi);
+  for (int iteration = 0; iteration < 60; ++iteration) {
+    const auto [g, dg] = evaluate(t);
+    if (g == 0.0) return t;
+    if ((g < 0.0) == (g_lo < 0.0)) {
+      lo = t;
+      g_lo = g;
+    } else {
+      hi = t;
+    }
+    double next = (dg != 0.0 && std::isfinite(dg)) ? t - g / dg : kNaN;
+    const bool newton = next > lo && next < hi;
+    if (!newton) next = 0.5 * (lo + hi);
+    // Newton converges quadratically from the Hermite guess: once a step is below
+    // `newton_accept`, the error left after it is below its square, far under tolerance.
+    if (newton && std::abs(next - t) <= newton_accept) return next;
+    if (std::abs(next - t) <= time_tolerance || hi - lo <= time_tolerance) return next;
+    t = next;
+  }
+  return t;
+}
+
+}  // namespace
+
+SignalTrack::SignalTrack(const StepResponse& response, LinearSignal signal)
+    : response_(response),
+      signal_(std::move(signal)),
+      slope_signal_(response.derivative(signal_)),
+      curvature_signal_(response.derivative(slope_signal_)),
+      values_(response.sampled(signal_)),
+      slopes_(response.sampled(slope_signal_)) {}
+
+double SignalTrack::crossing_in_interval(int k, double level, double lo, double hi) const {
+  const double h = response_.step();
+  const HermiteCubic cubic(values_(k), values_(k + 1), h * slopes_(k), h * slopes_(k + 1));
+  const double t_k = response_.time(k);
+  const double theta_lo = (lo - t_k) / h, theta_hi = (hi - t_k) / h;
+  const double g_lo =
+      (lo == t_k ? values_(k) : response_.value_at(signal_, lo)) - level;
+  // A Hermite estimate outside the exact bracket (sign disagreement) is clamped there.
+  const double guess = t_k + h * cubic.root(level, theta_lo, theta_hi);
+  auto evaluate = [&](double t) {
+    const Eigen::VectorXd x = response_.state_at(t);
+    return std::pair{signal_.row.dot(x) + signal_.offset - level,
+                     slope_signal_.row.dot(x) + slope_signal_.offset};
+  };
+  return solve_bracketed(evaluate, lo, hi, g_lo, guess, 1e-13 * h + 1e-300, 1e-6 * h);
+}
+
+double SignalTrack::first_crossing(double level, int direction) const {
+  const auto reached = [&](double v) { return direction * (v - level) >= 0.0; };
+  if (reached(values_(0))) return 0.0;
+  for (int k = 1; k < values_.size(); ++k) {
+    if (reached(values_(k))) {
+      return crossing_in_interval(k - 1, level, response_.time(k - 1), response_.time(k));
+    }
+  }
+  return kNaN;
+}
+
+Extremum SignalTrack::extremum_in_interval(int k) const {
+  const double h = response_.step();
+  const double c0 = response_.value(curvature_signal_, k);
+  const double c1 = response_.value(curvature_signal_, k + 1);
+  const HermiteCubic slope_cubic(slopes_(k), slopes_(k + 1), h * c0, h * c1);
+  const double t_k = response_.time(k);
+  const double guess = t_k + h * slope_cubic.root(0.0, 0.0, 1.0);
+  auto evaluate = [&](double t) {
+    const Eigen::VectorXd x = response_.state_at(t);
+    return std::pair{slope_signal_.row.dot(x) + slope_signal_.offset,
+                     curvature_signal_.row.dot(x) + curvature_signal_.offset};
+  };
+  const double t =
+      solve_bracketed(evaluate, t_k, t_k + h, slopes_(k), guess, 1e-13 * h + 1e-300, 1e-6 * h);
+  return Extremum{t, response_.value_at(signal_, t)};
+}
+
+double SignalTrack::hermite_extreme_estimate(int k, int sense) const {
+  const double h = response_.step();
+  const HermiteCubic cubic(values_(k), values_(k + 1), h * slopes_(k), h * slopes_(k + 1));
+  double best = sense * std::max(sense * values_(k), sense * values_(k + 1));
+  // Stationary points of the cubic: roots of 3a x^2 + 2b x + c.
+  const double qa = 3.0 * cubic.a, qb = 2.0 * cubic.b, qc = cubic.c;
+  double roots[2];
+  int count = 0;
+  if (std::abs(qa) < 1e-300) {
+    if (qb != 0.0) roots[count++] = -qc / qb;
+  } else {
+    const double disc = qb * qb - 4.0 * qa * qc;
+    if (disc >= 0.0) {
+      const double sq = std::sqrt(disc);
+      roots[count++] = (-qb + sq) / (2.0 * qa);
+      roots[count++] = (-qb - sq) / (2.0 * qa);
+    }
+  }
+  for (int i = 0; i < count; ++i) {
+    if (roots[i] > 0.0 && roots[i] < 1.0) best = sense * std::max(sense * best, sense * cubic(roots[i]));
+  }
+  return best;
+}
+
+Extremum SignalTrack::extreme(double t_from, int sense) const {
+  const int last = static_cast<int>(values_.size()) - 1;
+  const double h = response_.step();
+  Extremum best{t_from, response_.value_at(signal_, t_from)};
+  const int first_full = std::min(last, static_cast<int>(std::ceil(t_from / h - 1e-12)));
+  // Sample candidates.
+  for (int k = first_full; k <= last; ++k) {
+    if (sense * values_(k) > sense * best.value) best = Extremum{response_.time(k), values_(k)};
+  }
+  // Interior candidates: slope changes from +sense to -sense inside an interval.
+  int best_interval = -1;
+  double best_estimate = sense * best.value;
+  for (int k = std::max(0, first_full - 1); k < last; ++k) {
+    if (sense * slopes_(k) > 0.0 && sense * slopes_(k + 1) < 0.0) {
+      const double estimate = sense * hermite_extreme_estimate(k, sense);
+      if (estimate >= best_estimate) {
+        best_estimate = estimate;
+        best_interval = k;
+      }
+    }
+  }
+  if (best_interval >= 0) {
+    const Extremum candidate = extremum_in_interval(best_interval);
+    if (candidate.time >= t_from && sense * candidate.value > sense * best.value) best = candidate;
+  }
+  return best;
+}
+
+Extremum SignalTrack::maximum(double t_from) const { return extreme(t_from, +1); }
+Extremum SignalTrack::minimum(double t_from) const { return extreme(t_from, -1); }
+
+double SignalTrack::last_exit(double center, double band) const {
+  const int last = static_cast<int>(values_.size()) - 1;
+  const auto outside = [&](double v) { return std::abs(v - center) > band; };
+  int last_out = -1;
+  for (int k = last; k >= 0; --k) {
+    if (outside(values_(k))) {
+      last_out = k;
+      break;
+    }
+  }
+  if (last_out == last) return kNaN;
+  // An excursion between two in-band samples, later than the last out-of-band sample.
+  for (int k = last - 1; k > last_out; --k) {
+    if (slopes_(k) * slopes_(k + 1) >= 0.0) continue;
+    const int sense = slopes_(k) > 0.0 ? +1 : -1;
+    const double estimate = hermite_extreme_estimate(k, sense);
+    if (std::abs(estimate - center) < 0.8 * band) continue;
+    const Extremum peak = extremum_in_interval(k);
+    if (!outside(peak.value)) continue;
+    const double level = center + (peak.value > center ? band : -band);
+    return crossing_in_interval(k, level, peak.time, response_.time(k + 1));
+  }
+  if (last_out < 0) return 0.0;
+  const double level = center + (values_(last_out) > center ? band : -band);
+  return crossing_in_interval(last_out, level, response_.time(last_out),
+                              response_.time(last_out + 1));
+}
+
+}  // namespace ctrlsweep

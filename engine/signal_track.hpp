@@ -1,0 +1,56 @@
+#pragma once
+// SignalTrack: one linear signal of a StepResponse, with its samples and the exact
+// location of events between samples (level crossings, extrema, last exit from a band).
+//
+// Events are bracketed from the samples, started from the cubic Hermite interpolant of
+// the sampled values and derivatives (both exact), and solved by safeguarded Newton on
+// the exact evaluation StepResponse::value_at, so their accuracy does not depend on the
+// sampling density. A SignalTrack borrows the StepResponse: it must not outlive it.
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "step_response.hpp"
+
+namespace ctrlsweep {
+
+struct Extremum {
+  double time = 0.0;
+  double value = 0.0;
+};
+
+class SignalTrack {
+ public:
+  SignalTrack(const StepResponse& response, LinearSignal signal);
+
+  const Eigen::VectorXd& values() const { return values_; }
+  const Eigen::VectorXd& slopes() const { return slopes_; }
+
+  // First time t >= 0 at which the signal reaches `level` moving in `direction`
+  // (+1 upward, -1 downward); 0 if it starts there; NaN if it never does.
+  double first_crossing(double level, int direction) const;
+
+  // Global maximum and minimum over [t_from, horizon], including the value at t_from.
+  Extremum maximum(double t_from = 0.0) const;
+  Extremum minimum(double t_from = 0.0) const;
+
+  // Smallest T such that |signal(t) - center| <= band for all t in [T, horizon]; NaN when
+  // the signal is outside the band at the horizon.
+  double last_exit(double center, double band) const;
+
+ private:
+  double crossing_in_interval(int k, double level, double lo, double hi) const;
+  // Exact extremum inside sample interval k (where the slope changes sign).
+  Extremum extremum_in_interval(int k) const;
+  // Largest (sense = +1) or smallest (sense = -1) value of the Hermite interpolant in
+  // interval k, used to rank candidate extrema before the exact solve.
+  double hermite_extreme_estimate(int k, int sense) const;
+  Extremum extreme(double t_from, int sense) const;
+
+  const StepResponse& response_;
+  LinearSignal signal_, slope_signal_, curvature_signal_;
+  Eigen::VectorXd values_, slopes_;
+};
+
+}  // namespace ctrlsweep

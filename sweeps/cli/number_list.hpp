@@ -1,0 +1,22 @@
+#pragma once
+// Parsing of comma-separated number lists from the command line ("1,21,130,218,180").
+// Errors name the option, the offending entry and its position, and are thrown as
+// InputError (exit code 2).
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/polynomial.hpp"
+
+namespace ctrlsweep::cli {
+
+// Finite numbers separated by commas (spaces allowed). Throws InputError for an empty
+// list, an empty entry, a non-numeric entry or a non-finite value.
+std::vector<double> parse_number_list(std::string_view text, std::string_view option);
+
+// A polynomial written highest power first (SPEC 2). Throws InputError as above and when
+// the leading coefficient is zero.
+Polynomial parse_polynomial(std::string_view text, std::string_view option);
+
+}  // namespace ctrlsweep::cli

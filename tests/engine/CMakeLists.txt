@@ -1,0 +1,18 @@
+set(engine_tests
+  polynomial
+  transfer_function
+  state_space
+  characteristic_ratios
+  cdm
+  cra
+  k_scaling
+  pole_placement
+  step_response
+  step_metrics
+  frequency_metrics
+  pendubot
+  pole_metrics
+)
+foreach(name IN LISTS engine_tests)
+  ctrlsweep_add_test(NAME ${name}_test SOURCES ${name}_test.cpp LIBS ctrlsweep_engine LABELS engine)
+endforeach()

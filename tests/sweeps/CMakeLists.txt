@@ -1,0 +1,5 @@
+ctrlsweep_add_test(NAME cli_test SOURCES cli/cli_test.cpp cli/number_list_test.cpp
+                   LIBS ctrlsweep_cli LABELS cli)
+# The process-level tests run the real binary to check exit codes end to end.
+add_dependencies(cli_test ctrlsweep)
+target_compile_definitions(cli_test PRIVATE CTRLSWEEP_BINARY="$<TARGET_FILE:ctrlsweep>")

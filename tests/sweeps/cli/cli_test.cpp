@@ -1,0 +1,138 @@
+// End-to-end tests of the CLI contract (SPEC 7): JSON keys, tables, exit codes.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "sweeps/cli/exit_codes.hpp"
+
+namespace ctrlsweep::cli {
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+CliRun run(std::vector<std::string> args) {
+  args.insert(args.begin(), "ctrlsweep");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int code = run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
+  return {code, out.str(), err.str()};
+}
+
+nlohmann::json json_of(const CliRun& r) {
+  EXPECT_EQ(r.code, 0) << r.err;
+  return nlohmann::json::parse(r.out);
+}
+
+TEST(Cli, AnalyzeStepJsonHasTheSpecKeysAtTopLevel) {
+  const auto j = json_of(run({"analyze", "step", "--den", "1,2,4", "--num", "4", "--json"}));
+  for (const char* key : {"rise_time", "settling_time", "transient_time", "overshoot_pct",
+                          "undershoot_pct", "peak", "peak_time", "settling_min", "settling_max",
+                          "bandwidth", "resonant_peak_db", "monotone_magnitude", "poles",
+                          "max_real_part", "min_damping_ratio", "stable"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  // zeta = 0.5: overshoot = 100 exp(-pi zeta / sqrt(1 - zeta^2)) = 16.303 %.
+  EXPECT_NEAR(j["overshoot_pct"].get<double>(), 16.3033, 1e-3);
+  EXPECT_EQ(j["poles"].size(), 2u);
+  EXPECT_EQ(j["poles"][0].size(), 2u);  // complex as [re, im]
+}
+
+TEST(Cli, AnalyzeStepWithoutNumeratorIsAllPoleWithUnitDcGain) {
+  const auto j = json_of(run({"analyze", "step", "--den", "0.01154,0.08877,0.3593,0.909,1", "--json"}));
+  EXPECT_NEAR(j["final_value"].get<double>(), 1.0, 1e-12);
+  EXPECT_EQ(j["numerator"], nlohmann::json::array({1.0}));
+}
+
+TEST(Cli, DesignPendubotJsonGivesEightDesigns) {
+  const auto j = json_of(run({"design", "pendubot", "--json"}));
+  ASSERT_EQ(j.size(), 8u);
+  for (const auto& o : j) {
+    for (const char* key : {"linearization", "design", "polynomial", "poles", "gain",
+                            "overshoot_pct", "settling_time", "peak_u", "control_energy"}) {
+      EXPECT_TRUE(o.contains(key)) << key;
+    }
+    EXPECT_EQ(o["gain"].size(), 4u);
+    EXPECT_LT(o["max_relative_pole_error"].get<double>(), 1e-6);
+  }
+  EXPECT_EQ(j[0]["linearization"], "top");
+  EXPECT_EQ(j[0]["design"], "dominant");
+  EXPECT_NEAR(j[0]["gain"][0].get<double>(), -10.20, 0.01);
+}
+
+TEST(Cli, DesignCraCdmAndScale) {
+  const auto cra = json_of(run({"design", "cra", "--order", "4", "--alpha", "2.45", "--tau", "1", "--json"}));
+  EXPECT_NEAR(cra["polynomial"][0].get<double>(), 0.0063, 5e-5);
+  EXPECT_NEAR(cra["alpha"][0].get<double>(), 2.45, 1e-12);
+  const auto cdm = json_of(run({"design", "cdm", "--order", "4", "--tau", "1", "--json"}));
+  EXPECT_NEAR(cdm["monic_polynomial"][1].get<double>(), 10.0, 1e-10);
+  EXPECT_EQ(cdm["gamma_above_limits"], nlohmann::json::array({true, true, true}));
+  const auto scaled = json_of(run({"design", "scale", "--poly", "1,3,3,1", "--k", "2",
+                                   "--mode", "pulsatance", "--json"}));
+  EXPECT_NEAR(scaled["scaled"]["rise_time"].get<double>() * 2.0,
+              scaled["original"]["rise_time"].get<double>(), 1e-9);
+}
+
+TEST(Cli, TablesByDefault) {
+  const CliRun r = run({"design", "pendubot"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("proposed"), std::string::npos);
+  const CliRun c = run({"compare", "cra-cdm", "--min-order", "3", "--max-order", "4"});
+  EXPECT_EQ(c.code, 0) << c.err;
+  EXPECT_NE(c.out.find("cdm"), std::string::npos);
+}
+
+struct BadInput {
+  std::vector<std::string> args;
+  std::string message;
+};
+
+class CliBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(CliBadInput, ExitsTwoWithAClearMessage) {
+  const CliRun r = run(GetParam().args);
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find(GetParam().message), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CliBadInput,
+    ::testing::Values(
+        BadInput{{"analyze", "step", "--den", "1,a,2"}, "--den: entry 2 ('a') is not a number"},
+        BadInput{{"analyze", "step", "--den", ""}, "--den: empty coefficient list"},
+        BadInput{{"analyze", "step", "--den", "0,1,2"}, "leading coefficient is zero"},
+        BadInput{{"analyze", "step", "--den", "1,-1,2"}, "not asymptotically stable"},
+        BadInput{{"analyze", "step", "--den", "1,1", "--num", "1,1,1"}, "improper"},
+        BadInput{{"design", "cra", "--order", "1"}, "CRA needs order >= 2"},
+        BadInput{{"design", "cra", "--order", "four"}, "--order"},
+        BadInput{{"design", "cdm", "--order", "4", "--gamma", "2.5,2"}, "needs 3 stability indices"},
+        BadInput{{"design", "scale", "--poly", "1,2,1", "--k", "-1"}, "k must be positive"},
+        BadInput{{"design", "scale", "--poly", "1,2,1", "--k", "2", "--mode", "time"}, "unknown scaling 'time'"},
+        BadInput{{"design", "frobnicate"}, "frobnicate"},
+        BadInput{{}, "A subcommand is required"}));
+
+// The real binary, for the process exit status.
+int exit_status(const std::string& args) {
+  const std::string command = std::string(CTRLSWEEP_BINARY) + " " + args + " >/dev/null 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(CliProcess, ExitCodes) {
+  EXPECT_EQ(exit_status("design pendubot --json"), 0);
+  EXPECT_EQ(exit_status("analyze step --den 1,x"), 2);
+  EXPECT_EQ(exit_status("analyze step --den 1,0,1"), 2);
+  EXPECT_EQ(exit_status("--no-such-flag"), 2);
+  EXPECT_EQ(exit_status("--help"), 0);
+}
+
+}  // namespace
+}  // namespace ctrlsweep::cli
