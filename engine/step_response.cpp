@@ -23,6 +23,19 @@ void require_stable(const std::vector<std::complex<double>>& poles) {
   }
 }
 
+// next = Phi x + Gamma (column-major Phi, n x n). A plain loop: for the state sizes of this
+// engine (n <= ~20) Eigen's general GEMV dispatch costs several times the arithmetic.
+void affine_step(const Eigen::MatrixXd& phi, const Eigen::VectorXd& gamma, const double* x,
+                 double* next) {
+  const Eigen::Index n = phi.rows();
+  const double* column = phi.data();
+  for (Eigen::Index i = 0; i < n; ++i) next[i] = gamma[i];
+  for (Eigen::Index j = 0; j < n; ++j, column += n) {
+    const double xj = x[j];
+    for (Eigen::Index i = 0; i < n; ++i) next[i] += column[i] * xj;
+  }
+}
+
 }  // namespace
 
 StepResponse StepResponse::simulate(const StateSpace& system, const StepResponseOptions& options) {
@@ -73,7 +86,11 @@ StepResponse StepResponse::simulate(const StateSpace& system,
   for (int level = kLadderDepth; level >= 0; --level) {
     r.ladder_phi_[level] = m.topLeftCorner(n, n);
     r.ladder_gamma_[level] = m.topRightCorner(n, 1);
-    if (level > 0) m = m * m;
+    if (level > 0) {
+      // Coefficient-wise product: Eigen's blocked GEMM costs more than it saves at n <= 10.
+      Eigen::MatrixXd squared = m.lazyProduct(m);
+      m.swap(squared);
+    }
   }
   r.phi_ = r.ladder_phi_[0];
   r.gamma_ = r.ladder_gamma_[0];
@@ -111,14 +128,12 @@ void StepResponse::advance_to(int total_samples) {
   if (total_samples <= old_total) return;
   states_.conservativeResize(Eigen::NoChange, total_samples);
   for (int k = old_total; k < total_samples; ++k) {
-    states_.col(k).noalias() = phi_ * states_.col(k - 1);
-    states_.col(k) += gamma_;
+    affine_step(phi_, gamma_, states_.col(k - 1).data(), states_.col(k).data());
   }
 }
 
 void StepResponse::apply_ladder(int level, Eigen::VectorXd& x, Eigen::VectorXd& scratch) const {
-  scratch.noalias() = ladder_phi_[level] * x;
-  scratch += ladder_gamma_[level];
+  affine_step(ladder_phi_[level], ladder_gamma_[level], x.data(), scratch.data());
   x.swap(scratch);
 }
 

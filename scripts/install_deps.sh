@@ -12,6 +12,7 @@ packages=(
   libfmt-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  python3-scipy     # bench/peer: the SciPy side of the peer comparison
 )
 
 missing=()

@@ -17,11 +17,14 @@ std::string TextTable::render() const {
   }
   std::string out;
   const auto append_row = [&](const std::vector<std::string>& cells) {
+    std::string line;
     for (std::size_t i = 0; i < widths.size(); ++i) {
       const std::string& cell = i < cells.size() ? cells[i] : std::string();
-      out += fmt::format("{:<{}}", cell, widths[i]);
-      out += i + 1 < widths.size() ? "  " : "\n";
+      line += fmt::format("{:<{}}", cell, widths[i]);
+      if (i + 1 < widths.size()) line += "  ";
     }
+    line.erase(line.find_last_not_of(' ') + 1);  // no trailing blanks
+    out += line + "\n";
   };
   append_row(headers_);
   for (std::size_t i = 0; i < widths.size(); ++i) {
