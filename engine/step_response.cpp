@@ -70,6 +70,7 @@ StepResponse StepResponse::simulate(const StateSpace& system,
     slowest = std::min(slowest, -p.real());
     fastest = std::max(fastest, std::abs(p));
   }
+  if (std::isfinite(options.fastest_zero)) fastest = std::max(fastest, options.fastest_zero);
   const double initial_horizon =
       options.horizon > 0.0 ? options.horizon : options.horizon_factor / slowest;
   double h = std::min(initial_horizon / options.min_samples, options.resolution / fastest);
@@ -102,7 +103,7 @@ StepResponse StepResponse::simulate(const StateSpace& system,
   r.advance_to(initial_samples + 1);
   if (options.horizon > 0.0) return r;
 
-  // Extend until the primary output has settled tightly over the last quarter.
+  // Extend until the primary output has settled tightly over the last eighth.
   const Eigen::RowVectorXd c = r.c_.row(options.primary_output);
   const double d = r.d_(options.primary_output, 0);
   const double y_final = r.final_values_(options.primary_output);
@@ -111,7 +112,7 @@ StepResponse StepResponse::simulate(const StateSpace& system,
     const double max_error = error.cwiseAbs().maxCoeff();
     const double scale = std::abs(y_final) > 0.0 ? std::min(std::abs(y_final), max_error) : max_error;
     const int total = r.samples();
-    const int tail_start = (3 * total) / 4;
+    const int tail_start = std::max(0, std::min(total - 16, (7 * total) / 8));
     const double tail_error = error.tail(total - tail_start).cwiseAbs().maxCoeff();
     if (tail_error <= options.settled_fraction * scale || scale == 0.0) break;
     if (total >= options.max_samples) {

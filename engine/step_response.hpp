@@ -12,7 +12,7 @@
 //
 // Horizon: from the slowest pole (horizon_factor / min |Re p|), then extended by half its
 // length until the primary output has stayed inside a tight band around its final value
-// over the last quarter of the horizon. Step: h <= resolution / max |p| and at least
+// over the last eighth of the horizon. Step: h <= resolution / max(|p|, |z|) and at least
 // min_samples per initial horizon, with the initial sample count capped (poles spread
 // over many decades then rely on the exact event refinement).
 //
@@ -30,13 +30,19 @@ namespace ctrlsweep {
 
 struct StepResponseOptions {
   double horizon = 0.0;          // > 0: simulate exactly this long, no extension
-  double horizon_factor = 8.0;   // initial horizon = factor / min |Re p|
-  double resolution = 0.25;      // h <= resolution / max |p|
+  double horizon_factor = 12.0;  // initial horizon = factor / min |Re p| (e^-12 ~ 6e-6)
+  double resolution = 0.5;       // h <= resolution / max |p| (12.6 samples per fastest period)
   int min_samples = 128;         // at least this many samples over the initial horizon
   int max_initial_samples = 4096;
   int max_samples = 400000;      // give up (std::runtime_error) beyond this
-  double settled_fraction = 0.005;  // tail band, relative to the response scale
+  // Tail band relative to the response scale: 2e-5 keeps any late excursion (a slow mode
+  // creeping past yfinal) well inside the 0.01-point overshoot tolerance of SPEC 3.4.
+  double settled_fraction = 2e-5;
   int primary_output = 0;        // output whose settling drives the horizon extension
+  // Magnitude of the fastest finite transmission zero (0 if none or unknown). Fast zeros
+  // shape the response as fast poles do (a right-half-plane zero's early dip), so the
+  // step also satisfies h <= resolution / fastest_zero.
+  double fastest_zero = 0.0;
 };
 
 // A signal that is affine in the state under unit step input: value = row . x + offset.

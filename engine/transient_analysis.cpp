@@ -1,11 +1,24 @@
 #include "transient_analysis.hpp"
 
+#include <algorithm>
+
 #include "state_space.hpp"
 
 namespace ctrlsweep {
 
+namespace {
+
+// The caller's options with the transfer function's fastest finite zero filled in.
+StepResponseOptions with_zeros(const TransferFunction& tf, StepResponseOptions options) {
+  for (const auto& z : tf.zeros()) options.fastest_zero = std::max(options.fastest_zero, std::abs(z));
+  return options;
+}
+
+}  // namespace
+
 StepResponse simulate_step(const TransferFunction& tf, const StepResponseOptions& options) {
-  return StepResponse::simulate(StateSpace::from_transfer_function(tf), tf.poles(), options);
+  return StepResponse::simulate(StateSpace::from_transfer_function(tf), tf.poles(),
+                                with_zeros(tf, options));
 }
 
 TransientAnalysis analyze_transient(const TransferFunction& tf,
@@ -14,7 +27,8 @@ TransientAnalysis analyze_transient(const TransferFunction& tf,
   const StateSpace system = StateSpace::from_transfer_function(tf);
   analysis.poles = tf.poles();
   analysis.pole = pole_metrics(analysis.poles);
-  const StepResponse response = StepResponse::simulate(system, analysis.poles, options.step);
+  const StepResponse response =
+      StepResponse::simulate(system, analysis.poles, with_zeros(tf, options.step));
   analysis.step = step_metrics(response, 0, options.metrics);
   if (options.frequency) analysis.frequency = frequency_metrics(tf, analysis.poles);
   return analysis;

@@ -86,6 +86,7 @@ ReferenceInfo reference_stepinfo(F y, double yf, double horizon, int samples) {
   const auto settle = [&](double band) {
     for (int k = samples; k >= 0; --k) {
       if (std::abs(v[k] - yf) > band) {
+        if (k == samples) return std::nan("");  // not settled within the horizon
         const double level = yf + (v[k] > yf ? band : -band);
         return t[k] + (level - v[k]) / (v[k + 1] - v[k]) * (t[k + 1] - t[k]);
       }
@@ -104,6 +105,10 @@ ReferenceInfo reference_stepinfo(F y, double yf, double horizon, int samples) {
   r.rise_time = t90 - t10;
   r.settling_time = settle(0.02 * std::abs(yf));
   r.transient_time = settle(0.02 * max_error);
+  if (std::isnan(t90)) {
+    r.settling_min = r.settling_max = std::nan("");
+    return r;
+  }
   const int k90 = static_cast<int>(std::ceil(t90 / horizon * samples));
   r.settling_min = std::min(0.9 * yf, *std::min_element(v.begin() + k90, v.end()));
   r.settling_max = std::max(0.9 * yf, *std::max_element(v.begin() + k90, v.end()));

@@ -153,6 +153,21 @@ TEST(StepMetrics, RandomSystemsMatchIndependentDenseReference) {
   }
 }
 
+TEST(StepMetrics, FastRightHalfPlaneZeroDipIsFound) {
+  // Zero at s = +7 against poles of magnitude <= 0.87: a 0.0156 % dip lasting ~0.5 s that a
+  // pole-only sampling step (~0.58 s) would step over.
+  const std::vector<double> num{-0.01335844137008332, 0.0936219191753695};
+  const std::vector<double> den{1.0, 1.0948043944968446, 0.30810632189189857, 0.0936219191753695};
+  const StepResponse response = simulate_step(
+      TransferFunction(Polynomial::from_highest_first(num), Polynomial::from_highest_first(den)));
+  const StepMetrics m = step_metrics(response);
+  const std::vector<Cplx> poles = Polynomial::from_highest_first(den).roots();
+  const testing::ReferenceStep reference(num, poles);
+  const testing::ReferenceInfo r = testing::reference_stepinfo(reference, reference.dc, 2.0, 400000);
+  EXPECT_GT(r.undershoot_pct, 0.015);
+  EXPECT_NEAR(m.undershoot_pct, r.undershoot_pct, 1e-4);
+}
+
 TEST(StepMetrics, BiproperSystemStartsAtTheDirectFeedthrough) {
   // G = (0.5 s + 1)/(s + 1): y = 1 - 0.5 e^{-t}, y(0) = 0.5 already above 10 %.
   const StepMetrics m = metrics_of({0.5, 1.0}, {1.0, 1.0});
