@@ -3,3 +3,7 @@
 add_executable(bench_step_response bench_step_response.cpp)
 target_link_libraries(bench_step_response PRIVATE ctrlsweep_engine benchmark::benchmark)
 ctrlsweep_set_warnings(bench_step_response)
+
+add_executable(bench_disturbance bench_disturbance.cpp)
+target_link_libraries(bench_disturbance PRIVATE ctrlsweep_engine benchmark::benchmark)
+ctrlsweep_set_warnings(bench_disturbance)

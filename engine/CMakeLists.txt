@@ -17,8 +17,19 @@ add_library(ctrlsweep_engine
   pole_metrics.cpp
   pendubot.cpp
   transient_analysis.cpp
+  disturbance/disturbance_profile.cpp
+  disturbance/feedback_loop.cpp
+  disturbance/didf_design.cpp
+  disturbance/cancellation_method.cpp
+  disturbance/closed_loop_model.cpp
+  disturbance/simulation.cpp
+  disturbance/scenarios.cpp
+  parameter_schema.cpp
 )
 target_include_directories(ctrlsweep_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ctrlsweep_engine PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
+target_link_libraries(ctrlsweep_engine PUBLIC Eigen3::Eigen
+  PRIVATE fmt::fmt SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
+          SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared
+          SUNDIALS::sunnonlinsolfixedpoint_shared)
 target_compile_definitions(ctrlsweep_engine PUBLIC EIGEN_MPL2_ONLY)
 ctrlsweep_set_warnings(ctrlsweep_engine)

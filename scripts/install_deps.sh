@@ -7,6 +7,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev
+  libsundials-dev
   libcli11-dev
   nlohmann-json3-dev
   libfmt-dev

@@ -7,6 +7,7 @@ add_library(ctrlsweep_cli
   cli/analyze_commands.cpp
   cli/exit_codes.cpp
   cli/transient_report.cpp
+  cli/disturbance_commands.cpp
 )
 target_include_directories(ctrlsweep_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ctrlsweep_cli PUBLIC ctrlsweep_engine CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

@@ -11,5 +11,8 @@ namespace ctrlsweep::cli {
 
 void add_design_commands(CLI::App& app, std::ostream& out);
 void add_analyze_commands(CLI::App& app, std::ostream& out);
+// Needs the `design` subcommand to exist (adds `design didf`). `exit_code` receives a
+// non-zero status for runs that end in a solver error or an interruption.
+void add_disturbance_commands(CLI::App& app, std::ostream& out, int& exit_code);
 
 }  // namespace ctrlsweep::cli

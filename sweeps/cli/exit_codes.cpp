@@ -18,6 +18,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   app.set_version_flag("--version", "ctrlsweep 0.1.0");
   add_design_commands(app, out);
   add_analyze_commands(app, out);
+  int exit_code = kExitOk;
+  add_disturbance_commands(app, out, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -38,7 +40,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     err << "ctrlsweep: runtime failure: " << e.what() << "\n";
     return kExitRuntimeFailure;
   }
-  return kExitOk;
+  return exit_code;
 }
 
 }  // namespace ctrlsweep::cli

@@ -16,3 +16,4 @@ set(engine_tests
 foreach(name IN LISTS engine_tests)
   ctrlsweep_add_test(NAME ${name}_test SOURCES ${name}_test.cpp LIBS ctrlsweep_engine LABELS engine)
 endforeach()
+add_subdirectory(disturbance)

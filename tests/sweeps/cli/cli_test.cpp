@@ -89,6 +89,31 @@ TEST(Cli, TablesByDefault) {
   EXPECT_NE(c.out.find("cdm"), std::string::npos);
 }
 
+TEST(Cli, SimulateExampleOneBaseline) {
+  const auto j = json_of(run({"simulate", "didf_ex1", "--set", "method=none", "--json"}));
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_NEAR(j["residual_amplitude"].get<double>(), 0.4472, 0.001 * 0.4472);
+  for (const char* key : {"baseline_amplitude", "attenuation_db", "peak_error", "convergence_time",
+                          "effort_rms", "w_hat_final", "steps", "rhs_evaluations"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+}
+
+TEST(Cli, DesignDidfAndScenarios) {
+  const auto d = json_of(run({"design", "didf", "--scenario", "didf_ex1", "--json"}));
+  EXPECT_NEAR(d["n_d"][0].get<double>(), -2.0, 1e-12);
+  EXPECT_NEAR(d["n_d"][1].get<double>(), -1.0, 1e-12);
+  const auto s = json_of(run({"scenarios", "--json"}));
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_EQ(s[1]["name"], "didf_ex2");
+  bool has_kc = false;
+  for (const auto& p : s[1]["parameters"]) {
+    has_kc |= p["name"] == "kc";
+    EXPECT_TRUE(p.contains("description"));
+  }
+  EXPECT_TRUE(has_kc);
+}
+
 struct BadInput {
   std::vector<std::string> args;
   std::string message;
@@ -117,6 +142,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{{"design", "scale", "--poly", "1,2,1", "--k", "-1"}, "k must be positive"},
         BadInput{{"design", "scale", "--poly", "1,2,1", "--k", "2", "--mode", "time"}, "unknown scaling 'time'"},
         BadInput{{"design", "frobnicate"}, "frobnicate"},
+        BadInput{{"simulate", "didf_ex2", "--set", "kc=50"}, "unstable_nominal"},
+        BadInput{{"simulate", "didf_ex1", "--set", "w_d=-1"}, "w_d = -1: must be > 0"},
+        BadInput{{"simulate", "didf_ex1", "--set", "bogus=1"}, "unknown parameter 'bogus'"},
+        BadInput{{"simulate", "didf_ex1", "--set", "l=0", "--set", "method=didf"}, "l = 0"},
+        BadInput{{"simulate", "didf_ex1", "--set", "A_d=nan"}, "not finite"},
+        BadInput{{"simulate", "didf_ex1", "--set", "method"}, "expected key=value"},
+        BadInput{{"simulate", "nowhere"}, "unknown scenario 'nowhere'"},
         BadInput{{}, "A subcommand is required"}));
 
 // The real binary, for the process exit status.

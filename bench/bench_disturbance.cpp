@@ -1,0 +1,42 @@
+// Disturbance-cancellation runs (SPEC 9): one didf_ex1 run per iteration, reusing the
+// per-thread SolverWorkspace as a sweep does. Integrator 0 = CVODE Adams, 1 = CVODE BDF,
+// 2 = ARKODE ERK (Verner 8-5-6). rtol 1e-6, 1 s horizon.
+#include <benchmark/benchmark.h>
+
+#include "engine/disturbance/scenarios.hpp"
+
+namespace ctrlsweep::disturbance {
+namespace {
+
+const char* kIntegrators[] = {"adams", "bdf", "erk"};
+
+void run_scenario(benchmark::State& state, std::vector<std::pair<std::string, std::string>> sets) {
+  sets.emplace_back("integrator", kIntegrators[state.range(0)]);
+  const DisturbanceScenario& scenario = find_disturbance_scenario("didf_ex1");
+  const ScenarioRun run = build_scenario_run(scenario, scenario.schema.resolve(sets, scenario.name));
+  const ClosedLoopModel model(run.experiment);
+  SolverWorkspace workspace;
+  SimulationResult result;
+  for (auto _ : state) {
+    result = workspace.run(model, run.options);
+    benchmark::DoNotOptimize(result.metrics.residual_amplitude);
+  }
+  state.counters["steps"] = static_cast<double>(result.stats.steps);
+  state.counters["residual"] = result.metrics.residual_amplitude;
+  state.SetLabel(kIntegrators[state.range(0)]);
+}
+
+void BM_DidfDithered(benchmark::State& state) { run_scenario(state, {{"method", "didf"}}); }
+void BM_DidfAveraged(benchmark::State& state) { run_scenario(state, {{"method", "didf_averaged"}}); }
+void BM_AdaptivePll(benchmark::State& state) { run_scenario(state, {{"method", "adaptive_pll"}}); }
+void BM_AdaptiveIndirect(benchmark::State& state) { run_scenario(state, {{"method", "adaptive_indirect"}}); }
+
+BENCHMARK(BM_DidfDithered)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DidfAveraged)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AdaptivePll)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AdaptiveIndirect)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace ctrlsweep::disturbance
+
+BENCHMARK_MAIN();

@@ -1,0 +1,246 @@
+#include "closed_loop_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "../input_error.hpp"
+#include "../state_space.hpp"
+
+namespace ctrlsweep::disturbance {
+namespace {
+
+// Offsets of the method states, relative to the start of the method block.
+constexpr int kTheta1 = 0, kTheta2 = 1, kAfcPhase = 2;
+constexpr int kXi1 = 3, kXi2 = 4, kThetaHat = 5, kCovariance = 6, kPathCopy = 7;  // indirect
+constexpr int kWHat = 3, kLoopFilter = 4;                                         // pll
+constexpr double kCovarianceMax = 1e4;
+constexpr double kCovarianceInitial = 1e3;
+
+int method_states(Method method, int path_states) {
+  switch (method) {
+    case Method::kNone: return 0;
+    case Method::kDidf:
+    case Method::kDidfAveraged: return 1;
+    case Method::kAfcKnown:
+    case Method::kAfcFixed: return 2;
+    case Method::kAdaptiveIndirect: return kPathCopy + path_states;
+    case Method::kAdaptivePll: return 5;
+  }
+  return 0;
+}
+
+void require(bool ok, const char* key, double value, const char* what) {
+  if (!ok) throw InputError(fmt::format("{} = {}: {}", key, value, what));
+}
+
+}  // namespace
+
+SisoRealization SisoRealization::from(const TransferFunction& tf) {
+  const StateSpace ss = StateSpace::from_transfer_function(tf);
+  SisoRealization r;
+  r.n = ss.states();
+  for (int i = 0; i < r.n; ++i) {
+    for (int j = 0; j < r.n; ++j) r.a.push_back(ss.a()(i, j));
+    r.b.push_back(ss.b()(i, 0));
+    r.c.push_back(ss.c()(0, i));
+  }
+  r.d = ss.d()(0, 0);
+  return r;
+}
+
+double SisoRealization::output(const double* x, double u) const {
+  double y = d * u;
+  for (int i = 0; i < n; ++i) y += c[i] * x[i];
+  return y;
+}
+
+void SisoRealization::derivative(const double* x, double u, double* dx) const {
+  for (int i = 0; i < n; ++i) {
+    double s = b[i] * u;
+    for (int j = 0; j < n; ++j) s += a[i * n + j] * x[j];
+    dx[i] = s;
+  }
+}
+
+ClosedLoopModel::ClosedLoopModel(Experiment experiment)
+    : experiment_(std::move(experiment)), settings_(experiment_.settings) {
+  CancellationSettings& s = settings_;
+  require(s.w0 > 0.0 && std::isfinite(s.w0), "w0", s.w0, "must be a positive frequency");
+  const DisturbanceSignal& dist = experiment_.disturbance;
+  require(dist.w_d > 0.0 && std::isfinite(dist.w_d), "w_d", dist.w_d, "must be a positive frequency");
+  require(std::isfinite(dist.amplitude), "A_d", dist.amplitude, "must be finite");
+  require(std::isfinite(experiment_.reference), "r", experiment_.reference, "must be finite");
+
+  const TransferFunction path = experiment_.loop.cancellation_path();
+  path_num_ = path.numerator();
+  path_den_ = path.denominator();
+  plant_ = SisoRealization::from(experiment_.loop.plant());
+  controller_ = SisoRealization::from(experiment_.loop.controller());
+
+  if (is_didf(s.method)) {
+    require(s.l > 0.0 && std::isfinite(s.l), "l", s.l, "dither amplitude must be positive");
+    require(std::isfinite(s.kp), "kp", s.kp, "must be finite");
+    require(std::isfinite(s.kq), "kq", s.kq, "must be finite");
+    require(s.rho > 0.0 && std::isfinite(s.rho), "rho", s.rho, "dither ratio must be positive");
+    require(std::isfinite(s.theta2), "theta2", s.theta2, "must be finite");
+    shifter_pole_ = s.shifter == PhaseShifter::kAllpass ? s.w0 : 10.0 * s.w0;
+  }
+  if (is_adaptive(s.method)) {
+    if (std::isnan(s.tau_a)) s.tau_a = 2.0 * 2.0 * std::numbers::pi / s.w0;
+    require(s.tau_a > 0.0 && std::isfinite(s.tau_a), "tau_a", s.tau_a, "must be positive");
+    const double p2 = std::norm(cancellation_response(s.w0));
+    if (std::isnan(s.g)) s.g = 2.0 / (s.tau_a * p2);
+    if (std::isnan(s.g1)) s.g1 = s.g;
+    if (std::isnan(s.g2)) s.g2 = -1.0 / (2.0 * s.tau_a);
+    if (std::isnan(s.a) && std::isnan(s.b)) s.a = s.b = 1.0;
+    if (std::isnan(s.a)) s.a = s.b;
+    if (std::isnan(s.b)) s.b = s.a;
+    if (std::isnan(s.lambda)) s.lambda = s.w0;
+    if (std::isnan(s.forgetting)) s.forgetting = 1.0 / s.tau_a;
+    require(s.g >= 0.0 && std::isfinite(s.g), "g", s.g, "adaptation gain must be >= 0");
+    require(s.g1 >= 0.0 && std::isfinite(s.g1), "g1", s.g1, "AFC gain must be >= 0");
+    require(std::isfinite(s.g2), "g2", s.g2, "must be finite");
+    require(std::isfinite(s.a), "a", s.a, "must be finite");
+    require(s.b > 0.0 && std::isfinite(s.b), "b", s.b, "loop-filter pole must be positive");
+    require(s.lambda > 0.0 && std::isfinite(s.lambda), "lambda", s.lambda, "must be positive");
+    require(s.forgetting >= 0.0 && std::isfinite(s.forgetting), "forgetting", s.forgetting,
+            "must be >= 0");
+    if (s.method == Method::kAdaptiveIndirect) path_copy_ = SisoRealization::from(path);
+  }
+
+  plant_at_ = 0;
+  controller_at_ = plant_.n;
+  method_at_ = controller_at_ + controller_.n;
+  integrals_ = method_at_ + method_states(s.method, path_copy_.n);
+  size_ = integrals_ + 3;
+}
+
+std::complex<double> ClosedLoopModel::cancellation_response(double w) const {
+  const std::complex<double> jw(0.0, w);
+  return path_num_.evaluate(jw) / path_den_.evaluate(jw);
+}
+
+std::vector<double> ClosedLoopModel::initial_state() const {
+  std::vector<double> x(size_, 0.0);
+  if (settings_.method == Method::kAdaptiveIndirect) {
+    x[method_at_ + kThetaHat] = 1.0;  // w_hat(0) = w0
+    x[method_at_ + kCovariance] = kCovarianceInitial;
+  } else if (settings_.method == Method::kAdaptivePll) {
+    x[method_at_ + kWHat] = settings_.w0;
+  }
+  return x;
+}
+
+LoopSignals ClosedLoopModel::signals(double t, const double* x) const {
+  const CancellationSettings& s = settings_;
+  const double* m = x + method_at_;
+  LoopSignals out;
+  out.y = plant_.output(x + plant_at_, 0.0);  // strictly proper plant
+  out.e = experiment_.reference - out.y;
+  out.v = controller_.output(x + controller_at_, out.e);
+  out.d = experiment_.disturbance.value(t);
+  out.w_hat = s.w0;
+  switch (s.method) {
+    case Method::kNone: break;
+    case Method::kDidf:
+    case Method::kDidfAveraged: {
+      const double x1 = out.v;
+      const double h = s.shifter == PhaseShifter::kAllpass ? x1 - 2.0 * s.w0 * m[0]
+                                                           : 10.0 * (x1 - 10.0 * s.w0 * m[0]);
+      double dither_square = 0.5 * s.l * s.l;  // mean of x2^2
+      if (s.method == Method::kDidf) {
+        const double x2 = s.l * std::sin(s.rho * s.w0 * t + s.theta2);
+        dither_square = x2 * x2;
+      }
+      out.c = 2.0 * dither_square * (s.kp * x1 + s.kq * h);
+      break;
+    }
+    case Method::kAfcKnown:
+    case Method::kAfcFixed:
+    case Method::kAdaptiveIndirect:
+    case Method::kAdaptivePll: {
+      double phase = 0.0;
+      if (s.method == Method::kAfcKnown) {
+        phase = experiment_.disturbance.phase(t);
+        out.w_hat = experiment_.disturbance.frequency(t);
+      } else if (s.method == Method::kAfcFixed) {
+        phase = s.w0 * t;
+      } else {
+        phase = m[kAfcPhase];
+        out.w_hat = s.method == Method::kAdaptivePll
+                        ? m[kWHat]
+                        : s.w0 * std::sqrt(std::max(m[kThetaHat], 0.01));
+      }
+      out.c = m[kTheta1] * std::cos(phase) + m[kTheta2] * std::sin(phase);
+      break;
+    }
+  }
+  const double sign = (is_didf(s.method) && s.injection == Injection::kAdd) ? 1.0 : -1.0;
+  out.u = out.v + out.d + sign * out.c;
+  return out;
+}
+
+void ClosedLoopModel::afc_update(double phase, double w, double gain, double e,
+                                 double* dtheta) const {
+  const std::complex<double> p = cancellation_response(w);
+  const double cw = std::cos(phase), sw = std::sin(phase);
+  // theta' = -g G(w)^T w e with G = [[P_R, P_I], [-P_I, P_R]].
+  dtheta[0] = -gain * (p.real() * cw - p.imag() * sw) * e;
+  dtheta[1] = -gain * (p.imag() * cw + p.real() * sw) * e;
+}
+
+void ClosedLoopModel::rhs(double t, const double* x, double* dx) const {
+  const CancellationSettings& s = settings_;
+  const LoopSignals sig = signals(t, x);
+  plant_.derivative(x + plant_at_, sig.u, dx + plant_at_);
+  controller_.derivative(x + controller_at_, sig.e, dx + controller_at_);
+  const double* m = x + method_at_;
+  double* dm = dx + method_at_;
+  switch (s.method) {
+    case Method::kNone: break;
+    case Method::kDidf:
+    case Method::kDidfAveraged: dm[0] = -shifter_pole_ * m[0] + sig.v; break;
+    case Method::kAfcKnown:
+      afc_update(experiment_.disturbance.phase(t), sig.w_hat, s.g, sig.e, dm);
+      break;
+    case Method::kAfcFixed: afc_update(s.w0 * t, s.w0, s.g, sig.e, dm); break;
+    case Method::kAdaptiveIndirect: {
+      const double* xp = m + kPathCopy;
+      const double q = sig.e - path_copy_.output(xp, sig.c);
+      path_copy_.derivative(xp, sig.c, dm + kPathCopy);
+      const double xi = m[kXi1], xi_dot = m[kXi2];
+      const double z = q - 2.0 * s.lambda * xi_dot - s.lambda * s.lambda * xi;  // s^2 xi
+      dm[kXi1] = xi_dot;
+      dm[kXi2] = z;
+      const double phi = -s.w0 * s.w0 * xi;
+      const double m2 = 1.0 + phi * phi;
+      const double p = m[kCovariance];
+      dm[kThetaHat] = p * phi * (z - m[kThetaHat] * phi) / m2;
+      double dp = s.forgetting * p - p * p * phi * phi / m2;
+      if ((p >= kCovarianceMax && dp > 0.0) || (p <= 0.0 && dp < 0.0)) dp = 0.0;
+      dm[kCovariance] = dp;
+      dm[kAfcPhase] = sig.w_hat;
+      afc_update(m[kAfcPhase], sig.w_hat, s.g, sig.e, dm);
+      break;
+    }
+    case Method::kAdaptivePll: {
+      afc_update(m[kAfcPhase], sig.w_hat, s.g1, sig.e, dm);
+      const double t1 = m[kTheta1], t2 = m[kTheta2];
+      const double amplitude = experiment_.disturbance.amplitude;
+      const double eps = 1e-12 + 1e-6 * amplitude * amplitude;
+      const double psi_dot = (t1 * dm[kTheta2] - t2 * dm[kTheta1]) / (t1 * t1 + t2 * t2 + eps);
+      dm[kLoopFilter] = -s.b * m[kLoopFilter] + psi_dot;
+      dm[kWHat] = s.g2 * (psi_dot + (s.a - s.b) * m[kLoopFilter]);
+      dm[kAfcPhase] = sig.w_hat;
+      break;
+    }
+  }
+  dx[integrals_ + 0] = sig.e * sig.e;
+  dx[integrals_ + 1] = std::abs(sig.e);
+  dx[integrals_ + 2] = sig.c * sig.c;
+}
+
+}  // namespace ctrlsweep::disturbance

@@ -1,0 +1,70 @@
+#pragma once
+// ClosedLoopModel: the loop of SPEC 4.1 with one cancellation method, assembled into a
+// single first-order ODE x' = f(t, x) for SUNDIALS. Immutable after construction, so one
+// model may be shared by threads; the solver workspace is per thread.
+//
+// State layout: [plant | controller | method states | integrals], where the integrals are
+//   int e^2, int |e|, int c^2 (ISE, IAE and the effort), carried as ODE states with an
+//   infinite absolute tolerance so they never drive the step size.
+// signals(t, x) is the single definition of e, v, c, u, y, d and w_hat used by the
+// right-hand side, the metrics and the trace.
+
+#include <complex>
+#include <vector>
+
+#include "cancellation_method.hpp"
+#include "disturbance_profile.hpp"
+#include "feedback_loop.hpp"
+
+namespace ctrlsweep::disturbance {
+
+// x' = A x + B u, y = C x + D u with dense row-major A; sized for tiny SISO blocks.
+struct SisoRealization {
+  int n = 0;
+  std::vector<double> a, b, c;
+  double d = 0.0;
+  static SisoRealization from(const TransferFunction& tf);  // InputError if improper
+  double output(const double* x, double u) const;
+  void derivative(const double* x, double u, double* dx) const;
+};
+
+struct LoopSignals {
+  double y = 0.0, e = 0.0, v = 0.0, c = 0.0, u = 0.0, d = 0.0;
+  double w_hat = 0.0;  // the method's frequency estimate (w0 for non-adaptive methods)
+};
+
+struct Experiment {
+  FeedbackLoop loop;
+  DisturbanceSignal disturbance;
+  double reference = 0.0;  // step reference amplitude r (0 = none)
+  CancellationSettings settings;
+};
+
+class ClosedLoopModel {
+ public:
+  // Resolves the defaults of `settings` (NaN fields). Throws InputError on bad values.
+  explicit ClosedLoopModel(Experiment experiment);
+
+  int size() const { return size_; }
+  int integrals_offset() const { return integrals_; }
+  const Experiment& experiment() const { return experiment_; }
+  const CancellationSettings& settings() const { return settings_; }  // defaults resolved
+  std::complex<double> cancellation_response(double w) const;         // P(jw)
+
+  std::vector<double> initial_state() const;
+  LoopSignals signals(double t, const double* x) const;
+  void rhs(double t, const double* x, double* dx) const;
+
+ private:
+  // theta' = -g G(w)^T [cos phase, sin phase] e, written into dtheta[0..1].
+  void afc_update(double phase, double w, double gain, double e, double* dtheta) const;
+
+  Experiment experiment_;
+  CancellationSettings settings_;
+  SisoRealization plant_, controller_, path_copy_;
+  Polynomial path_num_, path_den_;
+  int plant_at_ = 0, controller_at_ = 0, method_at_ = 0, integrals_ = 0, size_ = 0;
+  double shifter_pole_ = 0.0, shifter_gain_ = 1.0;  // H = gain (x1 - pole z)
+};
+
+}  // namespace ctrlsweep::disturbance

@@ -1,0 +1,185 @@
+#include "scenarios.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "../input_error.hpp"
+
+namespace ctrlsweep::disturbance {
+namespace {
+
+using Kind = ParameterSpec::Kind;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kDerived = std::numeric_limits<double>::quiet_NaN();
+
+ParameterSpec real(std::string name, double value, std::string unit, double min, bool exclusive,
+                   std::string description, std::string derived = "") {
+  ParameterSpec s;
+  s.name = std::move(name);
+  s.kind = Kind::kReal;
+  s.default_value = value;
+  s.default_text = std::move(derived);
+  s.unit = std::move(unit);
+  s.min = min;
+  s.min_exclusive = exclusive;
+  s.description = std::move(description);
+  return s;
+}
+
+ParameterSpec choice(std::string name, std::vector<std::string> choices, std::string description) {
+  ParameterSpec s;
+  s.name = std::move(name);
+  s.kind = Kind::kChoice;
+  s.default_text = choices.front();
+  s.choices = std::move(choices);
+  s.description = std::move(description);
+  return s;
+}
+
+std::vector<ParameterSpec> common_parameters(double w, double amplitude, double horizon) {
+  std::vector<std::string> methods;
+  for (Method m : kAllMethods) methods.emplace_back(to_string(m));
+  std::vector<ParameterSpec> p = {
+      choice("method", methods, "cancellation method under test"),
+      real("w_d", w, "rad/s", 0.0, true, "disturbance frequency (initial value for non-constant profiles)"),
+      real("w0", w, "rad/s", 0.0, true, "design frequency of DIDF and the adaptive methods"),
+      real("A_d", amplitude, "", 0.0, false, "disturbance amplitude"),
+      real("phi_d", 0.0, "rad", -kInf, false, "disturbance initial phase"),
+      choice("profile", {"constant", "step", "drift", "fm"}, "disturbance frequency profile"),
+      real("w_d2", kDerived, "rad/s", 0.0, true, "step profile: frequency after t_s", "= w_d"),
+      real("t_s", kDerived, "s", 0.0, false, "step profile: switching time", "= horizon / 2"),
+      real("drift_rate", 0.0, "rad/s^2", -kInf, false, "drift profile: dw_d/dt"),
+      real("dw", 0.0, "rad/s", 0.0, false, "fm profile: frequency deviation"),
+      real("w_m", 1.0, "rad/s", 0.0, true, "fm profile: modulation frequency"),
+      real("r", 0.0, "", -kInf, false, "step reference amplitude (0 = none)"),
+      choice("design", {"math", "nyquist", "manual"}, "DIDF coefficient design"),
+      real("kp", kDerived, "", -kInf, false, "DIDF real coefficient (design = manual)", "designed"),
+      real("kq", kDerived, "", -kInf, false, "DIDF imaginary coefficient (design = manual)", "designed"),
+      real("l", 1.0, "", 0.0, true, "DIDF dither amplitude"),
+      choice("injection", {"subtract", "add"}, "DIDF injection: u = v + d - u_d or + u_d"),
+      choice("shifter", {"allpass", "derivative"}, "DIDF 90-degree phase shifter H"),
+      real("rho", 10.0 * std::numbers::pi, "", 0.0, true, "dither ratio w2 / w0"),
+      real("theta2", 0.0, "rad", -kInf, false, "dither phase"),
+      real("tau_a", kDerived, "s", 0.0, true, "adaptation time constant", "2 periods of w0"),
+      real("g", kDerived, "", 0.0, false, "AFC gain", "2 / (tau_a |P(j w0)|^2)"),
+      real("lambda", kDerived, "rad/s", 0.0, true, "indirect: estimator filter (s + lambda)^2", "= w0"),
+      real("forgetting", kDerived, "1/s", 0.0, false, "indirect: RLS forgetting rate", "1 / tau_a"),
+      real("g1", kDerived, "", 0.0, false, "PLL: AFC gain", "= g"),
+      real("g2", kDerived, "", -kInf, false, "PLL: frequency-loop gain (< 0)", "-1 / (2 tau_a)"),
+      real("a", kDerived, "rad/s", -kInf, false, "PLL: loop filter zero, F = (s+a)/(s+b)", "= b"),
+      real("b", kDerived, "rad/s", 0.0, true, "PLL: loop filter pole", "= a (F = 1)"),
+      real("horizon", horizon, "s", 0.0, true, "simulated time"),
+      real("window_fraction", 0.3, "", 0.0, true, "metrics window: last fraction of the horizon"),
+      real("rtol", 1e-6, "", 0.0, true, "relative tolerance"),
+      real("atol", 1e-9, "", 0.0, true, "absolute tolerance"),
+      choice("integrator", {"adams", "bdf", "erk"}, "CVODE Adams, CVODE BDF or ARKODE ERK (Verner 8-5-6)"),
+      real("max_steps", 1e6, "", 1.0, false, "solver step limit"),
+  };
+  p.back().kind = Kind::kInteger;
+  for (auto& spec : p) {
+    if (spec.name == "window_fraction") spec.max = 1.0;
+  }
+  return p;
+}
+
+std::vector<DisturbanceScenario> make_scenarios() {
+  std::vector<DisturbanceScenario> scenarios;
+  scenarios.push_back({"didf_ex1",
+                       "DIDF Example 1: G = 100/(s+100), K = 1, A_d = 1, w0 = w_d = 100 rad/s",
+                       ParameterSchema(common_parameters(100.0, 1.0, 1.0))});
+  std::vector<ParameterSpec> ex2 = common_parameters(std::numbers::pi, 2.0, 30.0);
+  ex2.push_back(real("kc", 5.0, "", 0.0, true,
+                     "controller gain of K = kc (s+3.5)/(s+2.5); the paper's 50 is unstable (assumed 5)"));
+  scenarios.push_back({"didf_ex2",
+                       "DIDF Example 2: G = 50/(s(s^2+15s+50)), K = kc (s+3.5)/(s+2.5), A_d = 2, w0 = pi",
+                       ParameterSchema(std::move(ex2))});
+  return scenarios;
+}
+
+}  // namespace
+
+const std::vector<DisturbanceScenario>& disturbance_scenarios() {
+  static const std::vector<DisturbanceScenario> scenarios = make_scenarios();
+  return scenarios;
+}
+
+const DisturbanceScenario& find_disturbance_scenario(const std::string& name) {
+  for (const auto& s : disturbance_scenarios()) if (s.name == name) return s;
+  throw InputError(fmt::format("unknown scenario '{}' (expected didf_ex1 or didf_ex2)", name));
+}
+
+FeedbackLoop scenario_loop(const std::string& scenario, double kc) {
+  if (scenario == "didf_ex1") {
+    return FeedbackLoop(TransferFunction(Polynomial{100.0}, Polynomial{100.0, 1.0}),
+                        TransferFunction(Polynomial{1.0}, Polynomial{1.0}));
+  }
+  if (scenario == "didf_ex2") {
+    return FeedbackLoop(
+        TransferFunction(Polynomial{50.0}, Polynomial::from_highest_first({1.0, 15.0, 50.0, 0.0})),
+        TransferFunction(Polynomial{3.5 * kc, kc}, Polynomial{2.5, 1.0}));
+  }
+  throw InputError(fmt::format("unknown scenario '{}'", scenario));
+}
+
+ScenarioRun build_scenario_run(const DisturbanceScenario& scenario, const ParameterSet& v) {
+  const double kc = scenario.schema.find("kc") != nullptr ? v.number("kc") : 1.0;
+  DisturbanceSignal d;
+  d.amplitude = v.number("A_d");
+  d.phase0 = v.number("phi_d");
+  d.profile = parse_frequency_profile(v.choice("profile"));
+  d.w_d = v.number("w_d");
+  d.w_d2 = v.given("w_d2") ? v.number("w_d2") : d.w_d;
+  d.t_s = v.given("t_s") ? v.number("t_s") : 0.5 * v.number("horizon");
+  d.drift_rate = v.number("drift_rate");
+  d.dw = v.number("dw");
+  d.w_m = v.number("w_m");
+
+  CancellationSettings s;
+  s.method = parse_method(v.choice("method"));
+  s.w0 = v.number("w0");
+  s.l = v.number("l");
+  s.injection = parse_injection(v.choice("injection"));
+  s.shifter = parse_phase_shifter(v.choice("shifter"));
+  s.rho = v.number("rho");
+  s.theta2 = v.number("theta2");
+  s.tau_a = v.number("tau_a");
+  s.g = v.number("g");
+  s.lambda = v.number("lambda");
+  s.forgetting = v.number("forgetting");
+  s.g1 = v.number("g1");
+  s.g2 = v.number("g2");
+  s.a = v.number("a");
+  s.b = v.number("b");
+
+  ScenarioRun run{Experiment{scenario_loop(scenario.name, kc), d, v.number("r"), s}, {}, std::nullopt};
+  const CoefficientDesign design = parse_coefficient_design(v.choice("design"));
+  if (design == CoefficientDesign::kManual) {
+    if (is_didf(s.method) && (!v.given("kp") || !v.given("kq"))) {
+      throw InputError("design = manual needs both kp and kq");
+    }
+    run.experiment.settings.kp = v.given("kp") ? v.number("kp") : 0.0;
+    run.experiment.settings.kq = v.given("kq") ? v.number("kq") : 0.0;
+  } else {
+    if (v.given("kp") || v.given("kq")) {
+      throw InputError(fmt::format("kp and kq are only used with design = manual (design = {})",
+                                   v.choice("design")));
+    }
+    if (is_didf(s.method)) {
+      run.design = design_didf_coefficients(run.experiment.loop, s.w0, s.l, design);
+      run.experiment.settings.kp = run.design->kp;
+      run.experiment.settings.kq = run.design->kq;
+    }
+  }
+  SimulationOptions& o = run.options;
+  o.horizon = v.number("horizon");
+  o.window_fraction = v.number("window_fraction");
+  o.rtol = v.number("rtol");
+  o.atol = v.number("atol");
+  o.integrator = parse_integrator(v.choice("integrator"));
+  o.max_steps = static_cast<long>(v.number("max_steps"));
+  return run;
+}
+
+}  // namespace ctrlsweep::disturbance

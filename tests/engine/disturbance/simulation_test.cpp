@@ -1,0 +1,146 @@
+#include "engine/disturbance/simulation.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "engine/disturbance/scenarios.hpp"
+#include "engine/input_error.hpp"
+
+namespace ctrlsweep::disturbance {
+namespace {
+
+SimulationResult simulate(const std::string& scenario_name,
+                          std::vector<std::pair<std::string, std::string>> sets, bool trace = false) {
+  const DisturbanceScenario& scenario = find_disturbance_scenario(scenario_name);
+  ScenarioRun run = build_scenario_run(scenario, scenario.schema.resolve(sets, scenario.name));
+  run.options.keep_trace = trace;
+  SolverWorkspace workspace;
+  return workspace.run(ClosedLoopModel(run.experiment), run.options);
+}
+
+TEST(DisturbanceSimulation, NoneGivesTheBaselineAmplitude) {
+  const SimulationResult r = simulate("didf_ex1", {{"method", "none"}});
+  ASSERT_EQ(r.status, RunStatus::kOk) << r.message;
+  const double baseline = std::abs(100.0 / std::complex<double>(200.0, 100.0));  // 0.4472
+  EXPECT_NEAR(r.metrics.baseline_amplitude, baseline, 1e-12);
+  EXPECT_NEAR(r.metrics.residual_amplitude, baseline, 1e-3 * baseline);
+}
+
+TEST(DisturbanceSimulation, CvodeMatchesTheExactMatrixExponentialSolution) {
+  // Loop with method none: x' = -100 x + 100 (v + d), v = e = -x (G = 100/(s+100), K = 1),
+  // d = A cos(w t + phi0) from an exact oscillator: X' = M X with X = [x, cos, sin].
+  const double w = 100.0, amplitude = 1.0, phi0 = 0.3;
+  const SimulationResult r = simulate(
+      "didf_ex1", {{"method", "none"}, {"phi_d", "0.3"}, {"rtol", "1e-8"}, {"atol", "1e-12"}}, true);
+  ASSERT_EQ(r.status, RunStatus::kOk) << r.message;
+  Eigen::Matrix3d m;
+  m << -200.0, 100.0 * amplitude, 0.0, 0.0, 0.0, -w, 0.0, w, 0.0;
+  const Eigen::Vector3d x0(0.0, std::cos(phi0), std::sin(phi0));
+  double worst = 0.0, scale = 0.0;
+  for (const TraceSample& s : r.trace) {
+    const Eigen::Vector3d x = (m * s.t).exp() * x0;
+    worst = std::max(worst, std::abs(s.e - (-x(0))));
+    scale = std::max(scale, std::abs(x(0)));
+  }
+  EXPECT_LT(worst, 10.0 * (1e-8 * scale + 1e-12));
+}
+
+TEST(DisturbanceSimulation, AveragedModelAgreesWithTheDitheredOneForModerateGains) {
+  const SimulationResult dithered = simulate("didf_ex1", {{"method", "didf"}});
+  const SimulationResult averaged = simulate("didf_ex1", {{"method", "didf_averaged"}});
+  ASSERT_EQ(dithered.status, RunStatus::kOk);
+  ASSERT_EQ(averaged.status, RunStatus::kOk);
+  EXPECT_NEAR(dithered.metrics.residual_amplitude, averaged.metrics.residual_amplitude,
+              0.02 * averaged.metrics.residual_amplitude);
+  // The designed coefficients roughly halve the baseline (SPEC 4.5).
+  EXPECT_LT(averaged.metrics.residual_amplitude, 0.6 * averaged.metrics.baseline_amplitude);
+  EXPECT_GT(averaged.metrics.residual_amplitude, 0.4 * averaged.metrics.baseline_amplitude);
+}
+
+TEST(DisturbanceSimulation, ManualCoefficientsCutTheResidualByMoreThanTwenty) {
+  const SimulationResult r =
+      simulate("didf_ex1", {{"method", "didf"}, {"design", "manual"}, {"kp", "-100"}, {"kq", "-3"}});
+  ASSERT_EQ(r.status, RunStatus::kOk);
+  EXPECT_LT(r.metrics.residual_amplitude, r.metrics.baseline_amplitude / 20.0);
+}
+
+TEST(DisturbanceSimulation, AddInjectionWithDesignedCoefficientsGrowsWithoutBound) {
+  // On the stability boundary at w0 the disturbance resonates: the residual grows
+  // roughly in proportion to the horizon instead of settling.
+  const SimulationResult short_run = simulate("didf_ex1", {{"method", "didf_averaged"}, {"injection", "add"}});
+  const SimulationResult long_run =
+      simulate("didf_ex1", {{"method", "didf_averaged"}, {"injection", "add"}, {"horizon", "2"}});
+  ASSERT_EQ(short_run.status, RunStatus::kOk);
+  EXPECT_GT(short_run.metrics.residual_amplitude, 10.0 * short_run.metrics.baseline_amplitude);
+  EXPECT_GT(long_run.metrics.residual_amplitude, 1.7 * short_run.metrics.residual_amplitude);
+}
+
+TEST(DisturbanceSimulation, KnownFrequencyAfcCancelsWithinAFewTimeConstants) {
+  const SimulationResult r = simulate("didf_ex1", {{"method", "afc_known"}});
+  ASSERT_EQ(r.status, RunStatus::kOk);
+  EXPECT_LT(r.metrics.residual_amplitude, 0.01 * r.metrics.baseline_amplitude);
+  const double tau_a = 4.0 * 3.14159265358979 / 100.0;
+  EXPECT_LT(r.metrics.convergence_time, 6.0 * tau_a);
+}
+
+class FrequencyLock : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(FrequencyLock, LocksOntoADisturbanceTwentyPercentAway) {
+  for (const char* w_d : {"80", "120"}) {
+    const SimulationResult r = simulate("didf_ex1", {{"method", GetParam()}, {"w_d", w_d}, {"horizon", "2"}});
+    ASSERT_EQ(r.status, RunStatus::kOk) << r.message;
+    EXPECT_NEAR(r.metrics.w_hat_final, std::stod(w_d), 0.01 * std::stod(w_d)) << "w_d = " << w_d;
+    EXPECT_LT(r.metrics.residual_amplitude, 0.1 * r.metrics.baseline_amplitude) << "w_d = " << w_d;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, FrequencyLock, ::testing::Values("adaptive_pll", "adaptive_indirect"));
+
+TEST(DisturbanceSimulation, FixedFrequencyAfcFailsOffDesign) {
+  const SimulationResult r = simulate("didf_ex1", {{"method", "afc_fixed"}, {"w_d", "120"}});
+  EXPECT_GT(r.metrics.residual_amplitude, 0.5 * r.metrics.baseline_amplitude);
+}
+
+TEST(DisturbanceSimulation, PrintedExampleTwoGainIsUnstableNominal) {
+  const SimulationResult r = simulate("didf_ex2", {{"kc", "50"}});
+  EXPECT_EQ(r.status, RunStatus::kUnstableNominal);
+  EXPECT_NE(r.message.find("2.466"), std::string::npos) << r.message;
+  EXPECT_EQ(simulate("didf_ex2", {{"method", "none"}}).status, RunStatus::kOk);  // kc = 5
+}
+
+TEST(DisturbanceSimulation, ErkAndBdfAgreeWithAdams) {
+  const SimulationResult adams = simulate("didf_ex1", {{"method", "didf_averaged"}});
+  for (const char* integrator : {"bdf", "erk"}) {
+    const SimulationResult other = simulate("didf_ex1", {{"method", "didf_averaged"}, {"integrator", integrator}});
+    EXPECT_NEAR(other.metrics.residual_amplitude, adams.metrics.residual_amplitude,
+                1e-4 * adams.metrics.residual_amplitude) << integrator;
+  }
+}
+
+TEST(DisturbanceSimulation, WorkspaceIsReusedAcrossRuns) {
+  const DisturbanceScenario& scenario = find_disturbance_scenario("didf_ex1");
+  SolverWorkspace workspace;
+  double first = 0.0;
+  for (const char* method : {"didf_averaged", "none", "didf_averaged", "adaptive_pll", "didf_averaged"}) {
+    const ScenarioRun run = build_scenario_run(scenario, scenario.schema.resolve({{"method", method}}, "didf_ex1"));
+    const SimulationResult r = workspace.run(ClosedLoopModel(run.experiment), run.options);
+    if (std::string(method) == "didf_averaged") {
+      if (first == 0.0) first = r.metrics.residual_amplitude;
+      EXPECT_EQ(r.metrics.residual_amplitude, first);  // bit-identical on reuse
+    }
+  }
+}
+
+TEST(DisturbanceSimulation, CancellationFlagInterrupts) {
+  const DisturbanceScenario& scenario = find_disturbance_scenario("didf_ex1");
+  ScenarioRun run = build_scenario_run(scenario, scenario.schema.resolve({{"method", "didf"}}, "didf_ex1"));
+  std::atomic<bool> cancel{true};
+  run.options.cancel = &cancel;
+  SolverWorkspace workspace;
+  EXPECT_EQ(workspace.run(ClosedLoopModel(run.experiment), run.options).status, RunStatus::kInterrupted);
+}
+
+}  // namespace
+}  // namespace ctrlsweep::disturbance
