@@ -23,6 +23,7 @@ add_library(ctrlsweep_engine
   disturbance/cancellation_method.cpp
   disturbance/closed_loop_model.cpp
   disturbance/simulation.cpp
+  disturbance/exact_linear_run.cpp
   disturbance/scenarios.cpp
   parameter_schema.cpp
 )

@@ -115,12 +115,63 @@ ClosedLoopModel::ClosedLoopModel(Experiment experiment)
   controller_at_ = plant_.n;
   method_at_ = controller_at_ + controller_.n;
   integrals_ = method_at_ + method_states(s.method, path_copy_.n);
-  size_ = integrals_ + 3;
+  size_ = integrals_ + 2;  // int e^2, int c^2
 }
 
 std::complex<double> ClosedLoopModel::cancellation_response(double w) const {
   const std::complex<double> jw(0.0, w);
   return path_num_.evaluate(jw) / path_den_.evaluate(jw);
+}
+
+bool ClosedLoopModel::is_linear_time_invariant() const {
+  return (settings_.method == Method::kNone || settings_.method == Method::kDidfAveraged) &&
+         experiment_.disturbance.profile == FrequencyProfile::kConstant;
+}
+
+LinearForm ClosedLoopModel::linear_form() const {
+  if (!is_linear_time_invariant()) throw std::logic_error("linear_form of a non-LTI loop");
+  const CancellationSettings& s = settings_;
+  const int core = integrals_, cos_at = core, sin_at = core + 1, one_at = core + 2, n = core + 3;
+  LinearForm f;
+  f.m = Eigen::MatrixXd::Zero(n, n);
+  const auto zero = [n] { return Eigen::RowVectorXd::Zero(n); };
+  f.y = zero();
+  for (int i = 0; i < plant_.n; ++i) f.y(plant_at_ + i) = plant_.c[i];  // strictly proper
+  f.e = -f.y;
+  f.e(one_at) = experiment_.reference;
+  f.v = controller_.d * f.e;
+  for (int i = 0; i < controller_.n; ++i) f.v(controller_at_ + i) += controller_.c[i];
+  f.d = zero();
+  f.d(cos_at) = experiment_.disturbance.amplitude;
+  f.c = zero();
+  if (s.method == Method::kDidfAveraged) {
+    Eigen::RowVectorXd h = f.v;
+    h(method_at_) -= s.shifter == PhaseShifter::kAllpass ? 2.0 * s.w0 : 10.0 * s.w0;
+    if (s.shifter == PhaseShifter::kDerivative) h *= 10.0;
+    f.c = s.l * s.l * (s.kp * f.v + s.kq * h);
+    f.m.row(method_at_) = f.v;
+    f.m(method_at_, method_at_) -= shifter_pole_;
+  }
+  const double sign = s.injection == Injection::kAdd && s.method == Method::kDidfAveraged ? 1.0 : -1.0;
+  f.u = f.v + f.d + sign * f.c;
+  for (int i = 0; i < plant_.n; ++i) {
+    Eigen::RowVectorXd row = plant_.b[i] * f.u;
+    for (int j = 0; j < plant_.n; ++j) row(plant_at_ + j) += plant_.a[i * plant_.n + j];
+    f.m.row(plant_at_ + i) = row;
+  }
+  for (int i = 0; i < controller_.n; ++i) {
+    Eigen::RowVectorXd row = controller_.b[i] * f.e;
+    for (int j = 0; j < controller_.n; ++j) row(controller_at_ + j) += controller_.a[i * controller_.n + j];
+    f.m.row(controller_at_ + i) = row;
+  }
+  const double w = experiment_.disturbance.w_d;
+  f.m(cos_at, sin_at) = -w;  // (cos phi)' = -w sin phi
+  f.m(sin_at, cos_at) = w;   // (sin phi)' = w cos phi
+  f.initial = Eigen::VectorXd::Zero(n);
+  f.initial(cos_at) = std::cos(experiment_.disturbance.phase0);
+  f.initial(sin_at) = std::sin(experiment_.disturbance.phase0);
+  f.initial(one_at) = 1.0;
+  return f;
 }
 
 std::vector<double> ClosedLoopModel::initial_state() const {
@@ -239,8 +290,7 @@ void ClosedLoopModel::rhs(double t, const double* x, double* dx) const {
     }
   }
   dx[integrals_ + 0] = sig.e * sig.e;
-  dx[integrals_ + 1] = std::abs(sig.e);
-  dx[integrals_ + 2] = sig.c * sig.c;
+  dx[integrals_ + 1] = sig.c * sig.c;
 }
 
 }  // namespace ctrlsweep::disturbance

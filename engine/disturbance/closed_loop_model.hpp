@@ -4,13 +4,18 @@
 // model may be shared by threads; the solver workspace is per thread.
 //
 // State layout: [plant | controller | method states | integrals], where the integrals are
-//   int e^2, int |e|, int c^2 (ISE, IAE and the effort), carried as ODE states with an
-//   infinite absolute tolerance so they never drive the step size.
+//   int e^2 and int c^2 (ISE and the effort), carried as ODE states with an infinite
+//   absolute tolerance so they never drive the step size. int |e| is not a state: its kink
+//   at every zero crossing of e would make the right-hand side non-smooth (explicit RK
+//   then fails its error test); the simulation integrates it by Gauss-Legendre on the
+//   solver's interpolated solution instead.
 // signals(t, x) is the single definition of e, v, c, u, y, d and w_hat used by the
 // right-hand side, the metrics and the trace.
 
 #include <complex>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "cancellation_method.hpp"
 #include "disturbance_profile.hpp"
@@ -33,6 +38,15 @@ struct LoopSignals {
   double w_hat = 0.0;  // the method's frequency estimate (w0 for non-adaptive methods)
 };
 
+// The loop as x' = M x for a linear time-invariant configuration, with the disturbance as
+// an oscillator: X = [model states (no integrals) | cos phi | sin phi | 1], the last a
+// constant state carrying the reference. Each signal is a row: signal = row . X.
+struct LinearForm {
+  Eigen::MatrixXd m;
+  Eigen::VectorXd initial;
+  Eigen::RowVectorXd y, e, v, c, u, d;
+};
+
 struct Experiment {
   FeedbackLoop loop;
   DisturbanceSignal disturbance;
@@ -50,6 +64,10 @@ class ClosedLoopModel {
   const Experiment& experiment() const { return experiment_; }
   const CancellationSettings& settings() const { return settings_; }  // defaults resolved
   std::complex<double> cancellation_response(double w) const;         // P(jw)
+
+  // True for method none or didf_averaged with a constant disturbance frequency.
+  bool is_linear_time_invariant() const;
+  LinearForm linear_form() const;  // requires is_linear_time_invariant()
 
   std::vector<double> initial_state() const;
   LoopSignals signals(double t, const double* x) const;

@@ -74,7 +74,8 @@ std::vector<ParameterSpec> common_parameters(double w, double amplitude, double 
       real("window_fraction", 0.3, "", 0.0, true, "metrics window: last fraction of the horizon"),
       real("rtol", 1e-6, "", 0.0, true, "relative tolerance"),
       real("atol", 1e-9, "", 0.0, true, "absolute tolerance"),
-      choice("integrator", {"adams", "bdf", "erk"}, "CVODE Adams, CVODE BDF or ARKODE ERK (Verner 8-5-6)"),
+      choice("integrator", {"auto", "exact", "adams", "bdf", "erk"},
+             "auto: exact for linear time-invariant loops, else CVODE Adams; bdf; erk (ARKODE Verner 8-5-6)"),
       real("max_steps", 1e6, "", 1.0, false, "solver step limit"),
   };
   p.back().kind = Kind::kInteger;

@@ -15,6 +15,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "../input_error.hpp"
+#include "run_recorder.hpp"
 
 namespace ctrlsweep::disturbance {
 namespace {
@@ -35,14 +36,23 @@ void record_error(int, const char* module, const char* function, char* message, 
 }  // namespace
 
 Integrator parse_integrator(std::string_view name) {
+  if (name == "auto") return Integrator::kAuto;
+  if (name == "exact") return Integrator::kExact;
   if (name == "adams") return Integrator::kAdams;
   if (name == "bdf") return Integrator::kBdf;
   if (name == "erk") return Integrator::kErk;
-  throw InputError(fmt::format("unknown integrator '{}' (expected adams, bdf or erk)", name));
+  throw InputError(fmt::format("unknown integrator '{}' (expected auto, exact, adams, bdf or erk)", name));
 }
 
 std::string_view to_string(Integrator integrator) {
-  return integrator == Integrator::kAdams ? "adams" : integrator == Integrator::kBdf ? "bdf" : "erk";
+  switch (integrator) {
+    case Integrator::kAuto: return "auto";
+    case Integrator::kExact: return "exact";
+    case Integrator::kAdams: return "adams";
+    case Integrator::kBdf: return "bdf";
+    case Integrator::kErk: return "erk";
+  }
+  return "auto";
 }
 
 std::string_view to_string(RunStatus status) {
@@ -132,7 +142,7 @@ struct SolverWorkspace::Impl {
       if (kind == Integrator::kErk) check(ERKStepReInit(memory, model_rhs, 0.0, state), "ERKStepReInit");
       else check(CVodeReInit(memory, 0.0, state), "CVodeReInit");
     }
-    // Integrals never drive the step: infinite absolute tolerance.
+    // The integrals ride along without driving the step: infinite absolute tolerance.
     double* atol = N_VGetArrayPointer(tolerances);
     for (int i = 0; i < size; ++i) atol[i] = i < model.integrals_offset() ? options.atol : 1e300;
     void* user = const_cast<ClosedLoopModel*>(&model);
@@ -173,7 +183,15 @@ SolverWorkspace::~SolverWorkspace() = default;
 SolverWorkspace::SolverWorkspace(SolverWorkspace&&) noexcept = default;
 SolverWorkspace& SolverWorkspace::operator=(SolverWorkspace&&) noexcept = default;
 
-SimulationResult SolverWorkspace::run(const ClosedLoopModel& model, const SimulationOptions& options) {
+namespace detail {
+
+long RunPlan::first_positive() const {
+  long j = 0;
+  while (j <= grid_points && !(time(j) > 0.0)) ++j;
+  return j;
+}
+
+RunPlan make_run_plan(const ClosedLoopModel& model, const SimulationOptions& options) {
   if (!(options.horizon > 0.0) || !std::isfinite(options.horizon)) {
     throw InputError(fmt::format("horizon = {}: must be positive", options.horizon));
   }
@@ -185,115 +203,90 @@ SimulationResult SolverWorkspace::run(const ClosedLoopModel& model, const Simula
                                  options.atol));
   }
   if (options.max_steps <= 0) throw InputError(fmt::format("max_steps = {}: must be positive", options.max_steps));
-
-  SimulationResult result;
-  const Experiment& experiment = model.experiment();
-  const DisturbanceSignal& disturbance = experiment.disturbance;
-  if (!experiment.loop.nominal_stable()) {
-    result.status = RunStatus::kUnstableNominal;
-    std::string poles;
-    for (const auto& p : experiment.loop.nominal_poles()) {
-      if (p.real() >= 0.0) poles += fmt::format(" {:.4g}{:+.4g}j", p.real(), p.imag());
-    }
-    result.message = "nominal loop is unstable: poles" + poles;
-    result.metrics = DisturbanceMetrics{kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
-    return result;
+  if (options.samples_per_period < 4) {
+    throw InputError(fmt::format("samples_per_period = {}: must be >= 4", options.samples_per_period));
   }
-
-  const double horizon = options.horizon;
-  const double window_length = options.window_fraction * horizon;
-  const double mean_w = disturbance.mean_frequency(horizon - window_length, horizon);
-  const double period = 2.0 * std::numbers::pi / mean_w;
-  const double periods = std::floor(window_length / period + 1e-9);
-  if (!(mean_w > 0.0) || periods < 1.0) {
+  RunPlan plan;
+  plan.horizon = options.horizon;
+  const double window_length = options.window_fraction * options.horizon;
+  const DisturbanceSignal& disturbance = model.experiment().disturbance;
+  plan.mean_frequency = disturbance.mean_frequency(plan.horizon - window_length, plan.horizon);
+  plan.period = 2.0 * std::numbers::pi / plan.mean_frequency;
+  const double periods = std::floor(window_length / plan.period + 1e-9);
+  if (!(plan.mean_frequency > 0.0) || periods < 1.0) {
     throw InputError(fmt::format("horizon = {}: the metrics window ({} s) holds no whole disturbance "
-                                 "period ({:.4g} s at the mean w_d)", horizon, window_length, period));
+                                 "period ({:.4g} s at the mean w_d)", plan.horizon, window_length, plan.period));
   }
-  const double window_start = horizon - periods * period;
-  const double dt = period / options.samples_per_period;
-  const long grid_points = static_cast<long>(std::floor(horizon / dt + 1e-9));
-  const long window_index = grid_points - static_cast<long>(periods) * options.samples_per_period;
+  plan.window_start = plan.horizon - periods * plan.period;
+  plan.dt = plan.period / options.samples_per_period;
+  plan.grid_points = static_cast<long>(std::floor(plan.horizon / plan.dt + 1e-9));
+  plan.window_index = plan.grid_points - static_cast<long>(periods) * options.samples_per_period;
+  return plan;
+}
 
-  const auto start = std::chrono::steady_clock::now();
-  Impl& solver = *impl_;
-  solver.prepare(model, options);
-  const int integrals = model.integrals_offset();
-  const double divergence = options.divergence_factor * (std::abs(disturbance.amplitude) + std::abs(experiment.reference));
+MetricsRecorder::MetricsRecorder(const ClosedLoopModel& model, const SimulationOptions& options,
+                                 const RunPlan& plan, SimulationResult& result)
+    : model_(model), options_(options), plan_(plan), result_(result) {
+  const Experiment& experiment = model.experiment();
+  divergence_ = options.divergence_factor *
+                (std::abs(experiment.disturbance.amplitude) + std::abs(experiment.reference));
+  envelope_.reserve(plan.grid_points + 2);
+  envelope_times_.reserve(plan.grid_points + 2);
+}
 
+bool MetricsRecorder::record(double t, const LoopSignals& s, bool finite_integrals) {
+  if (!std::isfinite(s.e) || !std::isfinite(s.u) || !finite_integrals) {
+    result_.status = RunStatus::kNonfinite;
+    result_.message = fmt::format("non-finite signal at t = {:.6g}", t);
+    return false;
+  }
+  const double magnitude = std::abs(s.e);
+  peak_ = std::max(peak_, magnitude);
   // |e| and time at the grid points: the coarse record the convergence time needs.
-  std::vector<float> envelope;
-  std::vector<double> envelope_times;
-  envelope.reserve(grid_points + 2);
-  envelope_times.reserve(grid_points + 2);
-  double peak = 0.0, window_ise = 0.0, window_effort = 0.0;
-  LoopSignals last{};
-  // Grid t_j = horizon - (grid_points - j) dt, j = 0..grid_points, plus t = 0 first.
-  for (long j = -1; j <= grid_points; ++j) {
-    const double t = j < 0 ? 0.0 : horizon - static_cast<double>(grid_points - j) * dt;
-    if (j >= 0 && t <= 0.0) continue;
-    if (t > 0.0) {
-      double reached = 0.0;
-      const int flag = solver.advance(t, &reached);
-      if (flag < 0) {
-        result.status = RunStatus::kSolverError;
-        result.message = fmt::format("{} at t = {:.6g}: {}", to_string(solver.kind), reached,
-                                     solver.last_error.empty() ? std::to_string(flag) : solver.last_error);
-        break;
-      }
-    }
-    const double* x = N_VGetArrayPointer(solver.state);
-    last = model.signals(t, x);
-    if (!std::isfinite(last.e) || !std::isfinite(last.u) || !std::isfinite(x[integrals])) {
-      result.status = RunStatus::kNonfinite;
-      result.message = fmt::format("non-finite signal at t = {:.6g}", t);
-      break;
-    }
-    const double magnitude = std::abs(last.e);
-    peak = std::max(peak, magnitude);
-    envelope.push_back(static_cast<float>(magnitude));
-    envelope_times.push_back(t);
-    if (magnitude > divergence) {
-      result.status = RunStatus::kDiverged;
-      result.message = fmt::format("|e| = {:.3g} exceeds {:.3g} at t = {:.6g}", magnitude, divergence, t);
-      break;
-    }
-    if (j == window_index) {
-      window_ise = x[integrals + 0];
-      window_effort = x[integrals + 2];
-    }
-    if (options.keep_trace) {
-      result.trace.push_back(TraceSample{t, last.e, last.y, last.u, last.c, last.d, last.w_hat});
-    }
-    if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed)) {
-      result.status = RunStatus::kInterrupted;
-      result.message = fmt::format("interrupted at t = {:.6g}", t);
-      break;
-    }
+  envelope_.push_back(static_cast<float>(magnitude));
+  envelope_times_.push_back(t);
+  if (magnitude > divergence_) {
+    result_.status = RunStatus::kDiverged;
+    result_.message = fmt::format("|e| = {:.3g} exceeds {:.3g} at t = {:.6g}", magnitude, divergence_, t);
+    return false;
   }
-  result.stats = solver.statistics();
-  result.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (options_.keep_trace) result_.trace.push_back(TraceSample{t, s.e, s.y, s.u, s.c, s.d, s.w_hat});
+  if (options_.cancel != nullptr && options_.cancel->load(std::memory_order_relaxed)) {
+    result_.status = RunStatus::kInterrupted;
+    result_.message = fmt::format("interrupted at t = {:.6g}", t);
+    return false;
+  }
+  return true;
+}
 
-  DisturbanceMetrics& m = result.metrics;
-  m.window_start = window_start;
-  m.mean_frequency = mean_w;
-  m.baseline_amplitude = std::abs(disturbance.amplitude) * std::abs(model.cancellation_response(mean_w));
-  m.peak_error = peak;
-  if (result.status != RunStatus::kOk) {
+void MetricsRecorder::mark_window(double ise, double effort) {
+  window_ise_ = ise;
+  window_effort_ = effort;
+}
+
+void MetricsRecorder::finish(double ise, double iae, double effort, const LoopSignals& last) {
+  DisturbanceMetrics& m = result_.metrics;
+  const DisturbanceSignal& disturbance = model_.experiment().disturbance;
+  m.window_start = plan_.window_start;
+  m.mean_frequency = plan_.mean_frequency;
+  m.baseline_amplitude =
+      std::abs(disturbance.amplitude) * std::abs(model_.cancellation_response(plan_.mean_frequency));
+  m.peak_error = peak_;
+  if (result_.status != RunStatus::kOk) {
     m.residual_amplitude = m.attenuation_db = m.ise = m.iae = m.effort_rms = kNaN;
     m.convergence_time = m.w_hat_final = m.freq_error = kNaN;
-    return result;
+    return;
   }
-  const double* x = N_VGetArrayPointer(solver.state);
-  const double window = horizon - window_start;
-  m.ise = x[integrals + 0];
-  m.iae = x[integrals + 1];
-  m.residual_amplitude = std::sqrt(2.0 * std::max(0.0, m.ise - window_ise) / window);
-  m.effort_rms = std::sqrt(std::max(0.0, x[integrals + 2] - window_effort) / window);
+  const double window = plan_.horizon - plan_.window_start;
+  m.ise = ise;
+  m.iae = iae;
+  m.residual_amplitude = std::sqrt(2.0 * std::max(0.0, ise - window_ise_) / window);
+  m.effort_rms = std::sqrt(std::max(0.0, effort - window_effort_) / window);
   m.attenuation_db = 20.0 * std::log10(m.residual_amplitude / m.baseline_amplitude);
   const double threshold = std::max(2.0 * m.residual_amplitude, 0.05 * m.baseline_amplitude);
   long last_above = -1;
-  for (long k = static_cast<long>(envelope.size()) - 1; k >= 0; --k) {
-    if (envelope[k] > threshold) {
+  for (long k = static_cast<long>(envelope_.size()) - 1; k >= 0; --k) {
+    if (envelope_[k] > threshold) {
       last_above = k;
       break;
     }
@@ -303,15 +296,89 @@ SimulationResult SolverWorkspace::run(const ClosedLoopModel& model, const Simula
   } else {
     // The one-period envelope at t covers [t - period, t]: it stays below the threshold
     // from one period after the last sample above it.
-    const double converged = envelope_times[last_above] + period;
-    m.convergence_time = converged <= horizon ? converged : kNaN;
+    const double converged = envelope_times_[last_above] + plan_.period;
+    m.convergence_time = converged <= plan_.horizon ? converged : kNaN;
   }
-  if (is_adaptive(model.settings().method)) {
+  if (is_adaptive(model_.settings().method)) {
     m.w_hat_final = last.w_hat;
-    m.freq_error = last.w_hat - disturbance.frequency(horizon);
+    m.freq_error = last.w_hat - disturbance.frequency(plan_.horizon);
   } else {
     m.w_hat_final = m.freq_error = kNaN;
   }
+}
+
+}  // namespace detail
+
+SimulationResult SolverWorkspace::run(const ClosedLoopModel& model, const SimulationOptions& options) {
+  const detail::RunPlan plan = detail::make_run_plan(model, options);
+  SimulationResult result;
+  const Experiment& experiment = model.experiment();
+  if (!experiment.loop.nominal_stable()) {
+    result.status = RunStatus::kUnstableNominal;
+    std::string poles;
+    for (const auto& p : experiment.loop.nominal_poles()) {
+      if (p.real() >= 0.0) poles += fmt::format(" {:.4g}{:+.4g}j", p.real(), p.imag());
+    }
+    result.message = "nominal loop is unstable: poles" + poles;
+    detail::MetricsRecorder(model, options, plan, result).finish(kNaN, kNaN, kNaN, LoopSignals{});
+    return result;
+  }
+  const bool exact = options.integrator == Integrator::kExact ||
+                     (options.integrator == Integrator::kAuto && model.is_linear_time_invariant());
+  if (exact) {
+    if (!model.is_linear_time_invariant()) {
+      throw InputError(fmt::format("integrator = exact needs a linear time-invariant loop (method none "
+                                   "or didf_averaged, constant profile); method {} is not",
+                                   to_string(model.settings().method)));
+    }
+    return detail::run_exact(model, options);
+  }
+  SimulationOptions solver_options = options;
+  if (solver_options.integrator == Integrator::kAuto) solver_options.integrator = Integrator::kAdams;
+
+  const auto start = std::chrono::steady_clock::now();
+  Impl& solver = *impl_;
+  solver.prepare(model, solver_options);
+  const int integrals = model.integrals_offset();
+  detail::MetricsRecorder recorder(model, options, plan, result);
+  LoopSignals last{};
+  double iae = 0.0, previous_t = 0.0;
+  bool failed = false;
+  const auto advance = [&](double t) {
+    double reached = 0.0;
+    const int flag = solver.advance(t, &reached);
+    if (flag < 0) {
+      result.status = RunStatus::kSolverError;
+      result.message = fmt::format("{} at t = {:.6g}: {}", to_string(solver.kind), reached,
+                                   solver.last_error.empty() ? std::to_string(flag) : solver.last_error);
+      failed = true;
+    }
+    return !failed;
+  };
+  for (long j = plan.first_positive() - 1; j <= plan.grid_points; ++j) {
+    const bool initial = j < plan.first_positive();
+    const double t = initial ? 0.0 : plan.time(j);
+    if (!initial) {
+      // int |e| over [previous_t, t]: Gauss-Legendre on the interpolated solution.
+      const double h = t - previous_t;
+      double abs_e = 0.0;
+      for (int i = 0; i < 3 && !failed; ++i) {
+        const double node = previous_t + detail::kGaussNodes[i] * h;
+        if (advance(node)) abs_e += detail::kGaussWeights[i] * std::abs(model.signals(node, N_VGetArrayPointer(solver.state)).e);
+      }
+      if (failed || !advance(t)) break;
+      iae += abs_e * h;
+    }
+    previous_t = t;
+    const double* x = N_VGetArrayPointer(solver.state);
+    last = model.signals(t, x);
+    if (!recorder.record(t, last, std::isfinite(x[integrals]))) break;
+    if (j == plan.window_index) recorder.mark_window(x[integrals + 0], x[integrals + 1]);
+  }
+  result.stats = solver.statistics();
+  result.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double* x = N_VGetArrayPointer(solver.state);
+  recorder.finish(x[integrals + 0], iae, x[integrals + 1], last);
   return result;
 }
 

@@ -28,8 +28,11 @@
 
 namespace ctrlsweep::disturbance {
 
-enum class Integrator { kAdams, kBdf, kErk };
-Integrator parse_integrator(std::string_view name);  // adams | bdf | erk
+// auto: exact for linear time-invariant loops (method none or didf_averaged at a constant
+// disturbance frequency: exact zero-order-hold discretisation with the disturbance as an
+// oscillator state), CVODE Adams otherwise. exact: insist on the exact path.
+enum class Integrator { kAuto, kExact, kAdams, kBdf, kErk };
+Integrator parse_integrator(std::string_view name);  // auto | exact | adams | bdf | erk
 std::string_view to_string(Integrator integrator);
 
 enum class RunStatus { kOk, kDiverged, kSolverError, kNonfinite, kUnstableNominal, kInterrupted };
@@ -39,7 +42,7 @@ struct SimulationOptions {
   double horizon = 1.0;
   double window_fraction = 0.3;
   int samples_per_period = 32;
-  Integrator integrator = Integrator::kAdams;
+  Integrator integrator = Integrator::kAuto;
   double rtol = 1e-6;
   double atol = 1e-9;
   long max_steps = 1'000'000;

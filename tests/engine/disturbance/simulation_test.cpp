@@ -33,7 +33,9 @@ TEST(DisturbanceSimulation, CvodeMatchesTheExactMatrixExponentialSolution) {
   // d = A cos(w t + phi0) from an exact oscillator: X' = M X with X = [x, cos, sin].
   const double w = 100.0, amplitude = 1.0, phi0 = 0.3;
   const SimulationResult r = simulate(
-      "didf_ex1", {{"method", "none"}, {"phi_d", "0.3"}, {"rtol", "1e-8"}, {"atol", "1e-12"}}, true);
+      "didf_ex1",
+      {{"method", "none"}, {"phi_d", "0.3"}, {"rtol", "1e-8"}, {"atol", "1e-12"}, {"integrator", "adams"}},
+      true);
   ASSERT_EQ(r.status, RunStatus::kOk) << r.message;
   Eigen::Matrix3d m;
   m << -200.0, 100.0 * amplitude, 0.0, 0.0, 0.0, -w, 0.0, w, 0.0;
@@ -110,13 +112,70 @@ TEST(DisturbanceSimulation, PrintedExampleTwoGainIsUnstableNominal) {
   EXPECT_EQ(simulate("didf_ex2", {{"method", "none"}}).status, RunStatus::kOk);  // kc = 5
 }
 
-TEST(DisturbanceSimulation, ErkAndBdfAgreeWithAdams) {
-  const SimulationResult adams = simulate("didf_ex1", {{"method", "didf_averaged"}});
-  for (const char* integrator : {"bdf", "erk"}) {
-    const SimulationResult other = simulate("didf_ex1", {{"method", "didf_averaged"}, {"integrator", integrator}});
-    EXPECT_NEAR(other.metrics.residual_amplitude, adams.metrics.residual_amplitude,
-                1e-4 * adams.metrics.residual_amplitude) << integrator;
+TEST(DisturbanceSimulation, EveryIntegratorAgreesWithTheExactPath) {
+  // auto picks the exact matrix-exponential path for these LTI loops; the SUNDIALS
+  // integrators solve the same loops as ODEs. kp = -100 and the derivative shifter (a pole
+  // at 10 w0 with gain 10) make the loop stiff, where explicit RK is not applicable.
+  struct Case {
+    std::vector<std::pair<std::string, std::string>> sets;
+    std::vector<const char*> integrators;
+  };
+  const std::vector<Case> cases = {
+      {{{"method", "didf_averaged"}}, {"adams", "bdf", "erk"}},
+      {{{"method", "none"}, {"r", "0.5"}}, {"adams", "bdf", "erk"}},
+      {{{"method", "didf_averaged"}, {"design", "manual"}, {"kp", "-100"}, {"kq", "-3"}}, {"adams", "bdf"}},
+      {{{"method", "didf_averaged"}, {"shifter", "derivative"}, {"w_d", "60"}, {"phi_d", "1"}}, {"adams", "bdf"}},
+  };
+  for (const Case& c : cases) {
+    auto with = [&](const char* integrator) {
+      auto s = c.sets;
+      s.emplace_back("integrator", integrator);
+      return simulate("didf_ex1", s);
+    };
+    const SimulationResult exact = with("exact");
+    ASSERT_EQ(exact.status, RunStatus::kOk);
+    EXPECT_EQ(exact.stats.rhs_evaluations, 0);
+    for (const char* integrator : c.integrators) {
+      const SimulationResult other = with(integrator);
+      ASSERT_EQ(other.status, RunStatus::kOk) << integrator << ": " << other.message;
+      const auto near = [&](double a, double b, const char* what) {
+        EXPECT_NEAR(a, b, 5e-4 * std::abs(b) + 1e-9) << integrator << " " << what;
+      };
+      near(other.metrics.residual_amplitude, exact.metrics.residual_amplitude, "residual");
+      near(other.metrics.ise, exact.metrics.ise, "ise");
+      near(other.metrics.iae, exact.metrics.iae, "iae");
+      near(other.metrics.effort_rms, exact.metrics.effort_rms, "effort_rms");
+      near(other.metrics.peak_error, exact.metrics.peak_error, "peak_error");
+    }
   }
+}
+
+TEST(DisturbanceSimulation, ExactIntegralsMatchADenseQuadratureOfTheExactSolution) {
+  // e(t) of the none loop from the matrix exponential at 200k points, trapezoid rule.
+  const SimulationResult r = simulate("didf_ex1", {{"method", "none"}, {"integrator", "exact"}});
+  Eigen::Matrix3d m;
+  m << -200.0, 100.0, 0.0, 0.0, 0.0, -100.0, 0.0, 100.0, 0.0;
+  const int n = 200000;
+  const Eigen::Matrix3d step = (m * (1.0 / n)).exp();
+  Eigen::Vector3d x(0.0, 1.0, 0.0);
+  double ise = 0.0, iae = 0.0, previous = 0.0;
+  for (int k = 1; k <= n; ++k) {
+    x = step * x;
+    const double e = -x(0);
+    ise += 0.5 * (e * e + previous * previous) / n;
+    iae += 0.5 * (std::abs(e) + std::abs(previous)) / n;
+    previous = e;
+  }
+  EXPECT_NEAR(r.metrics.ise, ise, 1e-8);
+  EXPECT_NEAR(r.metrics.iae, iae, 1e-4 * iae);
+}
+
+TEST(DisturbanceSimulation, ExplicitRungeKuttaReportsAStiffLoopAsASolverError) {
+  const SimulationResult r = simulate("didf_ex1", {{"method", "didf_averaged"}, {"design", "manual"},
+                                                   {"kp", "-100"}, {"kq", "-3"}, {"integrator", "erk"}});
+  EXPECT_EQ(r.status, RunStatus::kSolverError);
+  EXPECT_NE(r.message.find("erk at t = "), std::string::npos) << r.message;
+  EXPECT_TRUE(std::isnan(r.metrics.residual_amplitude));
 }
 
 TEST(DisturbanceSimulation, WorkspaceIsReusedAcrossRuns) {

@@ -1,0 +1,94 @@
+// Exact run of a linear time-invariant disturbance loop (integrator auto/exact).
+//
+// X' = M X (LinearForm) is sampled with Phi(h) = expm(M h). The quadratic integrals are
+// exact too: over one step, int e^2 = X_k^T W X_k with W = int_0^h e^{M^T s} e^T e e^{M s} ds,
+// obtained with Van Loan's block exponential expm([[-M^T, e^T e], [0, M]] h) =
+// [[., F12], [0, Phi]] as W = Phi^T F12; likewise for c^2. int |e| (not smooth at the
+// zero crossings of e) uses 3-point Gauss-Legendre per step on the exact e.
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "run_recorder.hpp"
+
+namespace ctrlsweep::disturbance::detail {
+namespace {
+
+struct StepOperators {
+  Eigen::MatrixXd phi, ise, effort;
+  std::array<Eigen::MatrixXd, 3> nodes;  // Phi at the Gauss nodes
+  double h = 0.0;
+
+  StepOperators(const LinearForm& f, double step) : h(step) {
+    const auto n = f.m.rows();
+    const auto gramian = [&](const Eigen::RowVectorXd& row) {
+      Eigen::MatrixXd block = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+      block.topLeftCorner(n, n) = -f.m.transpose();
+      block.topRightCorner(n, n) = row.transpose() * row;
+      block.bottomRightCorner(n, n) = f.m;
+      const Eigen::MatrixXd e = (block * step).exp();
+      phi = e.bottomRightCorner(n, n);
+      return Eigen::MatrixXd(phi.transpose() * e.topRightCorner(n, n));
+    };
+    ise = gramian(f.e);
+    effort = gramian(f.c);
+    for (int i = 0; i < 3; ++i) nodes[i] = (f.m * (kGaussNodes[i] * step)).exp();
+  }
+};
+
+LoopSignals signals_of(const LinearForm& f, const Eigen::VectorXd& x, double w0) {
+  LoopSignals s;
+  s.y = f.y.dot(x);
+  s.e = f.e.dot(x);
+  s.v = f.v.dot(x);
+  s.c = f.c.dot(x);
+  s.u = f.u.dot(x);
+  s.d = f.d.dot(x);
+  s.w_hat = w0;
+  return s;
+}
+
+}  // namespace
+
+SimulationResult run_exact(const ClosedLoopModel& model, const SimulationOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const RunPlan plan = make_run_plan(model, options);
+  SimulationResult result;
+  const LinearForm form = model.linear_form();
+  MetricsRecorder recorder(model, options, plan, result);
+  const long first = plan.first_positive();
+  const StepOperators regular(form, plan.dt);
+  const double first_step = plan.time(first);
+  const bool irregular = std::abs(first_step - plan.dt) > 1e-12 * plan.dt;
+  const StepOperators lead = irregular ? StepOperators(form, first_step) : regular;
+
+  Eigen::VectorXd x = form.initial, next(x.size());
+  double ise = 0.0, iae = 0.0, effort = 0.0;
+  LoopSignals last = signals_of(form, x, model.settings().w0);
+  long steps = 0;
+  if (recorder.record(0.0, last, true)) {
+    for (long j = first; j <= plan.grid_points; ++j) {
+      const StepOperators& op = j == first ? lead : regular;
+      ise += x.dot(op.ise * x);
+      effort += x.dot(op.effort * x);
+      double abs_e = 0.0;
+      for (int i = 0; i < 3; ++i) abs_e += kGaussWeights[i] * std::abs(form.e.dot(op.nodes[i] * x));
+      iae += abs_e * op.h;
+      next.noalias() = op.phi * x;
+      x.swap(next);
+      ++steps;
+      last = signals_of(form, x, model.settings().w0);
+      if (!recorder.record(plan.time(j), last, std::isfinite(ise))) break;
+      if (j == plan.window_index) recorder.mark_window(ise, effort);
+    }
+  }
+  result.stats.steps = steps;
+  result.stats.rhs_evaluations = 0;
+  result.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  recorder.finish(ise, iae, effort, last);
+  return result;
+}
+
+}  // namespace ctrlsweep::disturbance::detail
