@@ -1,6 +1,7 @@
 // Disturbance-cancellation runs (SPEC 9): one didf_ex1 run per iteration, reusing the
 // per-thread SolverWorkspace as a sweep does. Integrator 0 = CVODE Adams, 1 = CVODE BDF,
-// 2 = ARKODE ERK (Verner 8-5-6). rtol 1e-6, 1 s horizon.
+// 2 = ARKODE ERK (Dormand-Prince 5(4); measured faster here than Verner 8(5)6 and
+// Fehlberg 7(8)), 3 = exact (LTI loops only). rtol 1e-6, 1 s horizon.
 #include <benchmark/benchmark.h>
 
 #include "engine/disturbance/scenarios.hpp"
@@ -8,7 +9,7 @@
 namespace ctrlsweep::disturbance {
 namespace {
 
-const char* kIntegrators[] = {"adams", "bdf", "erk"};
+const char* kIntegrators[] = {"adams", "bdf", "erk", "exact"};
 
 void run_scenario(benchmark::State& state, std::vector<std::pair<std::string, std::string>> sets) {
   sets.emplace_back("integrator", kIntegrators[state.range(0)]);
@@ -16,13 +17,17 @@ void run_scenario(benchmark::State& state, std::vector<std::pair<std::string, st
   const ScenarioRun run = build_scenario_run(scenario, scenario.schema.resolve(sets, scenario.name));
   const ClosedLoopModel model(run.experiment);
   SolverWorkspace workspace;
-  SimulationResult result;
+  long steps = 0;
+  double residual = 0.0;
   for (auto _ : state) {
-    result = workspace.run(model, run.options);
-    benchmark::DoNotOptimize(result.metrics.residual_amplitude);
+    const SimulationResult result = workspace.run(model, run.options);
+    // DoNotOptimize on a const object: its read-write form can clobber a double in 1.7.
+    benchmark::DoNotOptimize(result);
+    steps = result.stats.steps;
+    residual = result.metrics.residual_amplitude;
   }
-  state.counters["steps"] = static_cast<double>(result.stats.steps);
-  state.counters["residual"] = result.metrics.residual_amplitude;
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["residual"] = residual;
   state.SetLabel(kIntegrators[state.range(0)]);
 }
 
@@ -32,7 +37,7 @@ void BM_AdaptivePll(benchmark::State& state) { run_scenario(state, {{"method", "
 void BM_AdaptiveIndirect(benchmark::State& state) { run_scenario(state, {{"method", "adaptive_indirect"}}); }
 
 BENCHMARK(BM_DidfDithered)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_DidfAveraged)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DidfAveraged)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AdaptivePll)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AdaptiveIndirect)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 

@@ -122,7 +122,7 @@ struct SolverWorkspace::Impl {
         memory = ERKStepCreate(model_rhs, 0.0, state, context);
         if (memory == nullptr) throw std::runtime_error("ERKStepCreate failed");
         check(ERKStepSetErrHandlerFn(memory, record_error, &last_error), "ERKStepSetErrHandlerFn");
-        check(ERKStepSetTableNum(memory, ARKODE_VERNER_8_5_6), "ERKStepSetTableNum");
+        check(ERKStepSetTableNum(memory, ARKODE_DORMAND_PRINCE_7_4_5), "ERKStepSetTableNum");
       } else {
         memory = CVodeCreate(kind == Integrator::kAdams ? CV_ADAMS : CV_BDF, context);
         if (memory == nullptr) throw std::runtime_error("CVodeCreate failed");
@@ -368,6 +368,14 @@ SimulationResult SolverWorkspace::run(const ClosedLoopModel& model, const Simula
       }
       if (failed || !advance(t)) break;
       iae += abs_e * h;
+      // max_steps bounds the whole run (SUNDIALS' own limit is per output interval).
+      const long steps = solver.statistics().steps;
+      if (steps > options.max_steps) {
+        result.status = RunStatus::kSolverError;
+        result.message = fmt::format("{} at t = {:.6g}: step limit max_steps = {} reached",
+                                     to_string(solver.kind), t, options.max_steps);
+        break;
+      }
     }
     previous_t = t;
     const double* x = N_VGetArrayPointer(solver.state);

@@ -1,6 +1,6 @@
 #pragma once
 // Simulation of a ClosedLoopModel with SUNDIALS (CVODE Adams or BDF, or ARKODE explicit
-// Runge-Kutta) and the disturbance metrics of SPEC 4.5, computed on the fly:
+// Runge-Kutta, Dormand-Prince 5(4)) or, for linear time-invariant loops, exactly and the disturbance metrics of SPEC 4.5, computed on the fly:
 //   residual_amplitude  sqrt(2) RMS(e) over the window: the largest whole number of
 //                       periods at the mean w_d that fits in the last window_fraction of
 //                       the horizon (a pure sinusoid gives exactly its amplitude)
@@ -45,7 +45,7 @@ struct SimulationOptions {
   Integrator integrator = Integrator::kAuto;
   double rtol = 1e-6;
   double atol = 1e-9;
-  long max_steps = 1'000'000;
+  long max_steps = 1'000'000;     // for the whole run
   double divergence_factor = 1e6;  // diverged when |e| > factor * (|A_d| + |r|)
   bool keep_trace = false;
   const std::atomic<bool>* cancel = nullptr;  // checked at every sample

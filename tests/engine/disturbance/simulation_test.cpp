@@ -115,7 +115,7 @@ TEST(DisturbanceSimulation, PrintedExampleTwoGainIsUnstableNominal) {
 TEST(DisturbanceSimulation, EveryIntegratorAgreesWithTheExactPath) {
   // auto picks the exact matrix-exponential path for these LTI loops; the SUNDIALS
   // integrators solve the same loops as ODEs. kp = -100 and the derivative shifter (a pole
-  // at 10 w0 with gain 10) make the loop stiff, where explicit RK is not applicable.
+  // at 10 w0 with gain 10) make the loop stiff; Dormand-Prince still gets through.
   struct Case {
     std::vector<std::pair<std::string, std::string>> sets;
     std::vector<const char*> integrators;
@@ -123,8 +123,8 @@ TEST(DisturbanceSimulation, EveryIntegratorAgreesWithTheExactPath) {
   const std::vector<Case> cases = {
       {{{"method", "didf_averaged"}}, {"adams", "bdf", "erk"}},
       {{{"method", "none"}, {"r", "0.5"}}, {"adams", "bdf", "erk"}},
-      {{{"method", "didf_averaged"}, {"design", "manual"}, {"kp", "-100"}, {"kq", "-3"}}, {"adams", "bdf"}},
-      {{{"method", "didf_averaged"}, {"shifter", "derivative"}, {"w_d", "60"}, {"phi_d", "1"}}, {"adams", "bdf"}},
+      {{{"method", "didf_averaged"}, {"design", "manual"}, {"kp", "-100"}, {"kq", "-3"}}, {"adams", "bdf", "erk"}},
+      {{{"method", "didf_averaged"}, {"shifter", "derivative"}, {"w_d", "60"}, {"phi_d", "1"}}, {"adams", "bdf", "erk"}},
   };
   for (const Case& c : cases) {
     auto with = [&](const char* integrator) {
@@ -170,12 +170,20 @@ TEST(DisturbanceSimulation, ExactIntegralsMatchADenseQuadratureOfTheExactSolutio
   EXPECT_NEAR(r.metrics.iae, iae, 1e-4 * iae);
 }
 
-TEST(DisturbanceSimulation, ExplicitRungeKuttaReportsAStiffLoopAsASolverError) {
-  const SimulationResult r = simulate("didf_ex1", {{"method", "didf_averaged"}, {"design", "manual"},
-                                                   {"kp", "-100"}, {"kq", "-3"}, {"integrator", "erk"}});
-  EXPECT_EQ(r.status, RunStatus::kSolverError);
-  EXPECT_NE(r.message.find("erk at t = "), std::string::npos) << r.message;
-  EXPECT_TRUE(std::isnan(r.metrics.residual_amplitude));
+TEST(DisturbanceSimulation, StepLimitEndsTheRunAsASolverError) {
+  for (const char* integrator : {"adams", "erk"}) {
+    const SimulationResult r =
+        simulate("didf_ex1", {{"method", "didf"}, {"integrator", integrator}, {"max_steps", "50"}});
+    EXPECT_EQ(r.status, RunStatus::kSolverError) << integrator;
+    EXPECT_NE(r.message.find(std::string(integrator) + " at t = "), std::string::npos) << r.message;
+    EXPECT_TRUE(std::isnan(r.metrics.residual_amplitude));
+  }
+}
+
+TEST(DisturbanceSimulation, ExactPathRefusesNonlinearLoops) {
+  EXPECT_THROW(simulate("didf_ex1", {{"method", "didf"}, {"integrator", "exact"}}), InputError);
+  EXPECT_THROW(simulate("didf_ex1", {{"method", "none"}, {"profile", "drift"}, {"integrator", "exact"}}),
+               InputError);
 }
 
 TEST(DisturbanceSimulation, WorkspaceIsReusedAcrossRuns) {
