@@ -25,6 +25,7 @@ add_library(ctrlsweep_engine
   disturbance/simulation.cpp
   disturbance/exact_linear_run.cpp
   disturbance/scenarios.cpp
+  disturbance/oscillation_estimate.cpp
   parameter_schema.cpp
 )
 target_include_directories(ctrlsweep_engine PUBLIC ${PROJECT_SOURCE_DIR})

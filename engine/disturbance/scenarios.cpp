@@ -75,7 +75,7 @@ std::vector<ParameterSpec> common_parameters(double w, double amplitude, double 
       real("rtol", 1e-6, "", 0.0, true, "relative tolerance"),
       real("atol", 1e-9, "", 0.0, true, "absolute tolerance"),
       choice("integrator", {"auto", "exact", "adams", "bdf", "erk"},
-             "auto: exact for linear time-invariant loops, else CVODE Adams; bdf; erk (ARKODE Dormand-Prince 5(4))"),
+             "auto: exact for LTI loops, erk for didf, else adams; bdf; erk = ARKODE Dormand-Prince 5(4)"),
       real("max_steps", 1e6, "", 1.0, false, "solver step limit"),
   };
   p.back().kind = Kind::kInteger;

@@ -334,7 +334,12 @@ SimulationResult SolverWorkspace::run(const ClosedLoopModel& model, const Simula
     return detail::run_exact(model, options);
   }
   SimulationOptions solver_options = options;
-  if (solver_options.integrator == Integrator::kAuto) solver_options.integrator = Integrator::kAdams;
+  if (solver_options.integrator == Integrator::kAuto) {
+    // The dithered DIDF is non-stiff with a fast periodic forcing: explicit RK needs about a
+    // quarter of Adams' steps at a fraction of its per-step cost (bench_disturbance).
+    solver_options.integrator =
+        model.settings().method == Method::kDidf ? Integrator::kErk : Integrator::kAdams;
+  }
 
   const auto start = std::chrono::steady_clock::now();
   Impl& solver = *impl_;

@@ -30,7 +30,8 @@ namespace ctrlsweep::disturbance {
 
 // auto: exact for linear time-invariant loops (method none or didf_averaged at a constant
 // disturbance frequency: exact zero-order-hold discretisation with the disturbance as an
-// oscillator state), CVODE Adams otherwise. exact: insist on the exact path.
+// oscillator state), ARKODE ERK for the dithered didf (measured ~4x faster than Adams),
+// CVODE Adams otherwise. exact: insist on the exact path.
 enum class Integrator { kAuto, kExact, kAdams, kBdf, kErk };
 Integrator parse_integrator(std::string_view name);  // auto | exact | adams | bdf | erk
 std::string_view to_string(Integrator integrator);

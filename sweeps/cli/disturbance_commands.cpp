@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/disturbance/oscillation_estimate.hpp"
 #include "engine/disturbance/scenarios.hpp"
 #include "engine/input_error.hpp"
 #include "sweeps/cli/commands.hpp"
@@ -77,6 +78,7 @@ void add_design_didf(CLI::App& app, std::ostream& out) {
   struct Options {
     std::string scenario = "didf_ex1", method = "math", injection = "subtract", shifter = "allpass";
     double w0 = std::numeric_limits<double>::quiet_NaN(), l = 1.0, kc = 5.0;
+    std::vector<double> check_l;
     bool json = false;
   };
   auto o = std::make_shared<Options>();
@@ -89,6 +91,10 @@ void add_design_didf(CLI::App& app, std::ostream& out) {
   cmd->add_option("--kc", o->kc, "didf_ex2 controller gain")->capture_default_str();
   cmd->add_option("--injection", o->injection, "subtract | add (root locus sign)")->capture_default_str();
   cmd->add_option("--shifter", o->shifter, "allpass | derivative (real locus)")->capture_default_str();
+  cmd->add_option("--check-l", o->check_l,
+                  "dither amplitudes at which to compare the predicted rightmost root with a "
+                  "simulated dithered run (step reference, no disturbance)")
+      ->delimiter(',');
   cmd->add_flag("--json", o->json, "print JSON");
   cmd->callback([o, &out] {
     const DisturbanceScenario& scenario = find_disturbance_scenario(o->scenario);
@@ -106,6 +112,37 @@ void add_design_didf(CLI::App& app, std::ostream& out) {
       return x ? Json{{"l", x->l}, {"frequency", x->frequency}} : Json(nullptr);
     };
     const bool stable = loop.nominal_stable();
+    // Describing-function prediction against simulation at the requested l.
+    Json checks = Json::array();
+    std::string check_text;
+    for (double l : o->check_l) {
+      std::vector<std::pair<std::string, std::string>> sets = {
+          {"method", "didf"}, {"design", "manual"}, {"kp", fmt::format("{:.17g}", c.kp)},
+          {"kq", fmt::format("{:.17g}", c.kq)}, {"l", fmt::format("{:.17g}", l)},
+          {"injection", o->injection}, {"shifter", o->shifter}, {"A_d", "0"}, {"r", "1"},
+          {"w0", fmt::format("{:.17g}", w0)}};
+      if (o->scenario == "didf_ex2") sets.emplace_back("kc", fmt::format("{:.17g}", o->kc));
+      ScenarioRun run = build_scenario_run(scenario, scenario.schema.resolve(sets, scenario.name));
+      run.options.keep_trace = true;
+      SolverWorkspace workspace;
+      const SimulationResult sim = workspace.run(ClosedLoopModel(run.experiment), run.options);
+      const OscillationEstimate estimate = estimate_oscillation(sim.trace, 0.2 * run.options.horizon);
+      const RootLocusResult at = didf_root_locus(loop, c.kp, c.kq, w0, injection,
+                                                 parse_phase_shifter(o->shifter), {l});
+      const auto rightmost = [](const std::vector<std::complex<double>>& roots) {
+        return *std::max_element(roots.begin(), roots.end(),
+                                 [](auto a, auto b) { return a.real() < b.real(); });
+      };
+      const auto ideal = rightmost(at.points[0].ideal_roots), real = rightmost(at.points[0].real_roots);
+      checks.push_back({{"l", l}, {"status", std::string(to_string(sim.status))},
+                        {"simulated_frequency", json_number(estimate.frequency)},
+                        {"simulated_growth_rate", json_number(estimate.growth_rate)},
+                        {"ideal_root", complex_json(ideal)}, {"real_root", complex_json(real)}});
+      check_text += fmt::format("l = {}: simulated {} 1/s at {} rad/s; ideal-j root {}; real-shifter root {}\n",
+                                format_number(l), format_number(estimate.growth_rate, 4),
+                                format_number(estimate.frequency, 5), format_complex(ideal),
+                                format_complex(real));
+    }
     if (o->json) {
       Json r;
       r["scenario"] = o->scenario;
@@ -123,6 +160,7 @@ void add_design_didf(CLI::App& app, std::ostream& out) {
       r["injection"] = o->injection;
       r["ideal_crossing"] = crossing_json(locus.ideal_crossing);
       r["real_crossing"] = crossing_json(locus.real_crossing);
+      if (!o->check_l.empty()) r["prediction_check"] = checks;
       out << r.dump(2) << "\n";
       return;
     }
@@ -139,7 +177,7 @@ void add_design_didf(CLI::App& app, std::ostream& out) {
                : std::string("none for l in [0.01, 100]");
     };
     out << "stability-boundary crossing (" << o->injection << "): ideal j " << describe(locus.ideal_crossing)
-        << "; real shifter " << describe(locus.real_crossing) << "\n";
+        << "; real shifter " << describe(locus.real_crossing) << "\n" << check_text;
   });
 }
 

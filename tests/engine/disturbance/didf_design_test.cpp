@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/disturbance/oscillation_estimate.hpp"
 #include "engine/disturbance/scenarios.hpp"
 #include "engine/input_error.hpp"
 
@@ -67,6 +68,41 @@ TEST(DidfDesign, AddInjectionPutsTheDesignedLoopOnTheBoundaryAtW0) {
                                                    PhaseShifter::kAllpass, grid);
   EXPECT_FALSE(subtract.ideal_crossing.has_value());
   for (const auto& p : subtract.points) EXPECT_LT(p.ideal_max_real, 0.0);
+}
+
+}  // namespace
+}  // namespace ctrlsweep::disturbance
+
+namespace ctrlsweep::disturbance {
+namespace {
+
+TEST(DidfDesign, SimulatedOscillationFollowsTheRealShifterRoot) {
+  // Injection add, designed kp, kq = -2, -1: the loop crosses the boundary at l = 1. At
+  // l = 1.02 the dithered simulation (excited by a unit step reference, no disturbance)
+  // grows at the rate and frequency of the real-shifter root; the ideal-j describing
+  // function overestimates both.
+  const FeedbackLoop loop = scenario_loop("didf_ex1", 1.0);
+  const DisturbanceScenario& scenario = find_disturbance_scenario("didf_ex1");
+  ScenarioRun run = build_scenario_run(
+      scenario, scenario.schema.resolve({{"method", "didf"}, {"design", "manual"}, {"kp", "-2"},
+                                         {"kq", "-1"}, {"l", "1.02"}, {"injection", "add"},
+                                         {"A_d", "0"}, {"r", "1"}},
+                                        "didf_ex1"));
+  run.options.keep_trace = true;
+  SolverWorkspace workspace;
+  const SimulationResult result = workspace.run(ClosedLoopModel(run.experiment), run.options);
+  ASSERT_EQ(result.status, RunStatus::kOk) << result.message;
+  const OscillationEstimate simulated = estimate_oscillation(result.trace, 0.2);
+  const RootLocusResult locus =
+      didf_root_locus(loop, -2.0, -1.0, 100.0, Injection::kAdd, PhaseShifter::kAllpass, {1.02});
+  const auto rightmost = [](const std::vector<C>& roots) {
+    return *std::max_element(roots.begin(), roots.end(), [](C a, C b) { return a.real() < b.real(); });
+  };
+  const C real = rightmost(locus.points[0].real_roots);
+  const C ideal = rightmost(locus.points[0].ideal_roots);
+  EXPECT_NEAR(simulated.frequency, std::abs(real.imag()), 0.01 * std::abs(real.imag()));
+  EXPECT_NEAR(simulated.growth_rate, real.real(), 0.02 * real.real());
+  EXPECT_GT(ideal.real(), 1.2 * real.real());  // the ideal-j prediction is off the boundary
 }
 
 }  // namespace
