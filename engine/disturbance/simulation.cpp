@@ -117,6 +117,9 @@ struct SolverWorkspace::Impl {
       size = model.size();
       state = N_VNew_Serial(size, context);
       tolerances = N_VNew_Serial(size, context);
+      // Fused operations: the RK stage combinations become one loop instead of a chain of
+      // N_VLinearSum calls (about half of an ERK run's time otherwise). Clones inherit it.
+      N_VEnableFusedOps_Serial(state, SUNTRUE);
       std::copy(initial.begin(), initial.end(), N_VGetArrayPointer(state));
       if (kind == Integrator::kErk) {
         memory = ERKStepCreate(model_rhs, 0.0, state, context);
