@@ -180,6 +180,21 @@ TEST(DisturbanceSimulation, StepLimitEndsTheRunAsASolverError) {
   }
 }
 
+TEST(DisturbanceSimulation, UnstableCompensatedLoopIsReportedAsDiverged) {
+  // Injection add with kp, kq = -2, -1 beyond the boundary (l = 1.2; a designed kp, kq
+  // would be rescaled to keep N_d on it): |e| passes 1e6 (|A_d| + |r|) and the run stops
+  // there with the time in the message; metrics that need a full run are NaN.
+  for (const char* method : {"didf", "didf_averaged"}) {
+    const SimulationResult r =
+        simulate("didf_ex1", {{"method", method}, {"injection", "add"}, {"design", "manual"},
+                              {"kp", "-2"}, {"kq", "-1"}, {"l", "1.2"}, {"horizon", "2"}});
+    EXPECT_EQ(r.status, RunStatus::kDiverged) << method;
+    EXPECT_NE(r.message.find("exceeds"), std::string::npos) << r.message;
+    EXPECT_GT(r.metrics.peak_error, 1e6);
+    EXPECT_TRUE(std::isnan(r.metrics.residual_amplitude));
+  }
+}
+
 TEST(DisturbanceSimulation, ExactPathRefusesNonlinearLoops) {
   EXPECT_THROW(simulate("didf_ex1", {{"method", "didf"}, {"integrator", "exact"}}), InputError);
   EXPECT_THROW(simulate("didf_ex1", {{"method", "none"}, {"profile", "drift"}, {"integrator", "exact"}}),

@@ -2,6 +2,8 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cmath>
+#include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -97,6 +99,29 @@ TEST(Cli, SimulateExampleOneBaseline) {
                           "effort_rms", "w_hat_final", "steps", "rhs_evaluations"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
+}
+
+TEST(Cli, SimulateWritesATraceCsv) {
+  const std::string path = ::testing::TempDir() + "ctrlsweep_trace_test.csv";
+  std::remove(path.c_str());
+  const CliRun r = run({"simulate", "didf_ex1", "--set", "method=afc_known", "--trace", path});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream file(path);
+  std::string header, line;
+  std::getline(file, header);
+  EXPECT_EQ(header, "t,e,y,u,c,d,w_hat");
+  int rows = 0;
+  double last_t = -1.0;
+  while (std::getline(file, line)) {
+    const double t = std::stod(line.substr(0, line.find(',')));
+    EXPECT_GT(t, last_t);
+    last_t = t;
+    ++rows;
+  }
+  // t = 0, then floor(T / dt) + 1 grid points ending at the horizon, dt = period / 32.
+  EXPECT_EQ(rows, 2 + static_cast<int>(std::floor(1.0 / (2 * 3.141592653589793 / 100 / 32))));
+  EXPECT_NEAR(last_t, 1.0, 1e-12);
+  std::remove(path.c_str());
 }
 
 TEST(Cli, DesignDidfAndScenarios) {
