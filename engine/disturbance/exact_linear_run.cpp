@@ -2,11 +2,15 @@
 //
 // X' = M X (LinearForm) is sampled with Phi(h) = expm(M h). The quadratic integrals are
 // exact too: over one step, int e^2 = X_k^T W X_k with W = int_0^h e^{M^T s} e^T e e^{M s} ds,
-// obtained with Van Loan's block exponential expm([[-M^T, e^T e], [0, M]] h) =
-// [[., F12], [0, Phi]] as W = Phi^T F12; likewise for c^2. int |e| (not smooth at the
-// zero crossings of e) uses 3-point Gauss-Legendre per step on the exact e.
+// from Van Loan's block exponential expm([[-M^T, e^T e], [0, M]] h0) = [[., F12], [0, Phi]],
+// W(h0) = Phi^T F12, at h0 = h / 2^k with ||M|| h0 <= 1, then doubled up by
+// W(2h) = W(h) + Phi(h)^T W(h) Phi(h): the -M^T block grows like e^{|lambda| h}, which on a
+// stiff loop (kp = -100: lambda ~ -1e4) would wipe W out by cancellation at the full step.
+// Likewise for c^2. int |e| (not smooth at the zero crossings of e) uses 3-point
+// Gauss-Legendre per step on the exact e.
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <limits>
 
 #include <unsupported/Eigen/MatrixFunctions>
@@ -23,15 +27,25 @@ struct StepOperators {
 
   StepOperators(const LinearForm& f, double step) : h(step) {
     const auto n = f.m.rows();
+    const double norm = f.m.cwiseAbs().colwise().sum().maxCoeff();
+    const int doublings = std::max(0, static_cast<int>(std::ceil(std::log2(std::max(norm * step, 1.0)))));
+    const double small_step = std::ldexp(step, -doublings);
     const auto gramian = [&](const Eigen::RowVectorXd& row) {
       Eigen::MatrixXd block = Eigen::MatrixXd::Zero(2 * n, 2 * n);
       block.topLeftCorner(n, n) = -f.m.transpose();
       block.topRightCorner(n, n) = row.transpose() * row;
       block.bottomRightCorner(n, n) = f.m;
-      const Eigen::MatrixXd e = (block * step).exp();
-      phi = e.bottomRightCorner(n, n);
-      return Eigen::MatrixXd(phi.transpose() * e.topRightCorner(n, n));
+      const Eigen::MatrixXd e = (block * small_step).exp();
+      Eigen::MatrixXd p = e.bottomRightCorner(n, n);
+      Eigen::MatrixXd w = p.transpose() * e.topRightCorner(n, n);
+      for (int i = 0; i < doublings; ++i) {
+        w += p.transpose() * w * p;
+        p = p * p;
+      }
+      w = 0.5 * (w + w.transpose());  // symmetric by construction; remove rounding asymmetry
+      return w;
     };
+    phi = (f.m * step).exp();
     ise = gramian(f.e);
     effort = gramian(f.c);
     for (int i = 0; i < 3; ++i) nodes[i] = (f.m * (kGaussNodes[i] * step)).exp();

@@ -124,6 +124,9 @@ TEST(DisturbanceSimulation, EveryIntegratorAgreesWithTheExactPath) {
       {{{"method", "didf_averaged"}}, {"adams", "bdf", "erk"}},
       {{{"method", "none"}, {"r", "0.5"}}, {"adams", "bdf", "erk"}},
       {{{"method", "didf_averaged"}, {"design", "manual"}, {"kp", "-100"}, {"kq", "-3"}}, {"adams", "bdf", "erk"}},
+      // Stiff and a long step (dt = 3.9 ms at w_d = 50): the exact integrals' hard case.
+      {{{"method", "didf_averaged"}, {"design", "manual"}, {"kp", "-100"}, {"kq", "-3"}, {"w_d", "50"}},
+       {"adams", "bdf", "erk"}},
       {{{"method", "didf_averaged"}, {"shifter", "derivative"}, {"w_d", "60"}, {"phi_d", "1"}}, {"adams", "bdf", "erk"}},
   };
   for (const Case& c : cases) {
