@@ -93,6 +93,15 @@ double SignalTrack::first_crossing(double level, int direction) const {
     if (reached(values_(k))) {
       return crossing_in_interval(k - 1, level, response_.time(k - 1), response_.time(k));
     }
+    // A brief excursion past the level between two samples that both fall short: an
+    // extremum in the direction of travel inside the interval, solved exactly.
+    if (direction * slopes_(k - 1) > 0.0 && direction * slopes_(k) < 0.0) {
+      const double estimate = hermite_extreme_estimate(k - 1, direction);
+      const double gap = std::abs(level - std::max(direction * values_(k - 1), direction * values_(k)) * direction);
+      if (direction * (estimate - level) < -0.2 * gap) continue;
+      const Extremum peak = extremum_in_interval(k - 1);
+      if (reached(peak.value)) return crossing_in_interval(k - 1, level, response_.time(k - 1), peak.time);
+    }
   }
   return kNaN;
 }

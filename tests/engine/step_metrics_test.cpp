@@ -168,6 +168,20 @@ TEST(StepMetrics, FastRightHalfPlaneZeroDipIsFound) {
   EXPECT_NEAR(m.undershoot_pct, r.undershoot_pct, 1e-4);
 }
 
+TEST(StepMetrics, BriefFirstPassOverNinetyPercentCountsForTheRiseTime) {
+  // A lightly damped pair (zeta ~ 0.01) and a right-half-plane zero: the first peak pokes
+  // above 90 % between two samples; the rise time ends there, not at the next peak.
+  const std::vector<double> num{-0.8143491542397773, 1.3667148104437543};
+  const std::vector<double> den{1.0, 1.7913291228825818, 3.058428641232022, 4.31825543806224,
+                                1.3667148104437543};
+  const StepResponse response = simulate_step(
+      TransferFunction(Polynomial::from_highest_first(num), Polynomial::from_highest_first(den)));
+  const StepMetrics m = step_metrics(response);
+  const testing::ReferenceStep reference(num, Polynomial::from_highest_first(den).roots());
+  const testing::ReferenceInfo r = testing::reference_stepinfo(reference, reference.dc, 20.0, 400000);
+  EXPECT_NEAR(m.rise_time, r.rise_time, 1e-3 * r.rise_time);
+}
+
 TEST(StepMetrics, BiproperSystemStartsAtTheDirectFeedthrough) {
   // G = (0.5 s + 1)/(s + 1): y = 1 - 0.5 e^{-t}, y(0) = 0.5 already above 10 %.
   const StepMetrics m = metrics_of({0.5, 1.0}, {1.0, 1.0});
