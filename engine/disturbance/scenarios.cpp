@@ -28,6 +28,12 @@ ParameterSpec real(std::string name, double value, std::string unit, double min,
   return s;
 }
 
+ParameterSpec bounded(ParameterSpec spec, double max, Kind kind = Kind::kReal) {
+  spec.max = max;
+  spec.kind = kind;
+  return spec;
+}
+
 ParameterSpec choice(std::string name, std::vector<std::string> choices, std::string description) {
   ParameterSpec s;
   s.name = std::move(name);
@@ -71,17 +77,14 @@ std::vector<ParameterSpec> common_parameters(double w, double amplitude, double 
       real("a", kDerived, "rad/s", -kInf, false, "PLL: loop filter zero, F = (s+a)/(s+b)", "= b"),
       real("b", kDerived, "rad/s", 0.0, true, "PLL: loop filter pole", "= a (F = 1)"),
       real("horizon", horizon, "s", 0.0, true, "simulated time"),
-      real("window_fraction", 0.3, "", 0.0, true, "metrics window: last fraction of the horizon"),
+      bounded(real("window_fraction", 0.3, "", 0.0, true, "metrics window: last fraction of the horizon"), 1.0),
       real("rtol", 1e-6, "", 0.0, true, "relative tolerance"),
       real("atol", 1e-9, "", 0.0, true, "absolute tolerance"),
       choice("integrator", {"auto", "exact", "adams", "bdf", "erk"},
              "auto: exact for LTI loops, erk for didf, else adams; bdf; erk = ARKODE Dormand-Prince 5(4)"),
-      real("max_steps", 1e6, "", 1.0, false, "solver step limit"),
+      bounded(real("max_steps", 1e6, "", 1.0, false, "solver step limit for the whole run"), kInf,
+              Kind::kInteger),
   };
-  p.back().kind = Kind::kInteger;
-  for (auto& spec : p) {
-    if (spec.name == "window_fraction") spec.max = 1.0;
-  }
   return p;
 }
 
