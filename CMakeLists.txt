@@ -15,10 +15,15 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt 9 REQUIRED)
 find_package(SUNDIALS 6 REQUIRED)
+find_package(SQLite3 3.37 REQUIRED)  # STRICT tables need 3.37
+find_package(tomlplusplus 3 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)
 
 include(cmake/ctrlsweep_warnings.cmake)
 
 add_subdirectory(engine)
+add_subdirectory(storage)
 add_subdirectory(sweeps)
 
 if(CTRLSWEEP_BUILD_TESTS)

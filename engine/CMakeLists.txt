@@ -27,6 +27,11 @@ add_library(ctrlsweep_engine
   disturbance/scenarios.cpp
   disturbance/oscillation_estimate.cpp
   parameter_schema.cpp
+  scenario.cpp
+  transient_scenario.cpp
+  pendubot_scenario.cpp
+  disturbance/sweep_scenarios.cpp
+  number_list.cpp
 )
 target_include_directories(ctrlsweep_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ctrlsweep_engine PUBLIC Eigen3::Eigen

@@ -7,6 +7,7 @@
 
 #include "cdm.hpp"
 #include "cra.hpp"
+#include "downsample.hpp"
 #include "input_error.hpp"
 #include "k_scaling.hpp"
 #include "signal_track.hpp"
@@ -128,6 +129,15 @@ PendubotResult design_pendubot(PendubotLinearization linearization, PendubotDesi
   const Eigen::VectorXd x_final = -lu.solve(model.b * nr);
   const Eigen::MatrixXd gramian = solve_lyapunov(closed_loop, x_final * x_final.transpose());
   result.control_energy = (gain * gramian * gain.transpose())(0, 0);
+
+  if (options.trace_samples > 0) {
+    const LinearSignal y1 = response.output_signal(0), y2 = response.output_signal(1),
+                       uu = response.output_signal(2);
+    for (int k : downsample_indices(response.samples(), options.trace_samples)) {
+      result.trace.push_back({response.time(k), response.value(y1, k), response.value(y2, k),
+                              response.value(uu, k)});
+    }
+  }
   return result;
 }
 

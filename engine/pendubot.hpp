@@ -6,6 +6,7 @@
 // State x = [theta1, theta1_dot, theta2, theta2_dot].
 
 #include <string_view>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -42,6 +43,11 @@ Polynomial pendubot_target(PendubotDesign design, double k = 1.1);
 struct PendubotOptions {
   double k = 1.1;          // proposed design's ratio scaling
   double reference = 1.0;  // step amplitude r on theta1
+  int trace_samples = 0;   // > 0: keep at most this many samples of the step response
+};
+
+struct PendubotSample {
+  double t, theta1, theta2, u;
 };
 
 struct PendubotResult {
@@ -59,6 +65,7 @@ struct PendubotResult {
   // Transient control energy  integral_0^inf (u(t) - u_final)^2 dt, exact (Lyapunov):
   // u_final is generally nonzero (gravity torque), so the plain integral of u^2 diverges.
   double control_energy = 0.0;
+  std::vector<PendubotSample> trace;  // when options.trace_samples > 0
 };
 
 PendubotResult design_pendubot(PendubotLinearization linearization, PendubotDesign design,

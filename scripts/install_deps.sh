@@ -13,6 +13,9 @@ packages=(
   libfmt-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  libsqlite3-dev sqlite3   # results database; the stock shell opens it too (README queries)
+  libtomlplusplus-dev      # sweep specs
+  libgomp1                 # OpenMP runtime (GCC)
   python3-scipy     # bench/peer: the SciPy side of the peer comparison
 )
 

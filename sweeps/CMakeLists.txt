@@ -1,6 +1,20 @@
+# ctrlsweep_sweeps: spec parsing, grid expansion, stable keys and the OpenMP runner.
+add_library(ctrlsweep_sweeps
+  sweep_spec.cpp
+  point_grid.cpp
+  point_key.cpp
+  sweep_identity.cpp
+  progress_reporter.cpp
+  stop_signal.cpp
+  sweep_runner.cpp
+)
+target_include_directories(ctrlsweep_sweeps PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ctrlsweep_sweeps PUBLIC ctrlsweep_engine ctrlsweep_storage
+  PRIVATE tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json fmt::fmt)
+ctrlsweep_set_warnings(ctrlsweep_sweeps)
+
 # ctrlsweep_cli: argument parsing, formatting and the commands of the ctrlsweep CLI.
 add_library(ctrlsweep_cli
-  cli/number_list.cpp
   cli/text_table.cpp
   cli/json_output.cpp
   cli/design_commands.cpp
@@ -8,9 +22,10 @@ add_library(ctrlsweep_cli
   cli/exit_codes.cpp
   cli/transient_report.cpp
   cli/disturbance_commands.cpp
+  cli/sweep_commands.cpp
 )
 target_include_directories(ctrlsweep_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ctrlsweep_cli PUBLIC ctrlsweep_engine CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(ctrlsweep_cli PUBLIC ctrlsweep_sweeps ctrlsweep_engine CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 ctrlsweep_set_warnings(ctrlsweep_cli)
 
 add_executable(ctrlsweep cli/main.cpp)

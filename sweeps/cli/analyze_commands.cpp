@@ -7,7 +7,7 @@
 #include "engine/transient_analysis.hpp"
 #include "sweeps/cli/commands.hpp"
 #include "sweeps/cli/json_output.hpp"
-#include "sweeps/cli/number_list.hpp"
+#include "engine/number_list.hpp"
 #include "sweeps/cli/transient_report.hpp"
 
 namespace ctrlsweep::cli {

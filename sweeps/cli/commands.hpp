@@ -14,5 +14,8 @@ void add_analyze_commands(CLI::App& app, std::ostream& out);
 // Needs the `design` subcommand to exist (adds `design didf`). `exit_code` receives a
 // non-zero status for runs that end in a solver error or an interruption.
 void add_disturbance_commands(CLI::App& app, std::ostream& out, int& exit_code);
+// run, status, query, merge. Progress goes to `err`; `exit_code` becomes 130 when a run
+// is interrupted.
+void add_sweep_commands(CLI::App& app, std::ostream& out, std::ostream& err, int& exit_code);
 
 }  // namespace ctrlsweep::cli

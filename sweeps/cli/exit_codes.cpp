@@ -20,6 +20,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   add_analyze_commands(app, out);
   int exit_code = kExitOk;
   add_disturbance_commands(app, out, exit_code);
+  add_sweep_commands(app, out, err, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -12,6 +12,7 @@ set(engine_tests
   frequency_metrics
   pendubot
   pole_metrics
+  number_list
 )
 foreach(name IN LISTS engine_tests)
   ctrlsweep_add_test(NAME ${name}_test SOURCES ${name}_test.cpp LIBS ctrlsweep_engine LABELS engine)

@@ -1,4 +1,4 @@
-ctrlsweep_add_test(NAME cli_test SOURCES cli/cli_test.cpp cli/number_list_test.cpp
+ctrlsweep_add_test(NAME cli_test SOURCES cli/cli_test.cpp
                    LIBS ctrlsweep_cli LABELS cli)
 # The process-level tests run the real binary to check exit codes end to end.
 add_dependencies(cli_test ctrlsweep)

@@ -1,10 +1,10 @@
-#include "sweeps/cli/number_list.hpp"
+#include "engine/number_list.hpp"
 
 #include <gtest/gtest.h>
 
 #include "engine/input_error.hpp"
 
-namespace ctrlsweep::cli {
+namespace ctrlsweep {
 namespace {
 
 std::string message_of(std::string_view text) {
@@ -32,4 +32,4 @@ TEST(NumberList, ErrorsNameTheOptionAndTheEntry) {
 }
 
 }  // namespace
-}  // namespace ctrlsweep::cli
+}  // namespace ctrlsweep

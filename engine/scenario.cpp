@@ -1,0 +1,49 @@
+#include "scenario.hpp"
+
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "disturbance/sweep_scenarios.hpp"
+#include "input_error.hpp"
+#include "pendubot_scenario.hpp"
+#include "transient_scenario.hpp"
+
+namespace ctrlsweep {
+
+std::string_view to_string(Family family) {
+  switch (family) {
+    case Family::kDisturbance: return "disturbance";
+    case Family::kTransient: return "transient";
+    case Family::kPendubot: return "pendubot";
+  }
+  return "?";
+}
+
+const std::vector<std::unique_ptr<Scenario>>& scenario_registry() {
+  static const std::vector<std::unique_ptr<Scenario>> registry = [] {
+    std::vector<std::unique_ptr<Scenario>> all = disturbance::make_disturbance_sweep_scenarios();
+    all.push_back(make_transient_scenario());
+    all.push_back(make_pendubot_scenario());
+    return all;
+  }();
+  return registry;
+}
+
+const Scenario& find_scenario(std::string_view name) {
+  std::vector<std::string_view> known;
+  for (const auto& s : scenario_registry()) {
+    if (s->name() == name) return *s;
+    known.push_back(s->name());
+  }
+  throw InputError(fmt::format("unknown scenario '{}' (known: {})", name, fmt::join(known, ", ")));
+}
+
+Cell real_cell(double value) {
+  if (std::isnan(value)) return std::monostate{};
+  return value;
+}
+
+}  // namespace ctrlsweep

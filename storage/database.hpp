@@ -1,0 +1,99 @@
+#pragma once
+// Database and Statement: thin RAII owners of an sqlite3 connection and a prepared
+// statement, throwing StorageError with SQLite's message (and the SQL) on failure.
+// Both are movable, not copyable; a Database must outlive its statements. One connection
+// belongs to one thread at a time.
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace ctrlsweep::storage {
+
+class StorageError : public std::runtime_error {
+ public:
+  explicit StorageError(const std::string& message) : std::runtime_error(message) {}
+};
+
+class Statement {
+ public:
+  Statement() = default;
+  Statement(sqlite3* db, std::string_view sql);  // prepares exactly one statement
+  ~Statement();
+  Statement(Statement&& other) noexcept;
+  Statement& operator=(Statement&& other) noexcept;
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  // Parameters are 1-based. Text is copied by SQLite (safe for temporaries).
+  Statement& bind_null(int index);
+  Statement& bind(int index, double value);
+  Statement& bind(int index, std::int64_t value);
+  Statement& bind(int index, int value) { return bind(index, static_cast<std::int64_t>(value)); }
+  Statement& bind(int index, std::string_view value);
+  Statement& bind(int index, const char* value) { return bind(index, std::string_view(value)); }
+
+  bool step();   // true while a row is available; throws on error
+  void run();    // step() to completion, then reset()
+  void reset();  // ready to run again (bindings kept)
+
+  int columns() const;
+  std::string column_name(int column) const;
+  bool is_null(int column) const;
+  int column_type(int column) const;  // SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB, SQLITE_NULL
+  double column_double(int column) const;
+  std::int64_t column_int(int column) const;
+  std::string column_text(int column) const;
+  bool readonly() const;
+  sqlite3_stmt* handle() const { return stmt_; }
+
+ private:
+  sqlite3* db_ = nullptr;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+class Database {
+ public:
+  enum class Mode { kReadWriteCreate, kReadWrite, kReadOnly };
+  Database(const std::string& path, Mode mode);
+  ~Database();
+  Database(Database&& other) noexcept;
+  Database& operator=(Database&& other) noexcept;
+  Database(const Database&) = delete;
+  Database& operator=(const Database&) = delete;
+
+  void execute(std::string_view sql);  // one or more statements, no results
+  Statement prepare(std::string_view sql) const { return Statement(db_, sql); }
+  std::int64_t scalar_int(std::string_view sql) const;  // first column of the first row
+  std::optional<std::string> scalar_text(std::string_view sql) const;
+
+  std::int64_t last_insert_rowid() const;
+  int changes() const;
+  const std::string& path() const { return path_; }
+  sqlite3* handle() const { return db_; }
+
+ private:
+  sqlite3* db_ = nullptr;
+  std::string path_;
+};
+
+// BEGIN IMMEDIATE on construction; ROLLBACK unless commit() was called.
+class Transaction {
+ public:
+  explicit Transaction(Database& db);
+  ~Transaction();
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+  void commit();
+
+ private:
+  Database& db_;
+  bool open_ = true;
+};
+
+}  // namespace ctrlsweep::storage

@@ -1,0 +1,124 @@
+#include "storage/merge.hpp"
+
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "engine/input_error.hpp"
+#include "storage/schema.hpp"
+#include "storage/sweep_store.hpp"
+
+namespace ctrlsweep::storage {
+namespace {
+
+std::string results_table_name(std::string_view family) {
+  for (std::string_view known : kFamilyNames) {
+    if (known == family) return fmt::format("results_{}", family);
+  }
+  throw InputError(fmt::format("merge: unknown sweep family '{}'", family));
+}
+
+}  // namespace
+}  // namespace ctrlsweep::storage
+
+namespace ctrlsweep::storage {
+
+MergeSummary merge_databases(Database& out, const std::vector<std::string>& shard_paths) {
+  MergeSummary summary;
+  for (const std::string& path : shard_paths) {
+    {  // validates the shard (exists, ours, current schema) before attaching it
+      const Database check = open_results_database_readonly(path);
+      (void)check;
+    }
+    if (std::filesystem::equivalent(path, out.path())) {
+      throw InputError(fmt::format("merge: '{}' is the output database itself", path));
+    }
+    Statement attach = out.prepare("ATTACH DATABASE ? AS shard");
+    attach.bind(1, fmt::format("file:{}?mode=ro", path));
+    try {
+      attach.run();
+    } catch (const StorageError&) {
+      Statement plain = out.prepare("ATTACH DATABASE ? AS shard");
+      plain.bind(1, path);
+      plain.run();
+    }
+    struct Detach {
+      Database& db;
+      ~Detach() {
+        try {
+          db.execute("DETACH DATABASE shard");
+        } catch (...) {  // detaching fails only while a statement is open
+        }
+      }
+    } detach{out};
+    Transaction transaction(out);
+    Statement sweeps = out.prepare(
+        "SELECT id, name, spec_hash, engine_version FROM shard.sweeps ORDER BY id");
+    while (sweeps.step()) {
+      const std::int64_t shard_id = sweeps.column_int(0);
+      const std::string name = sweeps.column_text(1);
+      Statement find = out.prepare("SELECT id, spec_hash, engine_version FROM main.sweeps WHERE name = ?");
+      find.bind(1, name);
+      std::int64_t id = 0;
+      if (find.step()) {
+        id = find.column_int(0);
+        if (find.column_text(1) != sweeps.column_text(2) || find.column_text(2) != sweeps.column_text(3)) {
+          throw InputError(fmt::format("merge: sweep '{}' in {} has a different grid or engine than in {}", name,
+                                       path, out.path()));
+        }
+      } else {
+        Statement copy = out.prepare(
+            "INSERT INTO main.sweeps (name, scenario, family, description, spec_path, spec_text, spec_hash, "
+            "base_params, grid, engine_version, total_points, host, threads, created_at, started_at, updated_at, "
+            "finished_at, elapsed_seconds, status) SELECT name, scenario, family, description, spec_path, "
+            "spec_text, spec_hash, base_params, grid, engine_version, total_points, host, threads, created_at, "
+            "started_at, updated_at, finished_at, 0, 'incomplete' FROM shard.sweeps WHERE id = ?");
+        copy.bind(1, shard_id);
+        copy.run();
+        id = out.last_insert_rowid();
+        ++summary.sweeps_created;
+      }
+      const std::string family = out.scalar_text(fmt::format("SELECT family FROM shard.sweeps WHERE id = {}", shard_id)).value_or("");
+      out.execute("DROP TABLE IF EXISTS temp.new_points");
+      Statement fresh = out.prepare(
+          "CREATE TEMP TABLE new_points AS SELECT point_index FROM shard.points AS s WHERE s.sweep_id = ?2 "
+          "AND NOT EXISTS (SELECT 1 FROM main.points AS m WHERE m.sweep_id = ?1 AND m.point_index = s.point_index)");
+      fresh.bind(1, id).bind(2, shard_id);
+      fresh.run();
+      const long long added = out.scalar_int("SELECT count(*) FROM temp.new_points");
+      const long long offered = out.scalar_int(fmt::format("SELECT count(*) FROM shard.points WHERE sweep_id = {}", shard_id));
+      // Every column of the family's results table but sweep_id, in table order.
+      std::string columns;
+      Statement info = out.prepare(fmt::format("PRAGMA main.table_info(results_{})", family));
+      while (info.step()) {
+        const std::string column = info.column_text(1);
+        if (column != "sweep_id") columns += fmt::format(", \"{}\"", column);
+      }
+      const std::string selection = "point_index IN (SELECT point_index FROM temp.new_points)";
+      const auto copy_rows = [&](const std::string& table, const std::string& column_list) {
+        Statement insert = out.prepare(fmt::format(
+            "INSERT INTO main.{0} (sweep_id{1}) SELECT ?1{1} FROM shard.{0} WHERE sweep_id = ?2 AND {2}", table,
+            column_list, selection));
+        insert.bind(1, id).bind(2, shard_id);
+        insert.run();
+      };
+      copy_rows("points", ", point_index, point_key, method, params");
+      copy_rows(results_table_name(family), columns);
+      copy_rows("traces", ", point_index, signal, sample, t, value");
+      out.execute("DROP TABLE temp.new_points");
+      Statement status = out.prepare(
+          "UPDATE main.sweeps SET elapsed_seconds = elapsed_seconds + CASE WHEN ?4 > 0 THEN (SELECT "
+          "elapsed_seconds FROM shard.sweeps WHERE id = ?2) ELSE 0 END, updated_at = ?3, status = CASE WHEN (SELECT count(*) FROM main.points WHERE sweep_id = ?1) "
+          ">= total_points THEN 'finished' ELSE 'incomplete' END, finished_at = CASE WHEN (SELECT count(*) FROM "
+          "main.points WHERE sweep_id = ?1) >= total_points THEN ?3 ELSE NULL END WHERE id = ?1");
+      status.bind(1, id).bind(2, shard_id).bind(3, utc_now()).bind(4, static_cast<std::int64_t>(added));
+      status.run();
+      summary.points_added += added;
+      summary.points_already_present += offered - added;
+    }
+    transaction.commit();
+  }
+  return summary;
+}
+
+}  // namespace ctrlsweep::storage

@@ -1,0 +1,184 @@
+#include "storage/result_writer.hpp"
+
+#include <cmath>
+#include <type_traits>
+#include <variant>
+
+#include <fmt/format.h>
+
+#include "storage/schema.hpp"
+#include "storage/sweep_store.hpp"
+
+namespace ctrlsweep::storage {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::string result_insert_sql(Family family, const std::vector<ResultColumn>& columns) {
+  std::string names = "sweep_id, point_index, status, message, steps, rhs_evaluations, wall_seconds";
+  std::string values = "?,?,?,?,?,?,?";
+  for (const ResultColumn& c : columns) {
+    names += fmt::format(", \"{}\"", c.name);
+    values += ",?";
+  }
+  return fmt::format("INSERT INTO {} ({}) VALUES ({})", results_table(family), names, values);
+}
+
+}  // namespace
+
+ResultWriter::ResultWriter(Database db, std::int64_t sweep_id, Family family,
+                           const std::vector<ResultColumn>& columns, ResultWriterOptions options)
+    : db_(std::move(db)),
+      sweep_id_(sweep_id),
+      column_count_(columns.size()),
+      options_(std::move(options)),
+      insert_point_(db_.prepare("INSERT INTO points (sweep_id, point_index, point_key, method, params) "
+                                "VALUES (?,?,?,?,?) ON CONFLICT DO NOTHING")),
+      insert_result_(db_.prepare(result_insert_sql(family, columns))),
+      insert_trace_(db_.prepare("INSERT INTO traces (sweep_id, point_index, signal, sample, t, value) "
+                                "VALUES (?,?,?,?,?,?)")),
+      update_sweep_(db_.prepare("UPDATE sweeps SET elapsed_seconds = ?, updated_at = ? WHERE id = ?")),
+      started_(Clock::now()) {
+  thread_ = std::thread([this] { loop(); });
+}
+
+ResultWriter::~ResultWriter() {
+  if (thread_.joinable()) {
+    try {
+      close();
+    } catch (...) {  // a destructor must not throw; close() reported nothing to anyone
+    }
+  }
+}
+
+void ResultWriter::push(std::vector<StoredPoint>&& points) {
+  if (points.empty()) return;
+  std::unique_lock lock(mutex_);
+  not_full_.wait(lock, [this] {
+    return static_cast<int>(queue_.size()) < options_.queue_batches || failed_.load();
+  });
+  if (failed_.load()) return;  // close() reports the error
+  queue_.push_back(std::move(points));
+  not_empty_.notify_one();
+}
+
+ResultWriterSummary ResultWriter::close() {
+  {
+    std::lock_guard lock(mutex_);
+    closing_ = true;
+  }
+  not_empty_.notify_one();
+  if (thread_.joinable()) thread_.join();
+  if (error_) std::rethrow_exception(error_);
+  return summary_;
+}
+
+void ResultWriter::insert(const StoredPoint& p) {
+  insert_point_.bind(1, sweep_id_).bind(2, p.index).bind(3, p.key).bind(4, p.method).bind(5, p.params_json);
+  insert_point_.run();
+  if (db_.changes() == 0) {
+    ++summary_.already_stored;
+    return;
+  }
+  const PointOutcome& o = p.outcome;
+  if (o.cells.size() != column_count_) {
+    throw std::logic_error(fmt::format("point {}: {} result cells for {} columns", p.index, o.cells.size(),
+                                       column_count_));
+  }
+  insert_result_.bind(1, sweep_id_).bind(2, p.index).bind(3, o.status);
+  if (o.message.empty()) insert_result_.bind_null(4);
+  else insert_result_.bind(4, o.message);
+  insert_result_.bind(5, static_cast<std::int64_t>(o.steps)).bind(6, static_cast<std::int64_t>(o.rhs_evaluations));
+  insert_result_.bind(7, p.wall_seconds);
+  int index = 8;
+  for (const Cell& cell : o.cells) {
+    std::visit(
+        [&](const auto& v) {
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, std::monostate>) insert_result_.bind_null(index);
+          else if constexpr (std::is_same_v<T, long long>) insert_result_.bind(index, static_cast<std::int64_t>(v));
+          else insert_result_.bind(index, v);
+        },
+        cell);
+    ++index;
+  }
+  insert_result_.run();
+  for (std::size_t s = 0; s < o.trace.signals.size(); ++s) {
+    for (std::size_t k = 0; k < o.trace.samples.size(); ++k) {
+      const std::vector<double>& row = o.trace.samples[k];
+      insert_trace_.bind(1, sweep_id_).bind(2, p.index).bind(3, o.trace.signals[s]);
+      insert_trace_.bind(4, static_cast<std::int64_t>(k)).bind(5, row[0]);
+      if (std::isnan(row[s + 1])) insert_trace_.bind_null(6);
+      else insert_trace_.bind(6, row[s + 1]);
+      insert_trace_.run();
+    }
+  }
+  ++summary_.inserted;
+}
+
+void ResultWriter::commit() {
+  update_sweep_.bind(1, options_.elapsed_before + seconds_since(started_)).bind(2, utc_now()).bind(3, sweep_id_);
+  update_sweep_.run();
+  db_.execute("COMMIT");
+  in_transaction_ = false;
+  ++summary_.transactions;
+  committed_.fetch_add(rows_in_transaction_, std::memory_order_relaxed);
+  rows_in_transaction_ = 0;
+}
+
+void ResultWriter::loop() {
+  try {
+    for (;;) {
+      std::deque<std::vector<StoredPoint>> work;
+      bool closing = false;
+      {
+        std::unique_lock lock(mutex_);
+        not_empty_.wait_for(lock, std::chrono::milliseconds(100), [this] { return !queue_.empty() || closing_; });
+        work.swap(queue_);
+        closing = closing_;
+      }
+      not_full_.notify_all();
+      if (!work.empty()) {
+        const Clock::time_point t0 = Clock::now();
+        for (const auto& batch : work) {
+          for (const StoredPoint& p : batch) {
+            if (!in_transaction_) {
+              db_.execute("BEGIN IMMEDIATE");
+              in_transaction_ = true;
+              transaction_started_ = Clock::now();
+            }
+            insert(p);
+            if (++rows_in_transaction_ >= options_.batch_rows) commit();
+          }
+        }
+        summary_.storage_seconds += seconds_since(t0);
+      }
+      if (in_transaction_ && (closing || seconds_since(transaction_started_) >= options_.batch_seconds)) {
+        const Clock::time_point t0 = Clock::now();
+        commit();
+        summary_.storage_seconds += seconds_since(t0);
+      }
+      if (options_.tick) options_.tick();
+      if (closing) {
+        std::lock_guard lock(mutex_);
+        if (queue_.empty() && !in_transaction_) break;
+      }
+    }
+  } catch (...) {
+    error_ = std::current_exception();
+    if (in_transaction_) {
+      try {
+        db_.execute("ROLLBACK");
+      } catch (...) {  // the connection closes with the writer; SQLite rolls back then
+      }
+    }
+    failed_.store(true);
+    not_full_.notify_all();
+  }
+}
+
+}  // namespace ctrlsweep::storage

@@ -1,0 +1,189 @@
+#include "storage/schema.hpp"
+
+#include <filesystem>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "engine/input_error.hpp"
+
+namespace ctrlsweep::storage {
+namespace {
+
+constexpr Family kFamilies[] = {Family::kDisturbance, Family::kTransient, Family::kPendubot};
+
+// A scenario of the family: its result columns are the family's.
+const Scenario& representative(Family family) {
+  for (const auto& s : scenario_registry()) {
+    if (s->family() == family) return *s;
+  }
+  throw std::logic_error("no scenario of a family");
+}
+
+std::string sql_type(ColumnType type) {
+  switch (type) {
+    case ColumnType::kReal: return "REAL";
+    case ColumnType::kInteger: return "INTEGER";
+    case ColumnType::kText: return "TEXT";
+  }
+  return "ANY";
+}
+
+std::string create_tables() {
+  std::string sql = R"sql(
+CREATE TABLE sweeps (
+  id              INTEGER PRIMARY KEY,
+  name            TEXT NOT NULL UNIQUE,
+  scenario        TEXT NOT NULL,
+  family          TEXT NOT NULL CHECK (family IN ('disturbance', 'transient', 'pendubot')),
+  description     TEXT NOT NULL,
+  spec_path       TEXT NOT NULL,
+  spec_text       TEXT NOT NULL,
+  spec_hash       TEXT NOT NULL,
+  base_params     TEXT NOT NULL,
+  grid            TEXT NOT NULL,
+  engine_version  TEXT NOT NULL,
+  total_points    INTEGER NOT NULL,
+  host            TEXT NOT NULL,
+  threads         INTEGER NOT NULL,
+  created_at      TEXT NOT NULL,
+  started_at      TEXT,
+  updated_at      TEXT,
+  finished_at     TEXT,
+  elapsed_seconds REAL NOT NULL DEFAULT 0,
+  status          TEXT NOT NULL CHECK (status IN ('running', 'interrupted', 'incomplete', 'finished', 'failed'))
+) STRICT;
+
+CREATE TABLE points (
+  sweep_id    INTEGER NOT NULL REFERENCES sweeps(id),
+  point_index INTEGER NOT NULL,
+  point_key   TEXT NOT NULL,
+  method      TEXT NOT NULL,
+  params      TEXT NOT NULL,
+  PRIMARY KEY (sweep_id, point_index),
+  UNIQUE (sweep_id, point_key)
+) STRICT, WITHOUT ROWID;
+
+CREATE TABLE traces (
+  sweep_id    INTEGER NOT NULL,
+  point_index INTEGER NOT NULL,
+  signal      TEXT NOT NULL,
+  sample      INTEGER NOT NULL,
+  t           REAL NOT NULL,
+  value       REAL,
+  PRIMARY KEY (sweep_id, point_index, signal, sample),
+  FOREIGN KEY (sweep_id, point_index) REFERENCES points(sweep_id, point_index)
+) STRICT, WITHOUT ROWID;
+)sql";
+  for (Family family : kFamilies) {
+    sql += fmt::format(
+        "\nCREATE TABLE {} (\n  sweep_id INTEGER NOT NULL,\n  point_index INTEGER NOT NULL,\n"
+        "  status TEXT NOT NULL,\n  message TEXT,\n  steps INTEGER NOT NULL,\n"
+        "  rhs_evaluations INTEGER NOT NULL,\n  wall_seconds REAL NOT NULL,\n",
+        results_table(family));
+    for (const ResultColumn& c : representative(family).result_columns()) {
+      sql += fmt::format("  \"{}\" {},\n", c.name, sql_type(c.type));
+    }
+    sql += "  PRIMARY KEY (sweep_id, point_index),\n"
+           "  FOREIGN KEY (sweep_id, point_index) REFERENCES points(sweep_id, point_index)\n"
+           ") STRICT, WITHOUT ROWID;\n";
+  }
+  return sql;
+}
+
+std::string create_views() {
+  std::string sql;
+  for (Family family : kFamilies) {
+    std::string columns;
+    for (const ResultColumn& c : representative(family).result_columns()) {
+      columns += fmt::format("r.\"{}\", ", c.name);
+    }
+    sql += fmt::format(
+        "CREATE VIEW {} AS SELECT s.name AS sweep, p.point_key, s.scenario, {}r.status, r.message, "
+        "r.steps, r.rhs_evaluations, r.wall_seconds, p.point_index\n"
+        "FROM {} AS r JOIN points AS p USING (sweep_id, point_index) JOIN sweeps AS s ON s.id = r.sweep_id;\n",
+        view_name(family), columns, results_table(family));
+  }
+  sql += R"sql(
+CREATE VIEW v_points AS
+SELECT s.name AS sweep, s.scenario, p.point_index, p.point_key, p.method,
+       json_patch(s.base_params, p.params) AS parameters, p.params AS grid_values
+FROM points AS p JOIN sweeps AS s ON s.id = p.sweep_id;
+)sql";
+  return sql;
+}
+
+struct Migration {
+  int version;
+  std::string sql;
+};
+
+std::vector<Migration> migrations() {
+  return {{1, create_tables()}, {2, create_views()}};
+}
+
+int user_version(const Database& db) { return static_cast<int>(db.scalar_int("PRAGMA user_version")); }
+
+void check_is_ours(const Database& db, int version) {
+  if (version > kSchemaVersion) {
+    throw InputError(fmt::format("{}: schema version {} is newer than this ctrlsweep's ({}); "
+                                 "use a newer ctrlsweep",
+                                 db.path(), version, kSchemaVersion));
+  }
+  if (version == 0 && db.scalar_int("SELECT count(*) FROM sqlite_schema") > 0) {
+    throw InputError(fmt::format("{}: not a ctrlsweep results database (it has tables but no "
+                                 "ctrlsweep schema version)",
+                                 db.path()));
+  }
+}
+
+}  // namespace
+
+std::string results_table(Family family) { return fmt::format("results_{}", to_string(family)); }
+std::string view_name(Family family) { return fmt::format("v_{}", to_string(family)); }
+
+void migrate(Database& db, int target) {
+  int version = user_version(db);
+  check_is_ours(db, version);
+  for (const Migration& m : migrations()) {
+    if (m.version <= version || m.version > target) continue;
+    Transaction transaction(db);
+    db.execute(m.sql);
+    db.execute(fmt::format("PRAGMA user_version = {}", m.version));
+    transaction.commit();
+    version = m.version;
+  }
+}
+
+Database open_results_database(const std::string& path) {
+  Database db(path, Database::Mode::kReadWriteCreate);
+  try {
+    db.execute("PRAGMA journal_mode = WAL");
+  } catch (const StorageError& e) {
+    throw InputError(fmt::format("{}: not an SQLite database ({})", path, e.what()));
+  }
+  db.execute("PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;");
+  migrate(db);
+  return db;
+}
+
+Database open_results_database_readonly(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw InputError(fmt::format("--db: no such file '{}'", path));
+  Database db(path, Database::Mode::kReadOnly);
+  int version = 0;
+  try {
+    version = user_version(db);
+  } catch (const StorageError& e) {
+    throw InputError(fmt::format("{}: not an SQLite database ({})", path, e.what()));
+  }
+  check_is_ours(db, version);
+  if (version == 0) throw InputError(fmt::format("{}: empty database (no sweep has run into it)", path));
+  if (version < kSchemaVersion) {
+    throw InputError(fmt::format("{}: schema version {} is older than {}; run any `ctrlsweep run` "
+                                 "or `merge` on it once to migrate",
+                                 path, version, kSchemaVersion));
+  }
+  return db;
+}
+
+}  // namespace ctrlsweep::storage

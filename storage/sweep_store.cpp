@@ -1,0 +1,129 @@
+#include "storage/sweep_store.hpp"
+
+#include <chrono>
+#include <ctime>
+
+#include <fmt/format.h>
+
+#include "engine/input_error.hpp"
+#include "storage/schema.hpp"
+
+namespace ctrlsweep::storage {
+
+std::string utc_now() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+std::int64_t register_sweep(Database& db, const SweepDefinition& d, const RunContext& context) {
+  Transaction transaction(db);
+  Statement find = db.prepare("SELECT id, spec_hash, engine_version, scenario FROM sweeps WHERE name = ?");
+  find.bind(1, d.name);
+  std::int64_t id = 0;
+  if (find.step()) {
+    id = find.column_int(0);
+    if (find.column_text(2) != d.engine_version) {
+      throw InputError(fmt::format(
+          "sweep '{}' in {} was computed by engine {}; this is engine {}: its results are not "
+          "comparable. Give the sweep another name or use another database",
+          d.name, db.path(), find.column_text(2), d.engine_version));
+    }
+    if (find.column_text(1) != d.spec_hash) {
+      throw InputError(fmt::format(
+          "sweep '{}' in {} has a different grid (scenario {}, spec hash {} vs {}): a resumed "
+          "sweep must use the same spec. Give the changed spec another [sweep].name",
+          d.name, db.path(), find.column_text(3), find.column_text(1), d.spec_hash));
+    }
+    Statement update = db.prepare(
+        "UPDATE sweeps SET status = 'running', host = ?, threads = ?, started_at = ?, updated_at = ?, "
+        "spec_text = ?, spec_path = ?, description = ? WHERE id = ?");
+    const std::string now = utc_now();
+    update.bind(1, context.host).bind(2, context.threads).bind(3, now).bind(4, now);
+    update.bind(5, d.spec_text).bind(6, d.spec_path).bind(7, d.description).bind(8, id);
+    update.run();
+  } else {
+    Statement insert = db.prepare(
+        "INSERT INTO sweeps (name, scenario, family, description, spec_path, spec_text, spec_hash, "
+        "base_params, grid, engine_version, total_points, host, threads, created_at, started_at, "
+        "updated_at, status) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,'running')");
+    const std::string now = utc_now();
+    insert.bind(1, d.name).bind(2, d.scenario).bind(3, d.family).bind(4, d.description);
+    insert.bind(5, d.spec_path).bind(6, d.spec_text).bind(7, d.spec_hash).bind(8, d.base_params);
+    insert.bind(9, d.grid).bind(10, d.engine_version).bind(11, d.total_points);
+    insert.bind(12, context.host).bind(13, context.threads).bind(14, now).bind(15, now).bind(16, now);
+    insert.run();
+    id = db.last_insert_rowid();
+  }
+  transaction.commit();
+  return id;
+}
+
+std::vector<bool> stored_points(const Database& db, std::int64_t sweep_id, std::int64_t total_points) {
+  std::vector<bool> stored(static_cast<std::size_t>(total_points), false);
+  Statement s = db.prepare("SELECT point_index FROM points WHERE sweep_id = ?");
+  s.bind(1, sweep_id);
+  while (s.step()) {
+    const std::int64_t i = s.column_int(0);
+    if (i >= 0 && i < total_points) stored[static_cast<std::size_t>(i)] = true;
+  }
+  return stored;
+}
+
+double sweep_elapsed_seconds(const Database& db, std::int64_t sweep_id) {
+  Statement s = db.prepare("SELECT elapsed_seconds FROM sweeps WHERE id = ?");
+  s.bind(1, sweep_id);
+  return s.step() ? s.column_double(0) : 0.0;
+}
+
+void end_sweep_run(Database& db, std::int64_t sweep_id, double elapsed_seconds,
+                   const std::string& status_if_incomplete) {
+  Transaction transaction(db);
+  Statement s = db.prepare(
+      "UPDATE sweeps SET elapsed_seconds = ?1, updated_at = ?2, "
+      "status = CASE WHEN (SELECT count(*) FROM points WHERE sweep_id = ?3) >= total_points "
+      "THEN 'finished' ELSE ?4 END, "
+      "finished_at = CASE WHEN (SELECT count(*) FROM points WHERE sweep_id = ?3) >= total_points "
+      "THEN ?2 ELSE finished_at END WHERE id = ?3");
+  s.bind(1, elapsed_seconds).bind(2, utc_now()).bind(3, sweep_id).bind(4, status_if_incomplete);
+  s.run();
+  transaction.commit();
+}
+
+std::vector<SweepProgress> sweep_progress(const Database& db) {
+  std::string counts;
+  for (std::string_view family : kFamilyNames) {
+    counts += fmt::format(
+        "{}SELECT sweep_id, sum(status = 'ok') AS ok, sum(status <> 'ok') AS failed FROM results_{} GROUP BY sweep_id",
+        counts.empty() ? "" : " UNION ALL ", family);
+  }
+  Statement s = db.prepare(fmt::format(
+      "SELECT s.name, s.scenario, s.family, s.status, s.host, s.created_at, coalesce(s.updated_at, ''), "
+      "coalesce(s.finished_at, ''), s.total_points, coalesce(c.ok, 0), coalesce(c.failed, 0), s.threads, "
+      "s.elapsed_seconds FROM sweeps AS s LEFT JOIN ({}) AS c ON c.sweep_id = s.id ORDER BY s.id",
+      counts));
+  std::vector<SweepProgress> all;
+  while (s.step()) {
+    SweepProgress p;
+    p.name = s.column_text(0);
+    p.scenario = s.column_text(1);
+    p.family = s.column_text(2);
+    p.status = s.column_text(3);
+    p.host = s.column_text(4);
+    p.created_at = s.column_text(5);
+    p.updated_at = s.column_text(6);
+    p.finished_at = s.column_text(7);
+    p.total = s.column_int(8);
+    p.ok = s.column_int(9);
+    p.failed = s.column_int(10);
+    p.threads = static_cast<int>(s.column_int(11));
+    p.elapsed_seconds = s.column_double(12);
+    all.push_back(p);
+  }
+  return all;
+}
+
+}  // namespace ctrlsweep::storage

@@ -1,0 +1,61 @@
+#pragma once
+// Bookkeeping of sweeps in a results database: registering a sweep (or finding the one a
+// resumed run continues), which points are already stored, run start/end, and the
+// per-sweep progress that `ctrlsweep status` prints.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "storage/database.hpp"
+
+namespace ctrlsweep::storage {
+
+struct SweepDefinition {
+  std::string name;
+  std::string scenario;
+  std::string family;
+  std::string description;
+  std::string spec_path;
+  std::string spec_text;
+  std::string spec_hash;     // of the grid's meaning (scenario, values, engine version)
+  std::string base_params;   // JSON object
+  std::string grid;          // JSON description of methods and axes
+  std::string engine_version;
+  std::int64_t total_points = 0;
+};
+
+struct RunContext {
+  std::string host;
+  int threads = 1;
+};
+
+// Inserts the sweep, or returns the id of the existing sweep of that name when it has the
+// same spec hash and engine version. Throws InputError (database untouched) when the name
+// is taken by a different grid or engine version.
+std::int64_t register_sweep(Database& db, const SweepDefinition& definition, const RunContext& context);
+
+// stored[i] is true when point i of the sweep has a result.
+std::vector<bool> stored_points(const Database& db, std::int64_t sweep_id, std::int64_t total_points);
+
+double sweep_elapsed_seconds(const Database& db, std::int64_t sweep_id);
+
+// status: finished when every point is stored, otherwise `status_if_incomplete`.
+void end_sweep_run(Database& db, std::int64_t sweep_id, double elapsed_seconds,
+                   const std::string& status_if_incomplete);
+
+struct SweepProgress {
+  std::string name, scenario, family, status, host, created_at, updated_at, finished_at;
+  std::int64_t total = 0, ok = 0, failed = 0;
+  int threads = 0;
+  double elapsed_seconds = 0.0;
+  std::int64_t pending() const { return total - ok - failed; }
+  double rate() const { return elapsed_seconds > 0 ? static_cast<double>(ok + failed) / elapsed_seconds : 0.0; }
+};
+
+std::vector<SweepProgress> sweep_progress(const Database& db);
+
+// Current UTC time as ISO 8601 ("2026-12-13T10:59:42Z").
+std::string utc_now();
+
+}  // namespace ctrlsweep::storage

@@ -1,0 +1,300 @@
+// ctrlsweep run, status, query, merge: sweeps into an SQLite results database.
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <ostream>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "engine/input_error.hpp"
+#include "engine/parameter_schema.hpp"
+#include "storage/merge.hpp"
+#include "storage/read_only_query.hpp"
+#include "storage/schema.hpp"
+#include "storage/sweep_store.hpp"
+#include "sweeps/cli/commands.hpp"
+#include "sweeps/cli/exit_codes.hpp"
+#include "sweeps/cli/json_output.hpp"
+#include "sweeps/cli/text_table.hpp"
+#include "sweeps/progress_reporter.hpp"
+#include "sweeps/stop_signal.hpp"
+#include "sweeps/sweep_runner.hpp"
+#include "sweeps/sweep_spec.hpp"
+
+namespace ctrlsweep::cli {
+namespace {
+
+// "i/N" with 0 <= i < N.
+std::pair<int, int> parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  int index = -1, count = 0;
+  if (slash != std::string::npos) {
+    try {
+      std::size_t used_i = 0, used_n = 0;
+      index = std::stoi(text.substr(0, slash), &used_i);
+      count = std::stoi(text.substr(slash + 1), &used_n);
+      if (used_i != slash || used_n != text.size() - slash - 1) index = -1;
+    } catch (const std::exception&) {
+      index = -1;
+    }
+  }
+  if (index < 0 || count < 1 || index >= count) {
+    throw InputError(fmt::format("--shard '{}': expected i/N with 0 <= i < N (e.g. 0/4)", text));
+  }
+  return {index, count};
+}
+
+std::string percent(double part, double whole) {
+  return whole > 0 ? fmt::format("{:.1f} %", 100.0 * part / whole) : "-";
+}
+
+void add_run(CLI::App& app, std::ostream& out, std::ostream& err, int& exit_code) {
+  struct Options {
+    std::string spec, db, shard = "0/1";
+    int threads = 0;
+    double log_interval = 10.0;
+    bool quiet = false, json = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("run", "run (or resume) a sweep spec into a results database");
+  cmd->add_option("spec", o->spec, "sweep spec (TOML)")->required();
+  cmd->add_option("--db", o->db, "SQLite results database (created if missing)")->required();
+  cmd->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--shard", o->shard, "compute only the points with index % N == i (i/N)")->capture_default_str();
+  cmd->add_option("--log-interval", o->log_interval, "seconds between progress lines when not on a terminal")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_flag("--quiet", o->quiet, "no progress output");
+  cmd->add_flag("--json", o->json, "print the run summary as JSON");
+  cmd->callback([o, &out, &err, &exit_code] {
+    const auto [shard_index, shard_count] = parse_shard(o->shard);
+    const SweepSpec spec = load_sweep_spec(o->spec);  // validated before the database is touched
+    const StopSignal stop;
+    RunOptions options;
+    options.threads = o->threads;
+    options.shard_index = shard_index;
+    options.shard_count = shard_count;
+    options.stop = &stop.flag();
+    options.log_interval = o->log_interval;
+    if (!o->quiet) {
+      options.progress = &err;
+      options.progress_terminal = &err == &std::cerr && isatty(STDERR_FILENO);
+    }
+    const RunSummary s = run_sweep(spec, o->db, options);
+    if (o->json) {
+      Json j;
+      j["sweep"] = s.sweep;
+      j["scenario"] = std::string(spec.scenario->name());
+      j["total_points"] = s.total_points;
+      j["shard"] = o->shard;
+      j["shard_points"] = s.shard_points;
+      j["already_stored"] = s.already_stored;
+      j["computed"] = s.computed;
+      j["failed"] = s.failed;
+      j["interrupted"] = s.interrupted;
+      j["threads"] = s.threads;
+      j["wall_seconds"] = s.wall_seconds;
+      j["storage_seconds"] = s.storage_seconds;
+      j["evaluate_seconds"] = s.evaluate_seconds;
+      j["transactions"] = s.transactions;
+      out << j.dump(2) << "\n";
+    } else {
+      const std::int64_t stored = s.already_stored + s.computed;
+      out << fmt::format("sweep {} ({}): {} points{}; {} already stored, {} computed ({} failed) in {:.2f} s on {} "
+                         "threads ({:.0f} points/s); storage {:.3f} s ({} of wall)\n",
+                         s.sweep, spec.scenario->name(), s.total_points,
+                         shard_count > 1 ? fmt::format(", shard {} has {}", o->shard, s.shard_points) : "",
+                         s.already_stored, s.computed, s.failed, s.wall_seconds, s.threads,
+                         s.wall_seconds > 0 ? static_cast<double>(s.computed) / s.wall_seconds : 0.0,
+                         s.storage_seconds, percent(s.storage_seconds, s.wall_seconds));
+      if (s.interrupted) {
+        out << fmt::format("interrupted: {} of {} points stored; run the same command to resume\n", stored,
+                           s.shard_points);
+      }
+    }
+    if (s.interrupted) exit_code = kExitInterrupted;
+  });
+}
+
+void add_status(CLI::App& app, std::ostream& out) {
+  struct Options {
+    std::string db;
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("status", "progress of every sweep in a results database");
+  cmd->add_option("--db", o->db, "SQLite results database")->required();
+  cmd->add_flag("--json", o->json, "print JSON");
+  cmd->callback([o, &out] {
+    const storage::Database db = storage::open_results_database_readonly(o->db);
+    const std::vector<storage::SweepProgress> all = storage::sweep_progress(db);
+    if (o->json) {
+      Json list = Json::array();
+      for (const auto& p : all) {
+        list.push_back({{"sweep", p.name}, {"scenario", p.scenario}, {"family", p.family}, {"status", p.status},
+                        {"total", p.total}, {"done", p.ok}, {"failed", p.failed}, {"pending", p.pending()},
+                        {"elapsed_seconds", p.elapsed_seconds}, {"rate", p.rate()}, {"threads", p.threads},
+                        {"host", p.host}, {"created_at", p.created_at}, {"updated_at", p.updated_at},
+                        {"finished_at", p.finished_at.empty() ? Json(nullptr) : Json(p.finished_at)}});
+      }
+      out << list.dump(2) << "\n";
+      return;
+    }
+    if (all.empty()) {
+      out << o->db << ": no sweeps\n";
+      return;
+    }
+    TextTable table({"sweep", "scenario", "status", "done", "failed", "pending", "total", "elapsed", "rate (pt/s)",
+                     "updated (UTC)"});
+    for (const auto& p : all) {
+      table.add_row({p.name, p.scenario, p.status, std::to_string(p.ok), std::to_string(p.failed),
+                     std::to_string(p.pending()), std::to_string(p.total), format_duration(p.elapsed_seconds),
+                     format_number(p.rate(), 4), p.updated_at});
+    }
+    out << table.render();
+  });
+}
+
+std::string cell_text(const storage::QueryCell& cell, bool compact) {
+  return std::visit(
+      [compact](const auto& v) -> std::string {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, std::monostate>) return compact ? "NULL" : "";
+        else if constexpr (std::is_same_v<T, std::int64_t>) return std::to_string(v);
+        else if constexpr (std::is_same_v<T, double>) return compact ? format_number(v, 8) : canonical_number(v);
+        else return v;
+      },
+      cell);
+}
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+class TableSink final : public storage::RowSink {
+ public:
+  explicit TableSink(std::ostream& out) : out_(out) {}
+  void begin(const std::vector<std::string>& columns) override { table_ = std::make_unique<TextTable>(columns); }
+  void row(const std::vector<storage::QueryCell>& cells) override {
+    std::vector<std::string> texts;
+    for (const auto& c : cells) texts.push_back(cell_text(c, true));
+    table_->add_row(std::move(texts));
+  }
+  void end() override { out_ << table_->render(); }
+
+ private:
+  std::ostream& out_;
+  std::unique_ptr<TextTable> table_;
+};
+
+class CsvSink final : public storage::RowSink {
+ public:
+  explicit CsvSink(std::ostream& out) : out_(out) {}
+  void begin(const std::vector<std::string>& columns) override { write(columns); }
+  void row(const std::vector<storage::QueryCell>& cells) override {
+    std::vector<std::string> texts;
+    for (const auto& c : cells) texts.push_back(cell_text(c, false));
+    write(texts);
+  }
+  void end() override {}
+
+ private:
+  void write(const std::vector<std::string>& fields) {
+    for (std::size_t i = 0; i < fields.size(); ++i) out_ << (i ? "," : "") << csv_field(fields[i]);
+    out_ << "\n";
+  }
+  std::ostream& out_;
+};
+
+// One JSON array of row objects per statement, one array per line.
+class JsonSink final : public storage::RowSink {
+ public:
+  explicit JsonSink(std::ostream& out) : out_(out) {}
+  void begin(const std::vector<std::string>& columns) override {
+    columns_ = columns;
+    first_ = true;
+    out_ << "[";
+  }
+  void row(const std::vector<storage::QueryCell>& cells) override {
+    Json o = Json::object();
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      o[columns_[i]] = std::visit(
+          [](const auto& v) -> Json {
+            using T = std::decay_t<decltype(v)>;
+            if constexpr (std::is_same_v<T, std::monostate>) return nullptr;
+            else if constexpr (std::is_same_v<T, double>) return json_number(v);
+            else return v;
+          },
+          cells[i]);
+    }
+    out_ << (first_ ? "\n  " : ",\n  ") << o.dump();
+    first_ = false;
+  }
+  void end() override { out_ << (first_ ? "]\n" : "\n]\n"); }
+
+ private:
+  std::ostream& out_;
+  std::vector<std::string> columns_;
+  bool first_ = true;
+};
+
+void add_query(CLI::App& app, std::ostream& out) {
+  struct Options {
+    std::string db, sql, format = "table";
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("query", "run read-only SQL on a results database");
+  cmd->add_option("--db", o->db, "SQLite results database")->required();
+  cmd->add_option("sql", o->sql, "SQL (SELECT ...; several statements allowed)")->required();
+  cmd->add_option("--format", o->format, "table | csv | json")
+      ->check(CLI::IsMember({"table", "csv", "json"}))
+      ->capture_default_str();
+  cmd->callback([o, &out] {
+    storage::Database db = storage::open_results_database_readonly(o->db);
+    std::unique_ptr<storage::RowSink> sink;
+    if (o->format == "csv") sink = std::make_unique<CsvSink>(out);
+    else if (o->format == "json") sink = std::make_unique<JsonSink>(out);
+    else sink = std::make_unique<TableSink>(out);
+    storage::run_read_only_query(db, o->sql, *sink);
+  });
+}
+
+void add_merge(CLI::App& app, std::ostream& out) {
+  struct Options {
+    std::string out_path;
+    std::vector<std::string> shards;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("merge", "merge shard databases into one, without duplicates");
+  cmd->add_option("--out", o->out_path, "output database (created if missing)")->required();
+  cmd->add_option("shards", o->shards, "shard databases")->required();
+  cmd->callback([o, &out] {
+    for (const auto& shard : o->shards) (void)storage::open_results_database_readonly(shard);
+    storage::Database db = storage::open_results_database(o->out_path);
+    const storage::MergeSummary s = storage::merge_databases(db, o->shards);
+    out << fmt::format("merged {} database(s) into {}: {} new sweep(s), {} points added, {} already present\n",
+                       o->shards.size(), o->out_path, s.sweeps_created, s.points_added, s.points_already_present);
+  });
+}
+
+}  // namespace
+
+void add_sweep_commands(CLI::App& app, std::ostream& out, std::ostream& err, int& exit_code) {
+  add_run(app, out, err, exit_code);
+  add_status(app, out);
+  add_query(app, out);
+  add_merge(app, out);
+}
+
+}  // namespace ctrlsweep::cli

@@ -1,0 +1,42 @@
+#pragma once
+// PointGrid: the points of a sweep, computed on demand from their index (mixed radix:
+// methods outermost, then the spec's dimensions, the last fastest), so a sweep of any
+// size needs memory for one point at a time. Immutable; point() may be called from any
+// number of threads. The spec must outlive the grid.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sweeps/sweep_spec.hpp"
+
+namespace ctrlsweep {
+
+struct GridPoint {
+  std::int64_t index = 0;
+  ParameterSet values;      // the full parameter set
+  std::string method;
+  std::string params_json;  // {"method": ..., "<axis>": value, ...}: the grid's values only
+  std::string key;          // stable point key (point_key.hpp)
+};
+
+class PointGrid {
+ public:
+  explicit PointGrid(const SweepSpec& spec);  // throws SpecError when the size overflows
+
+  std::int64_t size() const { return size_; }
+  GridPoint point(std::int64_t index) const;
+  // Index of the first point of method m (the methods are the outermost dimension).
+  std::int64_t first_of_method(std::size_t m) const { return static_cast<std::int64_t>(m) * per_method_; }
+
+ private:
+  const SweepSpec* spec_;
+  std::vector<std::int64_t> extents_;  // per dimension
+  std::int64_t per_method_ = 1;
+  std::int64_t size_ = 0;
+};
+
+// A JSON object of name -> value (numbers bare, text quoted) for parameter values.
+std::string parameters_json(const ParameterSchema& schema, const std::vector<const ParameterValue*>& values);
+
+}  // namespace ctrlsweep

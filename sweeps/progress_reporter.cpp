@@ -1,0 +1,69 @@
+#include "sweeps/progress_reporter.hpp"
+
+#include <cmath>
+#include <ostream>
+
+#include <fmt/format.h>
+
+namespace ctrlsweep {
+namespace {
+
+double seconds(std::chrono::steady_clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+}  // namespace
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  const auto total = static_cast<long long>(std::llround(s));
+  const long long days = total / 86400, h = total / 3600 % 24, m = total / 60 % 60, sec = total % 60;
+  if (days > 0) return fmt::format("{} d {}:{:02}:{:02}", days, h, m, sec);
+  return fmt::format("{}:{:02}:{:02}", h, m, sec);
+}
+
+std::string ProgressReporter::bar_line(std::int64_t done, std::int64_t total, std::int64_t failed, double elapsed) {
+  constexpr int kWidth = 30;
+  const double fraction = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
+  const int filled = static_cast<int>(std::floor(fraction * kWidth));
+  const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+  const double eta = rate > 0 ? static_cast<double>(total - done) / rate : NAN;
+  std::string line = fmt::format("[{}{}] {:5.1f}%  {}/{}  {:.0f} pt/s  ETA {}", std::string(filled, '#'),
+                                 std::string(kWidth - filled, '-'), 100.0 * fraction, done, total, rate,
+                                 format_duration(eta));
+  if (failed > 0) line += fmt::format("  {} failed", failed);
+  return line;
+}
+
+ProgressReporter::ProgressReporter(std::ostream& out, std::string sweep, std::int64_t to_do, ProgressOptions options)
+    : out_(out), sweep_(std::move(sweep)), to_do_(to_do), options_(options),
+      started_(std::chrono::steady_clock::now()), last_(started_) {}
+
+void ProgressReporter::draw(std::int64_t done, std::int64_t failed, double elapsed) {
+  if (options_.terminal) {
+    out_ << "\r" << sweep_ << " " << bar_line(done, to_do_, failed, elapsed) << "\x1b[K" << std::flush;
+  } else {
+    const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+    out_ << fmt::format("ctrlsweep: {}: {}/{} points ({:.1f}%), {:.0f} pt/s, elapsed {}, ETA {}, {} failed\n", sweep_,
+                        done, to_do_, to_do_ > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(to_do_) : 100.0,
+                        rate, format_duration(elapsed),
+                        format_duration(rate > 0 ? static_cast<double>(to_do_ - done) / rate : NAN), failed)
+         << std::flush;
+  }
+  drawn_ = true;
+}
+
+void ProgressReporter::update(std::int64_t done, std::int64_t failed) {
+  const auto now = std::chrono::steady_clock::now();
+  const double interval = options_.terminal ? options_.redraw_interval : options_.log_interval;
+  if (seconds(now - last_) < interval) return;
+  last_ = now;
+  draw(done, failed, seconds(now - started_));
+}
+
+void ProgressReporter::finish(std::int64_t done, std::int64_t failed) {
+  if (options_.terminal) {
+    draw(done, failed, seconds(std::chrono::steady_clock::now() - started_));
+    out_ << "\n" << std::flush;
+  }
+}
+
+}  // namespace ctrlsweep

@@ -1,0 +1,46 @@
+#include "sweeps/stop_signal.hpp"
+
+#include <csignal>
+#include <stdexcept>
+
+namespace ctrlsweep {
+namespace {
+
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+std::atomic<bool> g_installed{false};
+struct sigaction g_previous_int, g_previous_term;
+
+extern "C" void on_stop_signal(int signal_number) {
+  if (g_stop.exchange(true)) {
+    std::signal(signal_number, SIG_DFL);
+    std::raise(signal_number);
+    return;
+  }
+  g_signal.store(signal_number);
+}
+
+}  // namespace
+
+StopSignal::StopSignal() {
+  if (g_installed.exchange(true)) throw std::logic_error("only one StopSignal at a time");
+  g_stop.store(false);
+  g_signal.store(0);
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &action, &g_previous_int);
+  sigaction(SIGTERM, &action, &g_previous_term);
+}
+
+StopSignal::~StopSignal() {
+  sigaction(SIGINT, &g_previous_int, nullptr);
+  sigaction(SIGTERM, &g_previous_term, nullptr);
+  g_installed.store(false);
+}
+
+const std::atomic<bool>& StopSignal::flag() const { return g_stop; }
+int StopSignal::signal_number() const { return g_signal.load(); }
+
+}  // namespace ctrlsweep

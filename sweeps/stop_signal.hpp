@@ -1,0 +1,24 @@
+#pragma once
+// StopSignal: while alive, SIGINT and SIGTERM set a flag instead of killing the process,
+// so a sweep can finish its in-flight points, commit and exit 130. A second signal
+// restores the default action and re-raises it (a user pressing Ctrl-C twice means it).
+// A signal handler can only reach process-wide state: the flag is the one global of the
+// program, owned by this class; at most one StopSignal may exist at a time.
+
+#include <atomic>
+
+namespace ctrlsweep {
+
+class StopSignal {
+ public:
+  StopSignal();
+  ~StopSignal();
+  StopSignal(const StopSignal&) = delete;
+  StopSignal& operator=(const StopSignal&) = delete;
+
+  const std::atomic<bool>& flag() const;
+  bool requested() const { return flag().load(std::memory_order_relaxed); }
+  int signal_number() const;  // the signal received (0 if none)
+};
+
+}  // namespace ctrlsweep

@@ -1,0 +1,172 @@
+#include "sweeps/sweep_runner.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <ostream>
+
+#include <fmt/format.h>
+
+#include "engine/engine_version.hpp"
+#include "storage/result_writer.hpp"
+#include "storage/schema.hpp"
+#include "storage/sweep_store.hpp"
+#include "sweeps/point_grid.hpp"
+#include "sweeps/progress_reporter.hpp"
+#include "sweeps/sweep_identity.hpp"
+
+namespace ctrlsweep {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string host_name() {
+  char buffer[256] = {};
+  if (gethostname(buffer, sizeof buffer - 1) != 0) return "unknown";
+  return buffer;
+}
+
+// Evaluates one point; every failure becomes a recorded status.
+storage::StoredPoint evaluate_point(const Scenario& scenario, const GridPoint& point, ScenarioWorkspace& workspace,
+                                    const EvaluateOptions& options) {
+  storage::StoredPoint stored;
+  stored.index = point.index;
+  stored.key = point.key;
+  stored.method = point.method;
+  stored.params_json = point.params_json;
+  const Clock::time_point t0 = Clock::now();
+  const auto failure = [&](std::string status, std::string message) {
+    stored.outcome = PointOutcome{};
+    stored.outcome.status = std::move(status);
+    stored.outcome.message = std::move(message);
+    stored.outcome.cells.assign(scenario.result_columns().size(), std::monostate{});
+  };
+  try {
+    stored.outcome = scenario.evaluate(point.values, workspace, options);
+  } catch (const InputError& e) {
+    failure("invalid", e.what());
+  } catch (const std::exception& e) {
+    failure("error", e.what());
+  }
+  stored.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return stored;
+}
+
+}  // namespace
+
+RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, const RunOptions& options) {
+  if (options.shard_count < 1 || options.shard_index < 0 || options.shard_index >= options.shard_count) {
+    throw InputError(fmt::format("--shard {}/{}: expected i/N with 0 <= i < N", options.shard_index, options.shard_count));
+  }
+  const Clock::time_point started = Clock::now();
+  const Scenario& scenario = *spec.scenario;
+  const PointGrid grid(spec);
+  RunSummary summary;
+  summary.sweep = spec.name;
+  summary.total_points = grid.size();
+  summary.threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+
+  storage::Database db = storage::open_results_database(database_path);
+  storage::SweepDefinition definition;
+  definition.name = spec.name;
+  definition.scenario = std::string(scenario.name());
+  definition.family = std::string(to_string(scenario.family()));
+  definition.description = spec.description;
+  definition.spec_path = spec.path;
+  definition.spec_text = spec.text;
+  definition.spec_hash = spec_hash(spec);
+  definition.base_params = base_params_json(spec);
+  definition.grid = grid_json(spec);
+  definition.engine_version = std::string(kEngineVersion);
+  definition.total_points = grid.size();
+  const std::int64_t sweep_id = storage::register_sweep(db, definition, {host_name(), summary.threads});
+  const std::vector<bool> stored = storage::stored_points(db, sweep_id, grid.size());
+  const double elapsed_before = storage::sweep_elapsed_seconds(db, sweep_id);
+
+  const std::int64_t shard_count = options.shard_count, shard = options.shard_index;
+  const std::int64_t shard_slots = (grid.size() + shard_count - 1 - shard) / shard_count;
+  summary.shard_points = shard_slots;
+  for (std::int64_t j = 0; j < shard_slots; ++j) summary.already_stored += stored[static_cast<std::size_t>(j * shard_count + shard)];
+  const std::int64_t to_do = summary.shard_points - summary.already_stored;
+
+  std::atomic<std::int64_t> computed{0}, failed{0};
+  std::unique_ptr<ProgressReporter> progress;
+  if (options.progress != nullptr) {
+    progress = std::make_unique<ProgressReporter>(
+        *options.progress, spec.name, to_do,
+        ProgressOptions{.terminal = options.progress_terminal, .log_interval = options.log_interval});
+  }
+  storage::ResultWriterOptions writer_options;
+  writer_options.batch_rows = options.batch_rows;
+  writer_options.batch_seconds = options.batch_seconds;
+  writer_options.elapsed_before = elapsed_before;
+  if (progress) writer_options.tick = [&] { progress->update(computed.load(), failed.load()); };
+  storage::ResultWriter writer(std::move(db), sweep_id, scenario.family(), scenario.result_columns(), writer_options);
+
+  const auto stop_requested = [&] {
+    return (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) || writer.failed();
+  };
+  std::atomic<bool> cut_short{false};
+  double evaluate_seconds = 0.0;
+  constexpr std::size_t kHandOver = 64;  // points per push to the writer
+#pragma omp parallel num_threads(summary.threads) reduction(+ : evaluate_seconds)
+  {
+    const std::unique_ptr<ScenarioWorkspace> workspace = scenario.make_workspace();
+    std::vector<storage::StoredPoint> buffer;
+    Clock::time_point last_push = Clock::now();
+#pragma omp for schedule(dynamic, 2)
+    for (std::int64_t j = 0; j < shard_slots; ++j) {
+      const std::int64_t index = j * shard_count + shard;
+      if (stored[static_cast<std::size_t>(index)]) continue;
+      if (stop_requested()) {
+        cut_short.store(true, std::memory_order_relaxed);
+        continue;
+      }
+      EvaluateOptions evaluate_options;
+      evaluate_options.keep_trace = spec.traces.keeps(index);
+      evaluate_options.max_trace_samples = spec.traces.max_samples;
+      evaluate_options.cancel = options.stop;
+      storage::StoredPoint point;
+      try {
+        point = evaluate_point(scenario, grid.point(index), *workspace, evaluate_options);
+      } catch (const std::exception& e) {  // grid expansion itself failed: a bug, but keep going
+        point.index = index;
+        point.outcome.status = "error";
+        point.outcome.message = e.what();
+      }
+      if (point.outcome.status == "interrupted") {
+        cut_short.store(true, std::memory_order_relaxed);
+        continue;
+      }
+      evaluate_seconds += point.wall_seconds;
+      if (point.outcome.status != "ok") failed.fetch_add(1, std::memory_order_relaxed);
+      computed.fetch_add(1, std::memory_order_relaxed);
+      buffer.push_back(std::move(point));
+      if (buffer.size() >= kHandOver || Clock::now() - last_push > std::chrono::milliseconds(200)) {
+        writer.push(std::move(buffer));
+        buffer.clear();
+        last_push = Clock::now();
+      }
+    }
+    writer.push(std::move(buffer));
+  }
+  const storage::ResultWriterSummary written = writer.close();
+  if (progress) progress->finish(computed.load(), failed.load());
+
+  summary.computed = written.inserted;
+  summary.skipped_present = written.already_stored;
+  summary.failed = failed.load();
+  summary.interrupted = cut_short.load() || (options.stop != nullptr && options.stop->load());
+  summary.storage_seconds = written.storage_seconds;
+  summary.evaluate_seconds = evaluate_seconds;
+  summary.transactions = written.transactions;
+  summary.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();
+
+  storage::Database end_db = storage::open_results_database(database_path);
+  storage::end_sweep_run(end_db, sweep_id, elapsed_before + summary.wall_seconds,
+                         summary.interrupted ? "interrupted" : "incomplete");
+  return summary;
+}
+
+}  // namespace ctrlsweep

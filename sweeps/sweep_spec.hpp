@@ -1,0 +1,71 @@
+#pragma once
+// SweepSpec: a parsed, fully validated sweep specification (TOML, SPEC 5).
+//
+//   [sweep]   name (unique per database; letters, digits, - _ .), scenario, methods
+//             (the values of the scenario's method parameter), description
+//   [fixed]   parameters held constant (any schema key but the method parameter)
+//   [solver]  solver settings (horizon, window_fraction, rtol, atol, integrator,
+//             max_steps); same effect as [fixed], kept apart for readability
+//   [grid]    axes: a plain list, { linspace = [a, b, n] } or { logspace = [a, b, n] }
+//             (10^a .. 10^b), n >= 2 and a < b; `zip = [["kp", "kq"], ...]` makes the
+//             listed axes advance together. Axes combine as a cartesian product, the
+//             methods outermost, the last axis fastest.
+//   [traces]  keep = "none" | "all" | "first:N" (by point index); max_samples (2000)
+//
+// Everything is checked before anything runs: unknown tables or keys, wrong types,
+// empty or reversed ranges, unknown scenario/method/parameter, values out of range,
+// repeated values, and the scenario's own consistency check on the points. Each failure
+// is a SpecError whose message starts "FILE:LINE: table.key: ".
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/input_error.hpp"
+#include "engine/parameter_schema.hpp"
+#include "engine/scenario.hpp"
+
+namespace ctrlsweep {
+
+class SpecError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+struct SpecAxis {
+  std::string key;
+  int line = 0;
+  std::int64_t position = 0;  // order in the file
+  std::vector<ParameterValue> values;
+};
+
+struct TracePolicy {
+  enum class Keep { kNone, kAll, kFirst };
+  Keep keep = Keep::kNone;
+  std::int64_t first = 0;   // kFirst: points 0..first-1
+  int max_samples = 2000;
+  bool keeps(std::int64_t point_index) const {
+    return keep == Keep::kAll || (keep == Keep::kFirst && point_index < first);
+  }
+};
+
+struct SweepSpec {
+  std::string path;  // as given
+  std::string text;  // the file's bytes
+  std::string name;
+  std::string description;
+  const Scenario* scenario = nullptr;
+  std::vector<ParameterValue> methods;
+  ParameterSet base;  // defaults with [fixed] and [solver] applied
+  std::vector<SpecAxis> axes;
+  // Dimensions after the methods: each lists the axes (indices into `axes`) that
+  // advance together: a single axis, or a zip group.
+  std::vector<std::vector<int>> dimensions;
+  TracePolicy traces;
+};
+
+// Throws SpecError (exit 2); reads the file (a missing file is a SpecError too).
+SweepSpec load_sweep_spec(const std::string& path);
+SweepSpec parse_sweep_spec(const std::string& text, const std::string& path);
+
+}  // namespace ctrlsweep
