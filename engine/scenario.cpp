@@ -46,4 +46,14 @@ Cell real_cell(double value) {
   return value;
 }
 
+void CellRow::set(std::string_view name, Cell value) {
+  for (std::size_t i = 0; i < columns_->size(); ++i) {
+    if ((*columns_)[i].name == name) {
+      cells_[i] = std::move(value);
+      return;
+    }
+  }
+  throw std::logic_error(fmt::format("no result column '{}'", name));
+}
+
 }  // namespace ctrlsweep

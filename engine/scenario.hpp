@@ -96,4 +96,18 @@ const Scenario& find_scenario(std::string_view name);
 // Helpers shared by the scenario implementations.
 Cell real_cell(double value);  // NULL for NaN (SQL has no NaN); infinities kept
 
+// A result row filled by column name (all NULL to start with); naming a column the
+// family does not declare is a programming error (std::logic_error).
+class CellRow {
+ public:
+  explicit CellRow(const std::vector<ResultColumn>& columns)
+      : columns_(&columns), cells_(columns.size(), std::monostate{}) {}
+  void set(std::string_view name, Cell value);
+  std::vector<Cell> take() { return std::move(cells_); }
+
+ private:
+  const std::vector<ResultColumn>* columns_;
+  std::vector<Cell> cells_;
+};
+
 }  // namespace ctrlsweep

@@ -23,9 +23,14 @@ StepResponse simulate_step(const TransferFunction& tf, const StepResponseOptions
 
 TransientAnalysis analyze_transient(const TransferFunction& tf,
                                     const TransientAnalysisOptions& options) {
+  return analyze_transient(tf, tf.poles(), options);
+}
+
+TransientAnalysis analyze_transient(const TransferFunction& tf, std::vector<std::complex<double>> poles,
+                                    const TransientAnalysisOptions& options) {
   TransientAnalysis analysis;
   const StateSpace system = StateSpace::from_transfer_function(tf);
-  analysis.poles = tf.poles();
+  analysis.poles = std::move(poles);
   analysis.pole = pole_metrics(analysis.poles);
   const StepResponse response =
       StepResponse::simulate(system, analysis.poles, with_zeros(tf, options.step));

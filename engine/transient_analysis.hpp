@@ -35,5 +35,8 @@ StepResponse simulate_step(const TransferFunction& tf, const StepResponseOptions
 // Throws InputError for an improper or unstable tf (the poles are named in the message).
 TransientAnalysis analyze_transient(const TransferFunction& tf,
                                     const TransientAnalysisOptions& options = {});
+// The same with the poles (roots of tf's denominator) already computed by the caller.
+TransientAnalysis analyze_transient(const TransferFunction& tf, std::vector<std::complex<double>> poles,
+                                    const TransientAnalysisOptions& options = {});
 
 }  // namespace ctrlsweep

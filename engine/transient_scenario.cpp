@@ -69,9 +69,7 @@ std::vector<ResultColumn> transient_columns() {
       {"scaling", T::kText, "ratio | pulsatance"},
       {"alpha", T::kReal, "alpha_1 of the final P(s)"},
       {"tau", T::kReal, "a_1/a_0 of the final P(s)"},
-      {"polynomial", T::kText, "final P(s), highest power first"},
-      {"numerator", T::kText, "numerator, highest power first"},
-      {"ratios", T::kText, "alpha_1..alpha_{n-1} of the final P(s)"},
+      {"polynomial", T::kText, "final P(s), highest power first, 10 significant digits"},
       {"overshoot_pct", T::kReal, "percent overshoot"},
       {"undershoot_pct", T::kReal, "percent undershoot"},
       {"rise_time", T::kReal, "10-90 % rise time, s"},
@@ -93,16 +91,10 @@ std::vector<ResultColumn> transient_columns() {
   };
 }
 
+// Display text: the exact coefficients follow from the point's parameters (and
+// `ctrlsweep design` prints them); 10 digits keep a results row short.
 std::string join_highest_first(const Polynomial& p) {
-  std::vector<std::string> parts;
-  for (double c : p.trimmed().highest_first()) parts.push_back(canonical_number(c));
-  return fmt::format("{}", fmt::join(parts, ","));
-}
-
-std::string join_numbers(const std::vector<double>& values) {
-  std::vector<std::string> parts;
-  for (double c : values) parts.push_back(canonical_number(c));
-  return fmt::format("{}", fmt::join(parts, ","));
+  return fmt::format("{:.10g}", fmt::join(p.trimmed().highest_first(), ","));
 }
 
 struct TransientDesign {
@@ -193,47 +185,45 @@ class TransientScenario final : public Scenario {
     const TransferFunction tf(design.numerator, p);
 
     PointOutcome out;
-    out.cells.assign(columns_.size(), std::monostate{});
-    auto set = [&](int column, Cell value) { out.cells[column] = std::move(value); };
-    set(0, v.choice("design"));
-    set(1, v.choice("base"));
-    set(2, static_cast<long long>(p.degree()));
-    set(3, v.number("k"));
-    set(4, v.choice("scaling"));
-    set(5, ratios.alpha.empty() ? Cell{} : real_cell(ratios.alpha.front()));
-    set(6, real_cell(ratios.tau));
-    set(7, join_highest_first(p));
-    set(8, join_highest_first(design.numerator));
-    set(9, join_numbers(ratios.alpha));
-    set(26, static_cast<long long>(ls.stability_condition_holds));
-    set(27, static_cast<long long>(ls.instability_condition_holds));
+    CellRow row(columns_);
+    row.set("design", v.choice("design"));
+    row.set("base", v.choice("base"));
+    row.set("order", static_cast<long long>(p.degree()));
+    row.set("k", v.number("k"));
+    row.set("scaling", v.choice("scaling"));
+    row.set("alpha", ratios.alpha.empty() ? Cell{} : real_cell(ratios.alpha.front()));
+    row.set("tau", real_cell(ratios.tau));
+    row.set("polynomial", join_highest_first(p));
+    row.set("ls_stable_condition", static_cast<long long>(ls.stability_condition_holds));
+    row.set("ls_unstable_condition", static_cast<long long>(ls.instability_condition_holds));
 
-    const std::vector<std::complex<double>> poles = tf.poles();
+    std::vector<std::complex<double>> poles = tf.poles();
     const PoleMetrics pm = pole_metrics(poles);
-    set(23, static_cast<long long>(pm.stable));
-    set(24, real_cell(pm.max_real_part));
-    set(25, real_cell(pm.min_damping_ratio));
+    row.set("stable", static_cast<long long>(pm.stable));
+    row.set("max_real_part", real_cell(pm.max_real_part));
+    row.set("min_damping_ratio", real_cell(pm.min_damping_ratio));
     if (!pm.stable) {
       out.status = "unstable";
       out.message = fmt::format("P(s) has a pole with real part {:.6g} >= 0", pm.max_real_part);
+      out.cells = row.take();
       return out;
     }
-    TransientAnalysisOptions analysis_options;
-    const TransientAnalysis a = analyze_transient(tf, analysis_options);
+    const TransientAnalysis a = analyze_transient(tf, std::move(poles), TransientAnalysisOptions{});
     const StepMetrics& s = a.step;
-    set(10, real_cell(s.overshoot_pct));
-    set(11, real_cell(s.undershoot_pct));
-    set(12, real_cell(s.rise_time));
-    set(13, real_cell(s.settling_time));
-    set(14, real_cell(s.transient_time));
-    set(15, real_cell(s.peak));
-    set(16, real_cell(s.peak_time));
-    set(17, real_cell(s.settling_min));
-    set(18, real_cell(s.settling_max));
-    set(19, real_cell(s.final_value));
-    set(20, real_cell(a.frequency.bandwidth));
-    set(21, real_cell(a.frequency.resonant_peak_db));
-    set(22, static_cast<long long>(a.frequency.monotone_magnitude));
+    row.set("overshoot_pct", real_cell(s.overshoot_pct));
+    row.set("undershoot_pct", real_cell(s.undershoot_pct));
+    row.set("rise_time", real_cell(s.rise_time));
+    row.set("settling_time", real_cell(s.settling_time));
+    row.set("transient_time", real_cell(s.transient_time));
+    row.set("peak", real_cell(s.peak));
+    row.set("peak_time", real_cell(s.peak_time));
+    row.set("settling_min", real_cell(s.settling_min));
+    row.set("settling_max", real_cell(s.settling_max));
+    row.set("final_value", real_cell(s.final_value));
+    row.set("bandwidth", real_cell(a.frequency.bandwidth));
+    row.set("resonant_peak_db", real_cell(a.frequency.resonant_peak_db));
+    row.set("monotone_magnitude", static_cast<long long>(a.frequency.monotone_magnitude));
+    out.cells = row.take();
     if (options.keep_trace) {
       const StepResponse response = simulate_step(tf);
       const LinearSignal y = response.output_signal(0);

@@ -1,5 +1,7 @@
 #include "storage/result_writer.hpp"
 
+#include <time.h>
+
 #include <cmath>
 #include <type_traits>
 #include <variant>
@@ -16,6 +18,12 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 std::string result_insert_sql(Family family, const std::vector<ResultColumn>& columns) {
@@ -131,7 +139,10 @@ void ResultWriter::commit() {
 }
 
 void ResultWriter::loop() {
+  const double cpu_start = thread_cpu_seconds();
   try {
+    // A larger page cache keeps the B-tree pages of a long sweep's tables in memory.
+    db_.execute("PRAGMA cache_size = -8192");
     for (;;) {
       std::deque<std::vector<StoredPoint>> work;
       bool closing = false;
@@ -168,6 +179,7 @@ void ResultWriter::loop() {
         if (queue_.empty() && !in_transaction_) break;
       }
     }
+    summary_.storage_cpu_seconds = thread_cpu_seconds() - cpu_start;
   } catch (...) {
     error_ = std::current_exception();
     if (in_transaction_) {

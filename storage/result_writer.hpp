@@ -48,7 +48,8 @@ struct ResultWriterSummary {
   std::int64_t inserted = 0;        // points newly stored
   std::int64_t already_stored = 0;  // points skipped because present
   std::int64_t transactions = 0;
-  double storage_seconds = 0.0;     // time spent inside SQLite
+  double storage_seconds = 0.0;     // wall time spent inside SQLite (includes waiting for a core)
+  double storage_cpu_seconds = 0.0; // the writer thread's CPU time
 };
 
 class ResultWriter {

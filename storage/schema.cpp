@@ -60,8 +60,7 @@ CREATE TABLE points (
   point_key   TEXT NOT NULL,
   method      TEXT NOT NULL,
   params      TEXT NOT NULL,
-  PRIMARY KEY (sweep_id, point_index),
-  UNIQUE (sweep_id, point_key)
+  PRIMARY KEY (sweep_id, point_index)
 ) STRICT, WITHOUT ROWID;
 
 CREATE TABLE traces (
@@ -84,9 +83,10 @@ CREATE TABLE traces (
     for (const ResultColumn& c : representative(family).result_columns()) {
       sql += fmt::format("  \"{}\" {},\n", c.name, sql_type(c.type));
     }
+    // A rowid table: result rows are wide (hundreds of bytes), where WITHOUT ROWID loses.
     sql += "  PRIMARY KEY (sweep_id, point_index),\n"
            "  FOREIGN KEY (sweep_id, point_index) REFERENCES points(sweep_id, point_index)\n"
-           ") STRICT, WITHOUT ROWID;\n";
+           ") STRICT;\n";
   }
   return sql;
 }
@@ -158,6 +158,9 @@ void migrate(Database& db, int target) {
 Database open_results_database(const std::string& path) {
   Database db(path, Database::Mode::kReadWriteCreate);
   try {
+    // Large pages for a new file: a sweep appends wide rows, and every page is a write
+    // system call (twice, with the WAL checkpoint). Ignored for an existing file.
+    if (db.scalar_int("SELECT count(*) FROM sqlite_schema") == 0) db.execute("PRAGMA page_size = 65536");
     db.execute("PRAGMA journal_mode = WAL");
   } catch (const StorageError& e) {
     throw InputError(fmt::format("{}: not an SQLite database ({})", path, e.what()));

@@ -5,7 +5,8 @@
 //   sweeps               one row per sweep name: spec text and hash, the base parameter
 //                        set (JSON: every parameter at its fixed or default value; null =
 //                        derived), engine version, host, threads, timing, status
-//   points               one row per finished point: stable key, method, and the point's
+//   points               one row per finished point (keyed by its index in the sweep's
+//                        grid, which the spec hash pins down): stable key, method, and the point's
 //                        grid values as JSON (overlay them on sweeps.base_params for the
 //                        full parameter set: see v_points)
 //   results_disturbance  typed result columns per family, plus status, message and

@@ -159,6 +159,7 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
   summary.failed = failed.load();
   summary.interrupted = cut_short.load() || (options.stop != nullptr && options.stop->load());
   summary.storage_seconds = written.storage_seconds;
+  summary.storage_cpu_seconds = written.storage_cpu_seconds;
   summary.evaluate_seconds = evaluate_seconds;
   summary.transactions = written.transactions;
   summary.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();

@@ -41,7 +41,8 @@ struct RunSummary {
   bool interrupted = false;
   int threads = 1;
   double wall_seconds = 0.0;
-  double storage_seconds = 0.0;      // the writer thread's time inside SQLite
+  double storage_seconds = 0.0;      // the writer thread's wall time inside SQLite
+  double storage_cpu_seconds = 0.0;  // the writer thread's CPU time (all of it is storage)
   double evaluate_seconds = 0.0;     // sum over points of their evaluation time
   std::int64_t transactions = 0;
 };

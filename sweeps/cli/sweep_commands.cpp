@@ -100,18 +100,19 @@ void add_run(CLI::App& app, std::ostream& out, std::ostream& err, int& exit_code
       j["threads"] = s.threads;
       j["wall_seconds"] = s.wall_seconds;
       j["storage_seconds"] = s.storage_seconds;
+      j["storage_cpu_seconds"] = s.storage_cpu_seconds;
       j["evaluate_seconds"] = s.evaluate_seconds;
       j["transactions"] = s.transactions;
       out << j.dump(2) << "\n";
     } else {
       const std::int64_t stored = s.already_stored + s.computed;
       out << fmt::format("sweep {} ({}): {} points{}; {} already stored, {} computed ({} failed) in {:.2f} s on {} "
-                         "threads ({:.0f} points/s); storage {:.3f} s ({} of wall)\n",
+                         "threads ({:.0f} points/s); storage {:.3f} s CPU ({} of wall)\n",
                          s.sweep, spec.scenario->name(), s.total_points,
                          shard_count > 1 ? fmt::format(", shard {} has {}", o->shard, s.shard_points) : "",
                          s.already_stored, s.computed, s.failed, s.wall_seconds, s.threads,
                          s.wall_seconds > 0 ? static_cast<double>(s.computed) / s.wall_seconds : 0.0,
-                         s.storage_seconds, percent(s.storage_seconds, s.wall_seconds));
+                         s.storage_cpu_seconds, percent(s.storage_cpu_seconds, s.wall_seconds));
       if (s.interrupted) {
         out << fmt::format("interrupted: {} of {} points stored; run the same command to resume\n", stored,
                            s.shard_points);
