@@ -52,17 +52,29 @@ MergeSummary merge_databases(Database& out, const std::vector<std::string>& shar
       }
     } detach{out};
     Transaction transaction(out);
-    Statement sweeps = out.prepare(
-        "SELECT id, name, spec_hash, engine_version FROM shard.sweeps ORDER BY id");
-    while (sweeps.step()) {
-      const std::int64_t shard_id = sweeps.column_int(0);
-      const std::string name = sweeps.column_text(1);
+    struct ShardSweep {
+      std::int64_t id;
+      std::string name, spec_hash, engine_version;
+    };
+    std::vector<ShardSweep> shard_sweeps;
+    {  // read first: DDL on this connection fails while a statement is still reading
+      Statement sweeps = out.prepare("SELECT id, name, spec_hash, engine_version FROM shard.sweeps ORDER BY id");
+      while (sweeps.step()) {
+        shard_sweeps.push_back({sweeps.column_int(0), sweeps.column_text(1), sweeps.column_text(2), sweeps.column_text(3)});
+      }
+    }
+    for (const ShardSweep& shard_sweep : shard_sweeps) {
+      const std::int64_t shard_id = shard_sweep.id;
+      const std::string& name = shard_sweep.name;
       Statement find = out.prepare("SELECT id, spec_hash, engine_version FROM main.sweeps WHERE name = ?");
       find.bind(1, name);
       std::int64_t id = 0;
-      if (find.step()) {
+      const bool exists = find.step();
+      if (exists) {
         id = find.column_int(0);
-        if (find.column_text(1) != sweeps.column_text(2) || find.column_text(2) != sweeps.column_text(3)) {
+        const bool same = find.column_text(1) == shard_sweep.spec_hash && find.column_text(2) == shard_sweep.engine_version;
+        find.reset();
+        if (!same) {
           throw InputError(fmt::format("merge: sweep '{}' in {} has a different grid or engine than in {}", name,
                                        path, out.path()));
         }

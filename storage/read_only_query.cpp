@@ -13,14 +13,22 @@
 namespace ctrlsweep::storage {
 namespace {
 
-// PRAGMAs that only describe (never change) the database, when called without a value.
-constexpr std::array<std::string_view, 14> kReadPragmas = {
-    "table_info",   "table_xinfo", "table_list",  "index_list",     "index_info", "index_xinfo",
-    "foreign_key_list", "user_version", "schema_version", "database_list", "collation_list",
-    "function_list", "compile_options", "page_count"};
+// PRAGMAs that describe the schema; their argument names a table or index.
+constexpr std::array<std::string_view, 7> kDescribingPragmas = {
+    "table_info", "table_xinfo", "table_list", "index_list", "index_info", "index_xinfo", "foreign_key_list"};
+// PRAGMAs that read a setting when given no value (and write it when given one).
+constexpr std::array<std::string_view, 7> kReadingPragmas = {
+    "user_version", "schema_version", "page_count", "database_list", "collation_list", "function_list",
+    "compile_options"};
+
+template <std::size_t N>
+bool listed(const std::array<std::string_view, N>& list, std::string_view name) {
+  return std::find(list.begin(), list.end(), name) != list.end();
+}
 
 struct Refusal {
   std::string reason;
+  bool provisional = false;  // a write to sqlite_schema: the CREATE/DROP that causes it says more
 };
 
 std::string_view action_name(int action) {
@@ -57,20 +65,22 @@ int authorize(void* context, int action, const char* arg1, const char* arg2, con
       return SQLITE_OK;
     case SQLITE_PRAGMA: {
       const std::string_view name = arg1 ? arg1 : "";
-      if (arg2 == nullptr && std::find(kReadPragmas.begin(), kReadPragmas.end(), name) != kReadPragmas.end()) {
-        return SQLITE_OK;
-      }
+      if (listed(kDescribingPragmas, name) || (arg2 == nullptr && listed(kReadingPragmas, name))) return SQLITE_OK;
       refusal->reason = arg2 ? fmt::format("PRAGMA {} = {} (a pragma that writes)", name, arg2)
                              : fmt::format("PRAGMA {} (only schema-describing pragmas are allowed)", name);
+      refusal->provisional = false;
       return SQLITE_DENY;
     }
-    default:
+    default: {
+      if (!refusal->reason.empty() && !refusal->provisional) return SQLITE_DENY;
+      const bool row_write = action == SQLITE_INSERT || action == SQLITE_UPDATE || action == SQLITE_DELETE;
+      refusal->provisional = row_write && arg1 != nullptr && std::string_view(arg1).rfind("sqlite_", 0) == 0;
       refusal->reason = std::string(action_name(action));
-      if (arg1 && (action == SQLITE_INSERT || action == SQLITE_UPDATE || action == SQLITE_DELETE ||
-                   action == SQLITE_ATTACH)) {
-        refusal->reason += fmt::format(" ({})", arg1);
-      }
-      return SQLITE_DENY;
+      if (arg1 && (row_write || action == SQLITE_ATTACH)) refusal->reason += fmt::format(" ({})", arg1);
+      // A write to the schema table comes first in CREATE and DROP: let compilation go on
+      // so that the statement itself is named (it is refused after prepare either way).
+      return refusal->provisional ? SQLITE_OK : SQLITE_DENY;
+    }
   }
 }
 
@@ -93,6 +103,7 @@ void run_read_only_query(Database& db, std::string_view sql, RowSink& sink) {
     sqlite3_stmt* raw = nullptr;
     const char* tail = nullptr;
     refusal.reason.clear();
+    refusal.provisional = false;
     const int rc = sqlite3_prepare_v2(handle, cursor, static_cast<int>(end - cursor), &raw, &tail);
     if (rc != SQLITE_OK) {
       if (!refusal.reason.empty()) {
@@ -103,6 +114,7 @@ void run_read_only_query(Database& db, std::string_view sql, RowSink& sink) {
     cursor = tail;
     if (raw == nullptr) continue;  // whitespace or a comment
     std::unique_ptr<sqlite3_stmt, int (*)(sqlite3_stmt*)> stmt(raw, sqlite3_finalize);
+    if (!refusal.reason.empty()) throw InputError(fmt::format("query is read-only: refusing {}", refusal.reason));
     if (!sqlite3_stmt_readonly(raw)) {
       throw InputError(fmt::format("query is read-only: refusing '{}'", sqlite3_sql(raw)));
     }

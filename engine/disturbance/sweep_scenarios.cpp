@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "../downsample.hpp"
+#include "run_recorder.hpp"
 #include "scenarios.hpp"
 #include "simulation.hpp"
 
@@ -57,7 +58,8 @@ class DisturbanceSweepScenario final : public Scenario {
   std::string_view method_parameter() const override { return "method"; }
   const std::vector<ResultColumn>& result_columns() const override { return columns_; }
   void check(const ParameterSet& values) const override {
-    (void)ClosedLoopModel(build_scenario_run(scenario_, values).experiment);
+    const ScenarioRun run = build_scenario_run(scenario_, values);
+    (void)detail::make_run_plan(ClosedLoopModel(run.experiment), run.options);  // horizon, window, tolerances
   }
   std::unique_ptr<ScenarioWorkspace> make_workspace() const override {
     return std::make_unique<SolverWorkspaceHolder>();

@@ -3,3 +3,7 @@ ctrlsweep_add_test(NAME cli_test SOURCES cli/cli_test.cpp
 # The process-level tests run the real binary to check exit codes end to end.
 add_dependencies(cli_test ctrlsweep)
 target_compile_definitions(cli_test PRIVATE CTRLSWEEP_BINARY="$<TARGET_FILE:ctrlsweep>")
+
+foreach(name IN ITEMS sweep_spec sweep_runner)
+  ctrlsweep_add_test(NAME ${name}_test SOURCES ${name}_test.cpp LIBS ctrlsweep_sweeps LABELS sweeps)
+endforeach()

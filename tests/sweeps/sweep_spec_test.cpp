@@ -1,0 +1,162 @@
+// Spec validation (SPEC 5): every mistake is reported with file, line and key before
+// anything runs; a valid spec expands to the grid it describes.
+#include "sweeps/sweep_spec.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sweeps/point_grid.hpp"
+#include "sweeps/sweep_identity.hpp"
+
+namespace ctrlsweep {
+namespace {
+
+const char* kValid = R"(
+[sweep]
+name = "ex1"
+scenario = "didf_ex1"
+methods = ["none", "didf"]
+
+[fixed]
+l = 1.0
+
+[grid]
+w_d = { linspace = [50.0, 150.0, 3] }
+)";
+
+std::string error_of(const std::string& text) {
+  try {
+    (void)parse_sweep_spec(text, "spec.toml");
+  } catch (const SpecError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// Replaces the first occurrence of `from` in the valid spec.
+std::string edited(const std::string& from, const std::string& to) {
+  std::string text = kValid;
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+TEST(SweepSpec, ValidSpecExpandsMethodsOutermost) {
+  const SweepSpec spec = parse_sweep_spec(kValid, "spec.toml");
+  const PointGrid grid(spec);
+  ASSERT_EQ(grid.size(), 6);
+  EXPECT_EQ(grid.point(0).method, "none");
+  EXPECT_EQ(grid.point(0).values.number("w_d"), 50.0);
+  EXPECT_EQ(grid.point(1).values.number("w_d"), 100.0);
+  EXPECT_EQ(grid.point(2).values.number("w_d"), 150.0);
+  EXPECT_EQ(grid.point(3).method, "didf");
+  EXPECT_EQ(grid.point(3).values.number("l"), 1.0);
+  EXPECT_EQ(grid.point(4).params_json, R"({"method":"didf","w_d":100})");
+}
+
+struct BadCase {
+  std::string from, to, expected;  // expected: a prefix "spec.toml:LINE: key: ..." fragment
+};
+
+class MalformedSpec : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(MalformedSpec, NamesFileLineAndKey) {
+  const BadCase& c = GetParam();
+  const std::string message = error_of(edited(c.from, c.to));
+  EXPECT_NE(message.find(c.expected), std::string::npos) << "message: " << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, MalformedSpec,
+    ::testing::Values(
+        BadCase{"l = 1.0", "l = 1.0\nbogus = 3", "spec.toml:9: fixed.bogus: unknown parameter 'bogus' for scenario didf_ex1"},
+        BadCase{"[grid]", "[grids]", "spec.toml:10: grids: unknown table"},
+        BadCase{"name = \"ex1\"", "name = \"ex1\"\ncolour = 1", "spec.toml:4: sweep.colour: unknown key"},
+        BadCase{"l = 1.0", "l = \"one\"", "spec.toml:8: fixed.l: expected a number, got a string"},
+        BadCase{"l = 1.0", "injection = 3", "spec.toml:8: fixed.injection: expected one of \"subtract\", \"add\", got an integer"},
+        BadCase{"l = 1.0", "l = -1.0", "spec.toml:8: fixed.l: l = -1: must be > 0"},
+        BadCase{"[50.0, 150.0, 3]", "[150.0, 50.0, 3]", "spec.toml:11: grid.w_d: reversed range: start 150 > stop 50"},
+        BadCase{"[50.0, 150.0, 3]", "[50.0, 50.0, 3]", "spec.toml:11: grid.w_d: empty range"},
+        BadCase{"[50.0, 150.0, 3]", "[50.0, 150.0, 1]", "spec.toml:11: grid.w_d: linspace count must be >= 2"},
+        BadCase{"w_d = { linspace = [50.0, 150.0, 3] }", "w_d = []", "spec.toml:11: grid.w_d: empty list of values"},
+        BadCase{"w_d = { linspace = [50.0, 150.0, 3] }", "w_d = [50, 60, 50.0]", "spec.toml:11: grid.w_d: value 50 appears twice"},
+        BadCase{"w_d = { linspace = [50.0, 150.0, 3] }", "w_d = [50, -60]", "spec.toml:11: grid.w_d: w_d = -60: must be > 0"},
+        BadCase{"scenario = \"didf_ex1\"", "scenario = \"didf_ex3\"", "spec.toml:4: sweep.scenario: unknown scenario 'didf_ex3'"},
+        BadCase{"[\"none\", \"didf\"]", "[\"none\", \"dfid\"]", "spec.toml:5: sweep.methods: method = 'dfid': expected one of"},
+        BadCase{"[\"none\", \"didf\"]", "[]", "spec.toml:5: sweep.methods: expected a non-empty array"},
+        BadCase{"[\"none\", \"didf\"]", "[\"none\", \"none\"]", "spec.toml:5: sweep.methods: 'none' is listed twice"},
+        BadCase{"name = \"ex1\"\n", "", "spec.toml:2: sweep.name: required key is missing"},
+        BadCase{"l = 1.0", "l = 1.0\nmethod = \"didf\"", "spec.toml:9: fixed.method: the method comes from [sweep].methods"},
+        BadCase{"l = 1.0", "w_d = 100.0", "spec.toml:11: grid.w_d: also set in [fixed]/[solver]"},
+        BadCase{"[grid]", "[solver]\nhorizon = 0.0\n[grid]", "spec.toml:11: solver.horizon: horizon = 0: must be > 0"},
+        BadCase{"[grid]", "[solver]\nl = 2.0\n[grid]", "spec.toml:11: solver.l: unknown solver option"},
+        BadCase{"[grid]", "[traces]\nkeep = \"some\"\n[grid]", "spec.toml:11: traces.keep: 'some': expected none, all or first:N"},
+        BadCase{"w_d = { linspace", "w_d = { linspce", "spec.toml:11: grid.w_d: an axis table must be"},
+        BadCase{"l = 1.0", "l = 1.0\nl = 2.0", "spec.toml:9: TOML:"},
+        BadCase{"w_d = { linspace = [50.0, 150.0, 3] }",
+                "kp = [-1, -2]\nkq = [-1]\nzip = [[\"kp\", \"kq\"]]",
+                "spec.toml:13: grid.zip: zipped axes must have equal lengths"},
+        BadCase{"l = 1.0", "l = 1.0\ndesign = \"manual\"",
+                "spec.toml:5: sweep.methods: method = didf at grid point 3"}));
+
+TEST(SweepSpec, TransientAndPendubotSpecsParse) {
+  const SweepSpec t = parse_sweep_spec(R"(
+[sweep]
+name = "t"
+scenario = "transient"
+methods = ["scaled"]
+[fixed]
+base = "butterworth6"
+scaling = "ratio"
+[grid]
+k = { logspace = [0.0, 0.5, 6] }
+)", "t.toml");
+  EXPECT_EQ(PointGrid(t).size(), 6);
+  EXPECT_DOUBLE_EQ(PointGrid(t).point(5).values.number("k"), std::pow(10.0, 0.5));
+  const std::string bad = error_of(R"(
+[sweep]
+name = "t"
+scenario = "transient"
+methods = ["scaled"]
+[grid]
+k = [1.0, 2.0]
+)");
+  EXPECT_NE(bad.find("spec.toml:5: sweep.methods: design = scaled"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("needs base or den"), std::string::npos) << bad;
+}
+
+TEST(SweepSpec, ZipAdvancesAxesTogetherAndKeepsFileOrder) {
+  const SweepSpec spec = parse_sweep_spec(R"(
+[sweep]
+name = "z"
+scenario = "didf_ex1"
+methods = ["didf"]
+[fixed]
+design = "manual"
+[grid]
+w_d = [90.0, 110.0]
+kp = [-2.0, -100.0]
+kq = [-1.0, -3.0]
+zip = [["kp", "kq"]]
+)", "z.toml");
+  const PointGrid grid(spec);
+  ASSERT_EQ(grid.size(), 4);
+  EXPECT_EQ(grid.point(0).params_json, R"({"method":"didf","w_d":90,"kp":-2,"kq":-1})");
+  EXPECT_EQ(grid.point(1).params_json, R"({"method":"didf","w_d":90,"kp":-100,"kq":-3})");
+  EXPECT_EQ(grid.point(2).params_json, R"({"method":"didf","w_d":110,"kp":-2,"kq":-1})");
+}
+
+TEST(SweepSpec, HashIgnoresFormattingButNotValues) {
+  const SweepSpec a = parse_sweep_spec(kValid, "a.toml");
+  const SweepSpec b = parse_sweep_spec(edited("l = 1.0", "l = 1   # same value, other spelling"), "b.toml");
+  const SweepSpec c = parse_sweep_spec(edited("l = 1.0", "l = 2.0"), "c.toml");
+  EXPECT_EQ(spec_hash(a), spec_hash(b));
+  EXPECT_NE(spec_hash(a), spec_hash(c));
+  // A fixed value equal to the default is the same grid as leaving it out.
+  const SweepSpec d = parse_sweep_spec(edited("l = 1.0", ""), "d.toml");
+  EXPECT_EQ(spec_hash(a), spec_hash(d));
+  EXPECT_EQ(PointGrid(a).point(4).key, PointGrid(d).point(4).key);
+  EXPECT_NE(PointGrid(a).point(4).key, PointGrid(c).point(4).key);
+}
+
+}  // namespace
+}  // namespace ctrlsweep
