@@ -1,13 +1,15 @@
 # Google Benchmark suites. Build with the release preset and run, e.g.
 #   ./build/release/bench/bench_step_response --benchmark_repetitions=5
-add_executable(bench_step_response bench_step_response.cpp)
-target_link_libraries(bench_step_response PRIVATE ctrlsweep_engine benchmark::benchmark)
-ctrlsweep_set_warnings(bench_step_response)
-
-add_executable(bench_disturbance bench_disturbance.cpp)
-target_link_libraries(bench_disturbance PRIVATE ctrlsweep_engine benchmark::benchmark)
-ctrlsweep_set_warnings(bench_disturbance)
-
-add_executable(bench_storage bench_storage.cpp)
-target_link_libraries(bench_storage PRIVATE ctrlsweep_storage benchmark::benchmark)
-ctrlsweep_set_warnings(bench_storage)
+#   bench_step_response  exact step response + metrics per family and order
+#   bench_disturbance    one didf_ex1 run per method and integrator
+#   bench_storage        ResultWriter insert throughput (SQLite)
+#   bench_sweep          whole sweeps against the thread count
+set(bench_libs_step_response ctrlsweep_engine)
+set(bench_libs_disturbance ctrlsweep_engine)
+set(bench_libs_storage ctrlsweep_storage)
+set(bench_libs_sweep ctrlsweep_sweeps)
+foreach(name IN ITEMS step_response disturbance storage sweep)
+  add_executable(bench_${name} bench_${name}.cpp)
+  target_link_libraries(bench_${name} PRIVATE ${bench_libs_${name}} benchmark::benchmark)
+  ctrlsweep_set_warnings(bench_${name})
+endforeach()

@@ -1,11 +1,56 @@
 #!/usr/bin/env bash
-# The main job: install dependencies, build (release preset), and run the demo —
-# the Pendubot design table (paper Table 1) and a CRA-vs-CDM comparison across orders.
+# The main job: install dependencies, build (release preset), run the demo sweeps into an
+# SQLite results file and print a summary from it.
+#   DEMO_DB   results file (default: out/demo.db); re-running resumes and adds nothing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 cmake --preset release >/dev/null
 cmake --build --preset release --target ctrlsweep
-./build/release/ctrlsweep design pendubot
+db="${DEMO_DB:-out/demo.db}"
+mkdir -p "$(dirname "$db")"
+ctrlsweep=./build/release/ctrlsweep
+for spec in demo_didf_frequency demo_cra_cdm_orders pendubot_table1 didf_ex1_time_responses cra_theorem2_families; do
+  "$ctrlsweep" run "sweeps/specs/$spec.toml" --db "$db"
+done
+
 echo
-./build/release/ctrlsweep compare cra-cdm --min-order 3 --max-order 10
+echo "== Sweeps in $db"
+"$ctrlsweep" status --db "$db"
+echo
+echo "== DIDF Example 1: mean attenuation (dB) over w_d = 50..150 rad/s, by method"
+"$ctrlsweep" query --db "$db" "
+  SELECT method, count(*) AS points, round(avg(attenuation_db), 2) AS mean_attenuation_db,
+         round(min(attenuation_db), 2) AS best_db, round(max(attenuation_db), 2) AS worst_db
+  FROM v_disturbance WHERE sweep = 'demo-didf-frequency' GROUP BY method ORDER BY mean_attenuation_db"
+echo
+echo "== DIDF Example 1 at w_d = 100: designed (-2, -1) vs manual (-100, -3), both injection signs"
+"$ctrlsweep" query --db "$db" "
+  SELECT method, injection, kp, kq, round(residual_amplitude, 4) AS residual, round(attenuation_db, 1) AS dB, status
+  FROM v_disturbance WHERE sweep = 'didf-ex1-time-responses' AND method <> 'none'
+  ORDER BY injection DESC, method, kp DESC"
+echo
+echo "== CRA vs CDM across the order (tau = 1)"
+"$ctrlsweep" query --db "$db" "
+  SELECT \"order\", design, round(overshoot_pct, 3) AS overshoot_pct, round(rise_time, 3) AS rise_time,
+         round(settling_time, 3) AS settling_time, round(bandwidth, 3) AS bandwidth
+  FROM v_transient WHERE sweep = 'demo-cra-cdm-orders' ORDER BY \"order\", design"
+echo
+echo "== Theorem 2 claim (overshoot falls as k grows, k = 1..3): examples where it holds at every step"
+"$ctrlsweep" query --db "$db" "
+  WITH steps AS (
+    SELECT base, k, overshoot_pct,
+           overshoot_pct - lag(overshoot_pct) OVER (PARTITION BY base ORDER BY k) AS change
+    FROM v_transient WHERE sweep = 'cra-theorem2-families')
+  SELECT base, round(max(CASE WHEN k = 1 THEN overshoot_pct END), 3) AS os_k1,
+         round(max(CASE WHEN abs(k - 3) < 1e-9 THEN overshoot_pct END), 3) AS os_k3,
+         sum(change > 1e-9) AS increases, CASE WHEN sum(change > 1e-9) = 0 THEN 'holds' ELSE 'fails' END AS claim
+  FROM steps GROUP BY base ORDER BY base"
+echo
+echo "== Pendubot (Table 1): gains and theta1 step metrics"
+"$ctrlsweep" query --db "$db" "
+  SELECT linearization, design, round(k1, 4) AS k1, round(k2, 4) AS k2, round(k3, 4) AS k3, round(k4, 4) AS k4,
+         round(overshoot_pct, 2) AS overshoot_pct, round(settling_time, 3) AS settling_time, round(peak_u, 3) AS peak_u
+  FROM v_pendubot WHERE sweep = 'pendubot-table1' ORDER BY linearization DESC, design"
+echo
+echo "Results: $db (open it with sqlite3, Python or ./build/release/ctrlsweep query; see README)"

@@ -8,6 +8,7 @@
 
 #include "engine/disturbance/oscillation_estimate.hpp"
 #include "engine/disturbance/scenarios.hpp"
+#include "engine/scenario.hpp"
 #include "engine/input_error.hpp"
 #include "sweeps/cli/commands.hpp"
 #include "sweeps/cli/exit_codes.hpp"
@@ -32,15 +33,20 @@ void add_scenarios(CLI::App& app, std::ostream& out) {
   cmd->add_flag("--json", *json, "print JSON");
   cmd->callback([json, &out] {
     Json all = Json::array();
-    for (const auto& scenario : disturbance_scenarios()) {
+    for (const auto& registered : scenario_registry()) {
+      const Scenario& scenario = *registered;
       Json params = Json::array();
       TextTable table({"parameter", "default", "unit", "range / choices", "description"});
-      for (const auto& p : scenario.schema.specs()) {
-        const bool is_choice = p.kind == ParameterSpec::Kind::kChoice;
+      for (const auto& p : scenario.schema().specs()) {
+        const bool is_choice = p.is_text();
         const std::string def = is_choice || std::isnan(p.default_value) ? p.default_text
                                                                            : format_number(p.default_value);
         std::string range;
-        if (is_choice) {
+        if (p.kind == ParameterSpec::Kind::kList) {
+          range = "list of numbers a,b,c";
+        } else if (p.kind == ParameterSpec::Kind::kComplexList) {
+          range = "list of complex numbers -1+2j,-1-2j,...";
+        } else if (is_choice) {
           range = fmt::format("{}", fmt::join(p.choices, "|"));
         } else {
           range = fmt::format("{} {}", p.min_exclusive ? ">" : ">=", format_number(p.min));
@@ -50,11 +56,15 @@ void add_scenarios(CLI::App& app, std::ostream& out) {
         table.add_row({p.name, def, p.unit, range, p.description});
         Json o;
         o["name"] = p.name;
-        o["type"] = is_choice ? "choice" : p.kind == ParameterSpec::Kind::kInteger ? "integer" : "real";
+        o["type"] = p.kind == ParameterSpec::Kind::kList          ? "list"
+                    : p.kind == ParameterSpec::Kind::kComplexList ? "complex_list"
+                    : is_choice                                   ? "choice"
+                    : p.kind == ParameterSpec::Kind::kInteger     ? "integer"
+                                                                  : "real";
         o["default"] = is_choice ? Json(p.default_text) : json_number(p.default_value);
         if (!is_choice && std::isnan(p.default_value)) o["default_rule"] = p.default_text;
         o["unit"] = p.unit;
-        if (is_choice) o["choices"] = p.choices;
+        if (p.kind == ParameterSpec::Kind::kChoice) o["choices"] = p.choices;
         else {
           o["min"] = json_number(p.min);
           o["min_exclusive"] = p.min_exclusive;
@@ -64,10 +74,12 @@ void add_scenarios(CLI::App& app, std::ostream& out) {
         params.push_back(o);
       }
       if (*json) {
-        all.push_back({{"name", scenario.name}, {"family", "disturbance"},
-                       {"description", scenario.description}, {"parameters", params}});
+        all.push_back({{"name", std::string(scenario.name())}, {"family", std::string(to_string(scenario.family()))},
+                       {"method_parameter", std::string(scenario.method_parameter())},
+                       {"description", std::string(scenario.description())}, {"parameters", params}});
       } else {
-        out << scenario.name << ": " << scenario.description << "\n" << table.render() << "\n";
+        out << scenario.name() << " (" << to_string(scenario.family()) << "; methods set `"
+            << scenario.method_parameter() << "`): " << scenario.description() << "\n" << table.render() << "\n";
       }
     }
     if (*json) out << all.dump(2) << "\n";

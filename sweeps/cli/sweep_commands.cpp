@@ -20,6 +20,7 @@
 #include "sweeps/cli/exit_codes.hpp"
 #include "sweeps/cli/json_output.hpp"
 #include "sweeps/cli/text_table.hpp"
+#include "sweeps/point_grid.hpp"
 #include "sweeps/progress_reporter.hpp"
 #include "sweeps/stop_signal.hpp"
 #include "sweeps/sweep_runner.hpp"
@@ -57,12 +58,13 @@ void add_run(CLI::App& app, std::ostream& out, std::ostream& err, int& exit_code
     std::string spec, db, shard = "0/1";
     int threads = 0;
     double log_interval = 10.0;
-    bool quiet = false, json = false;
+    bool quiet = false, json = false, check = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("run", "run (or resume) a sweep spec into a results database");
   cmd->add_option("spec", o->spec, "sweep spec (TOML)")->required();
-  cmd->add_option("--db", o->db, "SQLite results database (created if missing)")->required();
+  CLI::Option* db = cmd->add_option("--db", o->db, "SQLite results database (created if missing)");
+  cmd->add_flag("--check", o->check, "validate the spec and print its size; run nothing, open no database");
   cmd->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--shard", o->shard, "compute only the points with index % N == i (i/N)")->capture_default_str();
@@ -71,9 +73,16 @@ void add_run(CLI::App& app, std::ostream& out, std::ostream& err, int& exit_code
       ->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress output");
   cmd->add_flag("--json", o->json, "print the run summary as JSON");
+  (void)db;
   cmd->callback([o, &out, &err, &exit_code] {
     const auto [shard_index, shard_count] = parse_shard(o->shard);
     const SweepSpec spec = load_sweep_spec(o->spec);  // validated before the database is touched
+    if (o->check) {
+      out << fmt::format("{}: sweep {} ({}), {} methods, {} points: OK\n", o->spec, spec.name, spec.scenario->name(),
+                         spec.methods.size(), PointGrid(spec).size());
+      return;
+    }
+    if (o->db.empty()) throw InputError("run: --db FILE is required (or --check)");
     const StopSignal stop;
     RunOptions options;
     options.threads = o->threads;

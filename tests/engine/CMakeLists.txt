@@ -13,6 +13,8 @@ set(engine_tests
   pendubot
   pole_metrics
   number_list
+  parameter_schema
+  scenario
 )
 foreach(name IN LISTS engine_tests)
   ctrlsweep_add_test(NAME ${name}_test SOURCES ${name}_test.cpp LIBS ctrlsweep_engine LABELS engine)

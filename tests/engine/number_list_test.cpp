@@ -31,5 +31,23 @@ TEST(NumberList, ErrorsNameTheOptionAndTheEntry) {
   EXPECT_EQ(message_of("1,2abc"), "--den: entry 2 ('2abc') is not a number");
 }
 
+TEST(ComplexList, ParsesRealAndComplexEntries) {
+  const auto z = parse_complex_list("-1+1j, -1-1j,-9, 2.5j, -j, 1e-3-2e-1i", "--poles");
+  ASSERT_EQ(z.size(), 6u);
+  EXPECT_EQ(z[0], std::complex<double>(-1, 1));
+  EXPECT_EQ(z[1], std::complex<double>(-1, -1));
+  EXPECT_EQ(z[2], std::complex<double>(-9, 0));
+  EXPECT_EQ(z[3], std::complex<double>(0, 2.5));
+  EXPECT_EQ(z[4], std::complex<double>(0, -1));
+  EXPECT_EQ(z[5], std::complex<double>(1e-3, -0.2));
+}
+
+TEST(ComplexList, RejectsMalformedEntries) {
+  for (const char* bad : {"1+", "a+bj", "1+2jj", "--1j"}) {
+    EXPECT_THROW(parse_complex_list(bad, "--poles"), InputError) << bad;
+  }
+  EXPECT_THROW(parse_complex_list("", "--poles"), InputError);
+}
+
 }  // namespace
 }  // namespace ctrlsweep

@@ -129,8 +129,12 @@ TEST(Cli, DesignDidfAndScenarios) {
   EXPECT_NEAR(d["n_d"][0].get<double>(), -2.0, 1e-12);
   EXPECT_NEAR(d["n_d"][1].get<double>(), -1.0, 1e-12);
   const auto s = json_of(run({"scenarios", "--json"}));
-  ASSERT_EQ(s.size(), 2u);
+  ASSERT_EQ(s.size(), 4u);
   EXPECT_EQ(s[1]["name"], "didf_ex2");
+  EXPECT_EQ(s[2]["name"], "transient");
+  EXPECT_EQ(s[2]["family"], "transient");
+  EXPECT_EQ(s[2]["method_parameter"], "design");
+  EXPECT_EQ(s[3]["name"], "pendubot");
   bool has_kc = false;
   for (const auto& p : s[1]["parameters"]) {
     has_kc |= p["name"] == "kc";

@@ -1,0 +1,69 @@
+// Sweep throughput against the thread count (SPEC 9): a whole `ctrlsweep run` — grid
+// expansion, evaluation on OpenMP threads, the single SQLite writer — into a fresh file
+// per iteration. Arguments: threads. Counters: points per second, the writer thread's
+// CPU time as a share of the wall time, and the mean evaluation time of one point.
+// Parallel efficiency at N threads = rate(N) / (N rate(1)).
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "sweeps/sweep_runner.hpp"
+
+namespace ctrlsweep {
+namespace {
+
+// 20,000 CRA designs (order x alpha x tau x k), each an exact step response with metrics.
+const char* kTransient = R"(
+[sweep]
+name = "bench-cra"
+scenario = "transient"
+methods = ["cra"]
+[grid]
+order = [4, 5, 6, 7, 8]
+alpha = { linspace = [1.8, 3.0, 40] }
+tau = { logspace = [-1.0, 1.0, 10] }
+k = { linspace = [0.8, 1.25, 10] }
+)";
+
+// 400 dithered DIDF runs of Example 1 (ARKODE), 1 s horizon each.
+const char* kDisturbance = R"(
+[sweep]
+name = "bench-didf"
+scenario = "didf_ex1"
+methods = ["didf"]
+[grid]
+w_d = { linspace = [50.0, 150.0, 400] }
+)";
+
+void run(benchmark::State& state, const char* text) {
+  const SweepSpec spec = parse_sweep_spec(text, "bench.toml");
+  const std::string path = (std::filesystem::temp_directory_path() / "ctrlsweep_bench_sweep.db").string();
+  RunOptions options;
+  options.threads = static_cast<int>(state.range(0));
+  double points = 0, storage_cpu = 0, wall = 0, evaluate = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(path + ext);
+    state.ResumeTiming();
+    const RunSummary s = run_sweep(spec, path, options);
+    points += static_cast<double>(s.computed);
+    storage_cpu += s.storage_cpu_seconds;
+    wall += s.wall_seconds;
+    evaluate += s.evaluate_seconds;
+  }
+  state.counters["points_per_s"] = benchmark::Counter(points, benchmark::Counter::kIsRate);
+  state.counters["storage_cpu_share"] = storage_cpu / wall;
+  state.counters["us_per_point_eval"] = 1e6 * evaluate / points;
+  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(path + ext);
+}
+
+void BM_SweepTransient(benchmark::State& state) { run(state, kTransient); }
+void BM_SweepDidf(benchmark::State& state) { run(state, kDisturbance); }
+
+BENCHMARK(BM_SweepTransient)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_SweepDidf)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+}  // namespace
+}  // namespace ctrlsweep
+
+BENCHMARK_MAIN();

@@ -1,0 +1,182 @@
+// `ctrlsweep run/status/query/merge` as processes: exit codes, a malformed spec leaves
+// the database untouched, SIGKILL and SIGINT in the middle of a sweep and the same
+// command completes it with the results of an uninterrupted run, and the README's
+// example queries run in the stock sqlite3 shell and in Python's sqlite3 module.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+namespace ctrlsweep {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Output {
+  int code;
+  std::string text;
+};
+
+// Runs a shell command, capturing stdout and stderr together.
+Output shell(const std::string& command) {
+  std::string text;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) text.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), text};
+}
+
+std::string ctrlsweep(const std::string& args) { return std::string(CTRLSWEEP_BINARY) + " " + args; }
+
+class SweepCommands : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("ctrlsweep_cli_" + std::to_string(getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  }
+  static std::string read(const std::string& file) {
+    std::ifstream f(file, std::ios::binary);
+    std::ostringstream s;
+    s << f.rdbuf();
+    return s.str();
+  }
+  fs::path dir_;
+};
+
+// ~1 s on two threads: dithered DIDF runs at 101 frequencies.
+const char* kSpec = R"([sweep]
+name = "kill-me"
+scenario = "didf_ex1"
+methods = ["didf", "afc_fixed"]
+[grid]
+w_d = { linspace = [60.0, 140.0, 101] }
+)";
+
+const char* kMetrics =
+    "SELECT point_key, method, w_d, residual_amplitude, attenuation_db, peak_error, ise, iae, convergence_time, "
+    "effort_rms, status FROM v_disturbance ORDER BY point_key";
+
+TEST_F(SweepCommands, MalformedSpecExitsTwoAndLeavesTheDatabaseUnchanged) {
+  const std::string spec = write("good.toml", kSpec);
+  const std::string db = path("r.db");
+  ASSERT_EQ(shell(ctrlsweep("run " + spec + " --db " + db + " --quiet --shard 0/20")).code, 0);
+  ASSERT_EQ(shell("sqlite3 " + db + " 'PRAGMA wal_checkpoint(TRUNCATE)'").code, 0);
+  const std::string before = read(db);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"l = 0.0", ":6: fixed.l: l = 0: must be > 0"},
+      {"colour = 2", ":6: fixed.colour: unknown parameter 'colour'"},
+      {"[grid]\nw_d = { linspace = [150.0, 50.0, 11] }", ":7: grid.w_d: reversed range"},
+  };
+  for (const auto& [tail, expected] : cases) {
+    std::string text = kSpec;
+    text.replace(text.find("[grid]"), std::string::npos, "[fixed]\n" + tail + "\n");
+    if (tail.rfind("[grid]", 0) == 0) text = std::string(kSpec).substr(0, std::string(kSpec).find("[grid]")) + "\n" + tail + "\n";
+    const std::string bad = write("bad.toml", text);
+    const Output r = shell(ctrlsweep("run " + bad + " --db " + db));
+    EXPECT_EQ(r.code, 2) << r.text;
+    EXPECT_NE(r.text.find(bad + expected), std::string::npos) << r.text;
+    EXPECT_EQ(read(db), before) << tail;
+  }
+  // A bad spec never creates the database either.
+  EXPECT_EQ(shell(ctrlsweep("run " + path("bad.toml") + " --db " + path("new.db"))).code, 2);
+  EXPECT_FALSE(fs::exists(path("new.db")));
+  EXPECT_EQ(shell(ctrlsweep("run " + path("missing.toml") + " --db " + db)).code, 2);
+}
+
+TEST_F(SweepCommands, KilledAndInterruptedSweepsResumeToTheUninterruptedResult) {
+  const std::string spec = write("spec.toml", kSpec);
+  const std::string reference = path("reference.db"), db = path("killed.db");
+  ASSERT_EQ(shell(ctrlsweep("run " + spec + " --db " + reference + " --quiet")).code, 0);
+  const std::string expected = shell(ctrlsweep("query --db " + reference + " --format csv \"" + kMetrics + "\"")).text;
+
+  // SIGKILL after 0.4 s (points committed in batches of 0.5 s or fewer survive), then SIGINT.
+  for (int sig : {SIGKILL, SIGINT}) {
+    const pid_t child = fork();
+    if (child == 0) {
+      execl(CTRLSWEEP_BINARY, CTRLSWEEP_BINARY, "run", spec.c_str(), "--db", db.c_str(), "--quiet", nullptr);
+      _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(sig == SIGKILL ? 400 : 250));
+    kill(child, sig);
+    int status = 0;
+    waitpid(child, &status, 0);
+    if (sig == SIGKILL) {
+      EXPECT_TRUE(WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 0));
+    } else if (WIFEXITED(status)) {
+      EXPECT_TRUE(WEXITSTATUS(status) == 130 || WEXITSTATUS(status) == 0) << WEXITSTATUS(status);
+    }
+  }
+  const Output status = shell(ctrlsweep("status --db " + db));
+  EXPECT_EQ(status.code, 0) << status.text;
+  EXPECT_NE(status.text.find("kill-me"), std::string::npos);
+  const Output resumed = shell(ctrlsweep("run " + spec + " --db " + db + " --quiet"));
+  ASSERT_EQ(resumed.code, 0) << resumed.text;
+  EXPECT_EQ(shell(ctrlsweep("query --db " + db + " --format csv \"" + kMetrics + "\"")).text, expected);
+  const Output counts = shell(ctrlsweep("query --db " + db + " --format csv \"SELECT count(*), count(DISTINCT "
+                                        "point_index) FROM points\""));
+  EXPECT_EQ(counts.text, "count(*),count(DISTINCT point_index)\n202,202\n");
+  const Output again = shell(ctrlsweep("run " + spec + " --db " + db + " --json --quiet"));
+  EXPECT_NE(again.text.find("\"computed\": 0"), std::string::npos) << again.text;
+}
+
+TEST_F(SweepCommands, QueryRefusesWritesAndFormatsResults) {
+  const std::string spec = write("spec.toml", kSpec);
+  const std::string db = path("r.db");
+  ASSERT_EQ(shell(ctrlsweep("run " + spec + " --db " + db + " --quiet --shard 0/50")).code, 0);
+  for (const char* sql : {"DELETE FROM points", "DROP TABLE sweeps", "ATTACH DATABASE 'x.db' AS x",
+                          "PRAGMA journal_mode = DELETE"}) {
+    const Output r = shell(ctrlsweep("query --db " + db + " \"" + sql + "\""));
+    EXPECT_EQ(r.code, 2) << sql;
+    EXPECT_NE(r.text.find("query is read-only: refusing"), std::string::npos) << r.text;
+  }
+  const Output json = shell(ctrlsweep("query --db " + db + " --format json \"SELECT method, w_d FROM v_disturbance "
+                                      "ORDER BY w_d LIMIT 1\""));
+  EXPECT_EQ(json.text, "[\n  {\"method\":\"didf\",\"w_d\":60.0}\n]\n");
+  EXPECT_EQ(shell(ctrlsweep("query --db " + path("none.db") + " \"SELECT 1\"")).code, 2);
+}
+
+TEST_F(SweepCommands, ReadmeQueriesRunInTheSqliteShellAndPython) {
+  // A database with every family, then each ```sql block of the README.
+  const std::string db = path("readme.db");
+  const std::string specs = std::string(CTRLSWEEP_SOURCE_DIR) + "/sweeps/specs/";
+  for (const char* spec : {"demo_didf_frequency.toml", "demo_cra_cdm_orders.toml", "pendubot_table1.toml"}) {
+    const Output r = shell(ctrlsweep("run " + specs + spec + " --db " + db + " --quiet"));
+    ASSERT_EQ(r.code, 0) << spec << ": " << r.text;
+  }
+  const std::string readme = read(std::string(CTRLSWEEP_SOURCE_DIR) + "/README.md");
+  const std::regex block("```sql\n([\\s\\S]*?)```");
+  int queries = 0;
+  for (std::sregex_iterator it(readme.begin(), readme.end(), block), end; it != end; ++it) {
+    const std::string sql = (*it)[1].str();
+    const std::string file = write("q" + std::to_string(queries) + ".sql", sql);
+    const Output cli = shell("sqlite3 -bail " + db + " < " + file);
+    EXPECT_EQ(cli.code, 0) << sql << "\n" << cli.text;
+    EXPECT_EQ(cli.text.find("Error"), std::string::npos) << sql << "\n" << cli.text;
+    const Output py = shell("/usr/bin/python3 -c \"import sqlite3, sys; c = sqlite3.connect('file:" + db +
+                            "?mode=ro', uri=True); rows = c.execute(open('" + file +
+                            "').read()).fetchall(); print(len(rows)); sys.exit(0 if rows else 3)\"");
+    EXPECT_EQ(py.code, 0) << sql << "\n" << py.text;
+    ++queries;
+  }
+  EXPECT_GE(queries, 5);
+}
+
+}  // namespace
+}  // namespace ctrlsweep
