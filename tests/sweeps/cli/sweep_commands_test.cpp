@@ -106,8 +106,9 @@ TEST_F(SweepCommands, KilledAndInterruptedSweepsResumeToTheUninterruptedResult) 
   ASSERT_EQ(shell(ctrlsweep("run " + spec + " --db " + reference + " --quiet")).code, 0);
   const std::string expected = shell(ctrlsweep("query --db " + reference + " --format csv \"" + kMetrics + "\"")).text;
 
-  // SIGKILL after 0.4 s (points committed in batches of 0.5 s or fewer survive), then SIGINT.
-  for (int sig : {SIGKILL, SIGINT}) {
+  // SIGKILL after 0.4 s (points committed in batches of 0.5 s or fewer survive), then
+  // SIGINT and SIGTERM, which stop cleanly with exit 130.
+  for (int sig : {SIGKILL, SIGINT, SIGTERM}) {
     const pid_t child = fork();
     if (child == 0) {
       execl(CTRLSWEEP_BINARY, CTRLSWEEP_BINARY, "run", spec.c_str(), "--db", db.c_str(), "--quiet", nullptr);
@@ -134,6 +135,16 @@ TEST_F(SweepCommands, KilledAndInterruptedSweepsResumeToTheUninterruptedResult) 
   EXPECT_EQ(counts.text, "count(*),count(DISTINCT point_index)\n202,202\n");
   const Output again = shell(ctrlsweep("run " + spec + " --db " + db + " --json --quiet"));
   EXPECT_NE(again.text.find("\"computed\": 0"), std::string::npos) << again.text;
+
+  // Two shards in separate files, merged: the same results, once each.
+  const std::string a = path("a.db"), b = path("b.db"), merged = path("merged.db");
+  ASSERT_EQ(shell(ctrlsweep("run " + spec + " --db " + a + " --quiet --shard 0/2")).code, 0);
+  ASSERT_EQ(shell(ctrlsweep("run " + spec + " --db " + b + " --quiet --shard 1/2")).code, 0);
+  const Output merge = shell(ctrlsweep("merge --out " + merged + " " + a + " " + b + " " + a));
+  EXPECT_EQ(merge.code, 0) << merge.text;
+  EXPECT_NE(merge.text.find("202 points added, 101 already present"), std::string::npos) << merge.text;
+  EXPECT_EQ(shell(ctrlsweep("query --db " + merged + " --format csv \"" + kMetrics + "\"")).text, expected);
+  EXPECT_EQ(shell(ctrlsweep("run " + spec + " --db " + a + " --shard 2/2")).code, 2);
 }
 
 TEST_F(SweepCommands, QueryRefusesWritesAndFormatsResults) {
