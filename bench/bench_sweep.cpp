@@ -1,8 +1,10 @@
 // Sweep throughput against the thread count (SPEC 9): a whole `ctrlsweep run` — grid
 // expansion, evaluation on OpenMP threads, the single SQLite writer — into a fresh file
-// per iteration. Arguments: threads. Counters: points per second, the writer thread's
-// CPU time as a share of the wall time, and the mean evaluation time of one point.
-// Parallel efficiency at N threads = rate(N) / (N rate(1)).
+// per iteration. Arguments: threads, store (1: into SQLite; 0: results discarded, the
+// same sweep without storage). Counters: points per second, the writer thread's CPU
+// time as a share of the wall time, and the mean evaluation time of one point.
+// Parallel efficiency at N threads = rate(N) / (N rate(1)); what storage adds to the
+// wall time = time(store 1) / time(store 0) - 1.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -40,6 +42,7 @@ void run(benchmark::State& state, const char* text) {
   const std::string path = (std::filesystem::temp_directory_path() / "ctrlsweep_bench_sweep.db").string();
   RunOptions options;
   options.threads = static_cast<int>(state.range(0));
+  options.discard_results = state.range(1) == 0;
   double points = 0, storage_cpu = 0, wall = 0, evaluate = 0;
   for (auto _ : state) {
     state.PauseTiming();
@@ -52,7 +55,7 @@ void run(benchmark::State& state, const char* text) {
     evaluate += s.evaluate_seconds;
   }
   state.counters["points_per_s"] = benchmark::Counter(points, benchmark::Counter::kIsRate);
-  state.counters["storage_cpu_share"] = storage_cpu / wall;
+  state.counters["storage_cpu_share"] = wall > 0 ? storage_cpu / wall : 0.0;
   state.counters["us_per_point_eval"] = 1e6 * evaluate / points;
   for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(path + ext);
 }
@@ -60,8 +63,18 @@ void run(benchmark::State& state, const char* text) {
 void BM_SweepTransient(benchmark::State& state) { run(state, kTransient); }
 void BM_SweepDidf(benchmark::State& state) { run(state, kDisturbance); }
 
-BENCHMARK(BM_SweepTransient)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
-BENCHMARK(BM_SweepDidf)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_SweepTransient)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "store"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+BENCHMARK(BM_SweepDidf)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "store"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace ctrlsweep

@@ -37,6 +37,9 @@ class Statement {
   Statement& bind(int index, int value) { return bind(index, static_cast<std::int64_t>(value)); }
   Statement& bind(int index, std::string_view value);
   Statement& bind(int index, const char* value) { return bind(index, std::string_view(value)); }
+  // Text that stays alive and unchanged until the statement is reset: SQLite reads it in
+  // place instead of copying it.
+  Statement& bind_static(int index, std::string_view value);
 
   bool step();   // true while a row is available; throws on error
   void run();    // step() to completion, then reset()

@@ -86,7 +86,9 @@ ResultWriterSummary ResultWriter::close() {
 }
 
 void ResultWriter::insert(const StoredPoint& p) {
-  insert_point_.bind(1, sweep_id_).bind(2, p.index).bind(3, p.key).bind(4, p.method).bind(5, p.params_json);
+  // The point outlives both statements' execution: bind its text in place.
+  insert_point_.bind(1, sweep_id_).bind(2, p.index).bind_static(3, p.key).bind_static(4, p.method);
+  insert_point_.bind_static(5, p.params_json);
   insert_point_.run();
   if (db_.changes() == 0) {
     ++summary_.already_stored;
@@ -97,9 +99,9 @@ void ResultWriter::insert(const StoredPoint& p) {
     throw std::logic_error(fmt::format("point {}: {} result cells for {} columns", p.index, o.cells.size(),
                                        column_count_));
   }
-  insert_result_.bind(1, sweep_id_).bind(2, p.index).bind(3, o.status);
+  insert_result_.bind(1, sweep_id_).bind(2, p.index).bind_static(3, o.status);
   if (o.message.empty()) insert_result_.bind_null(4);
-  else insert_result_.bind(4, o.message);
+  else insert_result_.bind_static(4, o.message);
   insert_result_.bind(5, static_cast<std::int64_t>(o.steps)).bind(6, static_cast<std::int64_t>(o.rhs_evaluations));
   insert_result_.bind(7, p.wall_seconds);
   int index = 8;
@@ -109,6 +111,7 @@ void ResultWriter::insert(const StoredPoint& p) {
           using T = std::decay_t<decltype(v)>;
           if constexpr (std::is_same_v<T, std::monostate>) insert_result_.bind_null(index);
           else if constexpr (std::is_same_v<T, long long>) insert_result_.bind(index, static_cast<std::int64_t>(v));
+          else if constexpr (std::is_same_v<T, std::string>) insert_result_.bind_static(index, v);
           else insert_result_.bind(index, v);
         },
         cell);
@@ -118,7 +121,7 @@ void ResultWriter::insert(const StoredPoint& p) {
   for (std::size_t s = 0; s < o.trace.signals.size(); ++s) {
     for (std::size_t k = 0; k < o.trace.samples.size(); ++k) {
       const std::vector<double>& row = o.trace.samples[k];
-      insert_trace_.bind(1, sweep_id_).bind(2, p.index).bind(3, o.trace.signals[s]);
+      insert_trace_.bind(1, sweep_id_).bind(2, p.index).bind_static(3, o.trace.signals[s]);
       insert_trace_.bind(4, static_cast<std::int64_t>(k)).bind(5, row[0]);
       if (std::isnan(row[s + 1])) insert_trace_.bind_null(6);
       else insert_trace_.bind(6, row[s + 1]);

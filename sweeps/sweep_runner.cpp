@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <optional>
 #include <ostream>
 
 #include <fmt/format.h>
@@ -67,22 +68,28 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
   summary.total_points = grid.size();
   summary.threads = options.threads > 0 ? options.threads : omp_get_max_threads();
 
-  storage::Database db = storage::open_results_database(database_path);
-  storage::SweepDefinition definition;
-  definition.name = spec.name;
-  definition.scenario = std::string(scenario.name());
-  definition.family = std::string(to_string(scenario.family()));
-  definition.description = spec.description;
-  definition.spec_path = spec.path;
-  definition.spec_text = spec.text;
-  definition.spec_hash = spec_hash(spec);
-  definition.base_params = base_params_json(spec);
-  definition.grid = grid_json(spec);
-  definition.engine_version = std::string(kEngineVersion);
-  definition.total_points = grid.size();
-  const std::int64_t sweep_id = storage::register_sweep(db, definition, {host_name(), summary.threads});
-  const std::vector<bool> stored = storage::stored_points(db, sweep_id, grid.size());
-  const double elapsed_before = storage::sweep_elapsed_seconds(db, sweep_id);
+  std::optional<storage::Database> db;
+  std::int64_t sweep_id = 0;
+  std::vector<bool> stored(static_cast<std::size_t>(grid.size()), false);
+  double elapsed_before = 0.0;
+  if (!options.discard_results) {
+    db.emplace(storage::open_results_database(database_path));
+    storage::SweepDefinition definition;
+    definition.name = spec.name;
+    definition.scenario = std::string(scenario.name());
+    definition.family = std::string(to_string(scenario.family()));
+    definition.description = spec.description;
+    definition.spec_path = spec.path;
+    definition.spec_text = spec.text;
+    definition.spec_hash = spec_hash(spec);
+    definition.base_params = base_params_json(spec);
+    definition.grid = grid_json(spec);
+    definition.engine_version = std::string(kEngineVersion);
+    definition.total_points = grid.size();
+    sweep_id = storage::register_sweep(*db, definition, {host_name(), summary.threads});
+    stored = storage::stored_points(*db, sweep_id, grid.size());
+    elapsed_before = storage::sweep_elapsed_seconds(*db, sweep_id);
+  }
 
   const std::int64_t shard_count = options.shard_count, shard = options.shard_index;
   const std::int64_t shard_slots = (grid.size() + shard_count - 1 - shard) / shard_count;
@@ -102,10 +109,14 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
   writer_options.batch_seconds = options.batch_seconds;
   writer_options.elapsed_before = elapsed_before;
   if (progress) writer_options.tick = [&] { progress->update(computed.load(), failed.load()); };
-  storage::ResultWriter writer(std::move(db), sweep_id, scenario.family(), scenario.result_columns(), writer_options);
+  std::optional<storage::ResultWriter> writer;
+  if (db) writer.emplace(std::move(*db), sweep_id, scenario.family(), scenario.result_columns(), writer_options);
+  const auto deliver = [&](std::vector<storage::StoredPoint>&& points) {
+    if (writer) writer->push(std::move(points));
+  };
 
   const auto stop_requested = [&] {
-    return (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) || writer.failed();
+    return (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) || (writer && writer->failed());
   };
   std::atomic<bool> cut_short{false};
   double evaluate_seconds = 0.0;
@@ -144,14 +155,19 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
       computed.fetch_add(1, std::memory_order_relaxed);
       buffer.push_back(std::move(point));
       if (buffer.size() >= kHandOver || Clock::now() - last_push > std::chrono::milliseconds(200)) {
-        writer.push(std::move(buffer));
+        deliver(std::move(buffer));
         buffer.clear();
         last_push = Clock::now();
       }
     }
-    writer.push(std::move(buffer));
+    deliver(std::move(buffer));
   }
-  const storage::ResultWriterSummary written = writer.close();
+  storage::ResultWriterSummary written;
+  if (writer) {
+    written = writer->close();
+  } else {
+    written.inserted = computed.load();
+  }
   if (progress) progress->finish(computed.load(), failed.load());
 
   summary.computed = written.inserted;
@@ -164,9 +180,11 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
   summary.transactions = written.transactions;
   summary.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();
 
-  storage::Database end_db = storage::open_results_database(database_path);
-  storage::end_sweep_run(end_db, sweep_id, elapsed_before + summary.wall_seconds,
-                         summary.interrupted ? "interrupted" : "incomplete");
+  if (!options.discard_results) {
+    storage::Database end_db = storage::open_results_database(database_path);
+    storage::end_sweep_run(end_db, sweep_id, elapsed_before + summary.wall_seconds,
+                           summary.interrupted ? "interrupted" : "incomplete");
+  }
   return summary;
 }
 

@@ -28,6 +28,9 @@ struct RunOptions {
   const std::atomic<bool>* stop = nullptr;  // set by a signal: finish in-flight points, commit, return
   int batch_rows = 4096;
   double batch_seconds = 0.5;
+  // Benchmarks only: evaluate every point and store nothing (no file is opened), to
+  // measure what storage adds to a sweep's wall time.
+  bool discard_results = false;
 };
 
 struct RunSummary {
