@@ -24,6 +24,7 @@ include(cmake/ctrlsweep_warnings.cmake)
 
 add_subdirectory(engine)
 add_subdirectory(storage)
+add_subdirectory(reports)
 add_subdirectory(sweeps)
 
 if(CTRLSWEEP_BUILD_TESTS)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: install dependencies, build (release preset), run the demo sweeps into an
-# SQLite results file and print a summary from it.
-#   DEMO_DB   results file (default: out/demo.db); re-running resumes and adds nothing.
+# SQLite results file, print a summary from it and write its report.
+#   DEMO_DB      results file (default: out/demo.db); re-running resumes and adds nothing.
+#   DEMO_REPORT  report directory (default: demo-report beside the results file).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
@@ -10,7 +11,8 @@ cmake --build --preset release --target ctrlsweep
 db="${DEMO_DB:-out/demo.db}"
 mkdir -p "$(dirname "$db")"
 ctrlsweep=./build/release/ctrlsweep
-for spec in demo_didf_frequency demo_cra_cdm_orders pendubot_table1 didf_ex1_time_responses cra_theorem2_families; do
+for spec in demo_didf_frequency demo_cra_cdm_orders pendubot_table1 didf_ex1_time_responses cra_theorem1_family \
+            cra_theorem2_families didf_ex2_printed_gain; do
   "$ctrlsweep" run "sweeps/specs/$spec.toml" --db "$db"
 done
 
@@ -53,4 +55,8 @@ echo "== Pendubot (Table 1): gains and theta1 step metrics"
          round(overshoot_pct, 2) AS overshoot_pct, round(settling_time, 3) AS settling_time, round(peak_u, 3) AS peak_u
   FROM v_pendubot WHERE sweep = 'pendubot-table1' ORDER BY linearization DESC, design"
 echo
+report="${DEMO_REPORT:-$(dirname "$db")/demo-report}"
+"$ctrlsweep" report --db "$db" --out "$report"
+echo
 echo "Results: $db (open it with sqlite3, Python or ./build/release/ctrlsweep query; see README)"
+echo "Report:  $report/index.html"

@@ -23,9 +23,10 @@ add_library(ctrlsweep_cli
   cli/transient_report.cpp
   cli/disturbance_commands.cpp
   cli/sweep_commands.cpp
+  cli/report_command.cpp
 )
 target_include_directories(ctrlsweep_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ctrlsweep_cli PUBLIC ctrlsweep_sweeps ctrlsweep_engine CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(ctrlsweep_cli PUBLIC ctrlsweep_sweeps ctrlsweep_reports ctrlsweep_engine CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 ctrlsweep_set_warnings(ctrlsweep_cli)
 
 add_executable(ctrlsweep cli/main.cpp)

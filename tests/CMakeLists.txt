@@ -1,3 +1,4 @@
 add_subdirectory(engine)
 add_subdirectory(storage)
+add_subdirectory(reports)
 add_subdirectory(sweeps)

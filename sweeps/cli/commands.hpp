@@ -17,5 +17,6 @@ void add_disturbance_commands(CLI::App& app, std::ostream& out, int& exit_code);
 // run, status, query, merge. Progress goes to `err`; `exit_code` becomes 130 when a run
 // is interrupted.
 void add_sweep_commands(CLI::App& app, std::ostream& out, std::ostream& err, int& exit_code);
+void add_report_command(CLI::App& app, std::ostream& out);
 
 }  // namespace ctrlsweep::cli

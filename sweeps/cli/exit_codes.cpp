@@ -21,6 +21,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   int exit_code = kExitOk;
   add_disturbance_commands(app, out, exit_code);
   add_sweep_commands(app, out, err, exit_code);
+  add_report_command(app, out);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

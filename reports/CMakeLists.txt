@@ -1,0 +1,12 @@
+# ctrlsweep_reports: reports (HTML, Markdown, CSV, gnuplot figures, findings) from a
+# results database alone. Uses storage/ and engine/.
+add_library(ctrlsweep_reports
+  gnuplot_figure.cpp
+  report_data.cpp
+  sweep_figures.cpp
+  findings.cpp
+  report_writer.cpp
+)
+target_include_directories(ctrlsweep_reports PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ctrlsweep_reports PUBLIC ctrlsweep_storage nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+ctrlsweep_set_warnings(ctrlsweep_reports)

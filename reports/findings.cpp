@@ -1,0 +1,231 @@
+#include "reports/findings.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+namespace ctrlsweep::reports {
+namespace {
+
+using storage::Database;
+using storage::Statement;
+
+Finding not_tested(std::string claim, const std::string& spec) {
+  return {std::move(claim), "not tested",
+          fmt::format("No such sweep in this database; run sweeps/specs/{} into it.", spec)};
+}
+
+double value(const Statement& s, int c) { return s.is_null(c) ? NAN : s.column_double(c); }
+
+Finding theorem1(const Database& db) {
+  const std::string claim =
+      "Theorem 1: pulsatance scaling a'_i = k^(n-i) a_i gives y'(t) = y(kt): the overshoot is unchanged and "
+      "every time scales by 1/k.";
+  Statement s = db.prepare(
+      "SELECT base, k, overshoot_pct, rise_time, settling_time FROM v_transient WHERE design = 'scaled' AND "
+      "scaling = 'pulsatance' AND status = 'ok' ORDER BY base, k");
+  std::map<std::string, std::vector<std::array<double, 4>>> by_base;
+  while (s.step()) by_base[s.column_text(0)].push_back({value(s, 1), value(s, 2), value(s, 3), value(s, 4)});
+  if (by_base.empty()) return not_tested(claim, "cra_theorem1_family.toml");
+  double overshoot_spread = 0.0, time_error = 0.0;
+  int points = 0;
+  double k_min = INFINITY, k_max = -INFINITY;
+  for (const auto& [base, rows] : by_base) {
+    const auto& ref = rows.front();
+    for (const auto& r : rows) {
+      overshoot_spread = std::max(overshoot_spread, std::abs(r[1] - ref[1]));
+      time_error = std::max({time_error, std::abs(r[2] * r[0] / (ref[2] * ref[0]) - 1.0),
+                             std::abs(r[3] * r[0] / (ref[3] * ref[0]) - 1.0)});
+      k_min = std::min(k_min, r[0]);
+      k_max = std::max(k_max, r[0]);
+      ++points;
+    }
+  }
+  const bool holds = overshoot_spread < 1e-6 && time_error < 1e-6;
+  return {claim, holds ? "holds" : "fails",
+          fmt::format("{} points on {} polynomial(s), k in [{:.3g}, {:.3g}]: the overshoot varies by at most {:.2e} "
+                      "percentage points and k t_r, k t_s by at most {:.2e} relative.",
+                      points, by_base.size(), k_min, k_max, overshoot_spread, time_error)};
+}
+
+Finding theorem2(const Database& db) {
+  const std::string claim =
+      "Theorem 2: ratio scaling alpha'_i = k alpha_i (tau kept) makes the overshoot decrease as k grows.";
+  Statement s = db.prepare(
+      "SELECT base, k, overshoot_pct, status FROM v_transient WHERE design = 'scaled' AND scaling = 'ratio' "
+      "ORDER BY base, k");
+  std::map<std::string, std::vector<std::pair<double, double>>> by_base;
+  std::map<std::string, int> failed;
+  while (s.step()) {
+    if (s.column_text(3) != "ok") {
+      ++failed[s.column_text(0)];
+      continue;
+    }
+    by_base[s.column_text(0)].push_back({value(s, 1), value(s, 2)});
+  }
+  if (by_base.empty()) return not_tested(claim, "cra_theorem2_families.toml");
+  int holding = 0;
+  std::vector<std::string> parts;
+  for (const auto& [base, rows] : by_base) {
+    double first_increase = NAN;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      if (rows[i].second > rows[i - 1].second + 1e-9) {
+        first_increase = rows[i].first;
+        break;
+      }
+    }
+    const bool ok = std::isnan(first_increase);
+    holding += ok;
+    parts.push_back(fmt::format("{} {} for k in [{:.3g}, {:.3g}] (overshoot {:.3g} % -> {:.3g} %{}{})", base,
+                                ok ? "holds" : "fails", rows.front().first, rows.back().first, rows.front().second,
+                                rows.back().second, ok ? "" : fmt::format(", first rise at k = {:.3g}", first_increase),
+                                failed[base] ? fmt::format(", {} unstable point(s)", failed[base]) : ""));
+  }
+  const int n = static_cast<int>(by_base.size());
+  return {claim, holding == n ? "holds" : holding == 0 ? "fails" : "mixed",
+          fmt::format("Monotone on {}/{} example polynomial(s): {}.", holding, n, fmt::join(parts, "; "))};
+}
+
+Finding cra_vs_cdm(const Database& db) {
+  const std::string claim =
+      "CRA (alpha = 2.45) against CDM (standard form): CRA trades a slightly larger overshoot at low orders for "
+      "a faster response; both keep the overshoot small at every order.";
+  Statement s = db.prepare(
+      "SELECT \"order\", design, avg(overshoot_pct), avg(settling_time) FROM v_transient WHERE design IN ('cra', 'cdm') "
+      "AND status = 'ok' AND abs(tau - 1) < 1e-9 AND scaling = 'ratio' AND abs(k - 1) < 1e-12 GROUP BY 1, 2 ORDER BY 1, 2");
+  std::map<int, std::map<std::string, std::pair<double, double>>> by_order;
+  while (s.step()) by_order[static_cast<int>(s.column_int(0))][s.column_text(1)] = {value(s, 2), value(s, 3)};
+  std::vector<std::string> rows;
+  int cra_faster = 0, compared = 0;
+  double max_overshoot = 0.0;
+  for (const auto& [order, designs] : by_order) {
+    if (!designs.count("cra") || !designs.count("cdm")) continue;
+    const auto& a = designs.at("cra");
+    const auto& c = designs.at("cdm");
+    ++compared;
+    cra_faster += a.second < c.second;
+    max_overshoot = std::max({max_overshoot, a.first, c.first});
+    rows.push_back(fmt::format("n = {}: OS {:.3g} % vs {:.3g} %, Ts {:.3g} s vs {:.3g} s", order, a.first, c.first,
+                               a.second, c.second));
+  }
+  if (compared == 0) return not_tested(claim, "cra_vs_cdm_orders.toml");
+  return {claim, max_overshoot < 2.0 ? (cra_faster * 2 >= compared ? "holds" : "mixed") : "fails",
+          fmt::format("CRA settles faster at {}/{} orders; the largest overshoot of either is {:.3g} %. Per order "
+                      "(CRA vs CDM): {}.",
+                      cra_faster, compared, max_overshoot, fmt::join(rows, "; "))};
+}
+
+Finding pendubot_table(const Database& db) {
+  const std::string claim =
+      "Pendubot Table 1: TOP dominant K = [-10.20, -2.27, -14.07, -1.95], MID dominant K = [9.68, 1.63, 14.07, 1.94], "
+      "TOP cdm K = [-4.06, -1.15, -8.01, -0.96].";
+  const std::map<std::pair<std::string, std::string>, std::array<double, 4>> paper = {
+      {{"top", "dominant"}, {-10.20, -2.27, -14.07, -1.95}},
+      {{"mid", "dominant"}, {9.68, 1.63, 14.07, 1.94}},
+      {{"top", "cdm"}, {-4.06, -1.15, -8.01, -0.96}}};
+  Statement s = db.prepare("SELECT linearization, design, k1, k2, k3, k4 FROM v_pendubot WHERE status = 'ok' "
+                           "AND design IN ('dominant', 'cdm')");
+  double worst = 0.0;
+  int matched = 0;
+  while (s.step()) {
+    const auto it = paper.find({s.column_text(0), s.column_text(1)});
+    if (it == paper.end()) continue;
+    ++matched;
+    for (int i = 0; i < 4; ++i) worst = std::max(worst, std::abs(value(s, 2 + i) - it->second[i]));
+  }
+  if (matched == 0) return not_tested(claim, "pendubot_table1.toml");
+  return {claim, worst <= 0.011 ? "holds" : "fails",
+          fmt::format("{} stored gain vector(s) of these rows differ from the printed ones by at most {:.4f} (the "
+                      "paper prints 2 decimals, some truncated).",
+                      matched, worst)};
+}
+
+Finding didf_vs_adaptive(const Database& db) {
+  const std::string claim =
+      "DIDF with coefficients designed at w0 = 100 rad/s against adaptive cancellation across w_d = 50-150 rad/s "
+      "(Example 1).";
+  // The sweep with the most points spanning 50-150 rad/s; designed coefficients (math, l = 1).
+  const std::string where =
+      "scenario = 'didf_ex1' AND injection = 'subtract' AND profile = 'constant' AND "
+      "(method NOT IN ('didf', 'didf_averaged') OR (design = 'math' AND abs(l - 1) < 1e-12))";
+  const auto chosen = db.scalar_text(
+      "SELECT sweep FROM v_disturbance WHERE " + where +
+      " GROUP BY sweep HAVING min(w_d) <= 50 AND max(w_d) >= 150 AND count(DISTINCT method) > 1 ORDER BY count(*) DESC LIMIT 1");
+  if (!chosen) return not_tested(claim, "didf_ex1_frequency.toml");
+  Statement s = db.prepare(
+      "SELECT sweep, method, count(*), sum(status = 'ok'), avg(CASE WHEN status = 'ok' THEN attenuation_db END), "
+      "max(CASE WHEN status = 'ok' THEN attenuation_db END), min(w_d), max(w_d) FROM v_disturbance WHERE sweep = ? AND " +
+      where + " GROUP BY method ORDER BY 5");
+  s.bind(1, *chosen);
+  std::vector<std::string> parts;
+  while (s.step()) {
+    parts.push_back(fmt::format("{}: mean {:.1f} dB, worst {:.1f} dB ({} of {} points ok)", s.column_text(1),
+                                value(s, 4), value(s, 5), s.column_int(3), s.column_int(2)));
+  }
+  return {claim, "measured",
+          fmt::format("Sweep {}, attenuation relative to the uncompensated loop, best first: {}.", *chosen,
+                      fmt::join(parts, "; "))};
+}
+
+Finding injection_sign(const Database& db) {
+  const std::string claim =
+      "SPEC 4.2: the paper's simulations use u = v + d - u_d (subtract); its design equations assume + u_d (add), "
+      "under which the designed kp, kq = -2, -1 put the loop on the stability boundary (the disturbance resonates) "
+      "and the manual -100, -3 are unstable.";
+  Statement s = db.prepare(
+      "SELECT injection, kp, kq, status, residual_amplitude, baseline_amplitude FROM v_disturbance WHERE scenario = "
+      "'didf_ex1' AND method = 'didf' AND profile = 'constant' AND abs(w_d - 100) < 1e-9 AND abs(w0 - 100) < 1e-9 "
+      "AND abs(l - 1) < 1e-12 AND ((abs(kp + 2) < 1e-9 AND abs(kq + 1) < 1e-9) OR (abs(kp + 100) < 1e-9 AND "
+      "abs(kq + 3) < 1e-9)) GROUP BY injection, round(kp), round(kq) ORDER BY injection DESC, kp DESC");
+  std::vector<std::string> parts;
+  bool boundary = false, manual_unstable = false, subtract_helps = false;
+  while (s.step()) {
+    const std::string injection = s.column_text(0), status = s.column_text(3);
+    const double kp = value(s, 1), residual = value(s, 4), baseline = value(s, 5);
+    if (status == "ok") {
+      parts.push_back(fmt::format("{} ({:.0f}, {:.0f}): residual {:.4g} = {:.2f} x baseline", injection, kp, value(s, 2),
+                                  residual, residual / baseline));
+    } else {
+      parts.push_back(fmt::format("{} ({:.0f}, {:.0f}): {}", injection, kp, value(s, 2), status));
+    }
+    if (injection == "add" && kp == -2.0) boundary = status != "ok" || residual > 5.0 * baseline;
+    if (injection == "add" && kp == -100.0) manual_unstable = status != "ok";
+    if (injection == "subtract" && status == "ok" && residual < baseline) subtract_helps = true;
+  }
+  if (parts.empty()) return not_tested(claim, "didf_ex1_time_responses.toml");
+  return {claim, boundary && manual_unstable && subtract_helps ? "holds" : "fails",
+          fmt::format("Dithered DIDF at w_d = 100 rad/s, 1 s: {}.", fmt::join(parts, "; "))};
+}
+
+Finding ex2_nominal(const Database& db) {
+  const std::string claim =
+      "SPEC 4.4: with the printed kc = 50 the nominal loop of Example 2 is unstable (stable only for kc below about "
+      "11), so the scenario defaults to kc = 5.";
+  Statement s = db.prepare("SELECT kc, status, message FROM v_disturbance WHERE scenario = 'didf_ex2' AND method = 'none' "
+                           "GROUP BY kc ORDER BY kc");
+  std::vector<std::string> parts;
+  bool printed_unstable = false, default_stable = false;
+  while (s.step()) {
+    const double kc = value(s, 0);
+    const std::string status = s.column_text(1);
+    parts.push_back(status == "unstable_nominal" ? fmt::format("kc = {:.4g}: unstable_nominal ({})", kc, s.column_text(2))
+                                                 : fmt::format("kc = {:.4g}: {}", kc, status));
+    if (kc == 50.0) printed_unstable = status == "unstable_nominal";
+    if (kc == 5.0) default_stable = status == "ok";
+  }
+  if (parts.empty()) return not_tested(claim, "didf_ex2_printed_gain.toml");
+  return {claim, printed_unstable && default_stable ? "holds" : "fails", fmt::format("{}.", fmt::join(parts, "; "))};
+}
+
+}  // namespace
+
+std::vector<Finding> compute_findings(const Database& db) {
+  return {theorem1(db), theorem2(db), cra_vs_cdm(db), pendubot_table(db), didf_vs_adaptive(db), injection_sign(db),
+          ex2_nominal(db)};
+}
+
+}  // namespace ctrlsweep::reports

@@ -1,0 +1,21 @@
+#pragma once
+// The findings section: each claim of the two papers (and of SPEC 4.2/4.4) next to what
+// the database says, with numbers. Every sentence is computed from the stored results;
+// a claim whose sweep is not in the database says which shipped spec would test it.
+
+#include <string>
+#include <vector>
+
+#include "storage/database.hpp"
+
+namespace ctrlsweep::reports {
+
+struct Finding {
+  std::string claim;     // what the paper (or spec) states
+  std::string verdict;   // holds | fails | mixed | not tested
+  std::string evidence;  // what the data says, with numbers
+};
+
+std::vector<Finding> compute_findings(const storage::Database& db);
+
+}  // namespace ctrlsweep::reports

@@ -1,0 +1,46 @@
+#pragma once
+// GnuplotFigure: one figure of a report as data plus a gnuplot script. render() writes
+// NAME.dat (one gnuplot data block per series), NAME.gp (the script, which reads the
+// .dat beside it, so a user can restyle and re-run it with `gnuplot NAME.gp`) and, by
+// running gnuplot, NAME.svg. When gnuplot is absent or fails, the .dat and .gp are still
+// written and the result says why the SVG is missing.
+
+#include <string>
+#include <vector>
+
+namespace ctrlsweep::reports {
+
+struct Series {
+  std::string title;
+  // "lines", "points", "linespoints", "image" (x, y, z rows of a regular grid)
+  std::string style = "lines";
+  std::vector<std::vector<double>> rows;  // x, y (, z)
+  int point_type = 7;
+};
+
+struct GnuplotFigure {
+  std::string name;      // file stem: letters, digits, - _
+  std::string title;
+  std::string xlabel, ylabel, zlabel;
+  bool log_x = false, log_y = false;
+  bool equal_axes = false;  // pole maps, loci
+  std::vector<std::string> extra;  // additional gnuplot commands (arrows, labels, ranges)
+  std::vector<Series> series;
+  std::string caption;   // what the figure shows, for the report text
+};
+
+struct RenderedFigure {
+  std::string name;
+  std::string svg;      // file name of the SVG (empty when not rendered)
+  std::string reason;   // why not rendered
+  std::string caption;
+  std::string title;
+};
+
+// `gnuplot` is the program to run ("" disables rendering, e.g. when it is not installed).
+RenderedFigure render(const GnuplotFigure& figure, const std::string& directory, const std::string& gnuplot);
+
+// The gnuplot executable on PATH, or "" when there is none.
+std::string find_gnuplot();
+
+}  // namespace ctrlsweep::reports

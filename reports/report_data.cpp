@@ -1,0 +1,93 @@
+#include "reports/report_data.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "storage/sweep_store.hpp"
+
+namespace ctrlsweep::reports {
+
+std::vector<std::string> SweepInfo::numeric_axes() const {
+  std::vector<std::string> keys;
+  for (const auto& axis : grid["axes"]) {
+    bool numeric = !axis["values"].empty();
+    for (const auto& v : axis["values"]) numeric &= v.is_number();
+    if (numeric) keys.push_back(axis["key"].get<std::string>());
+  }
+  return keys;
+}
+
+std::vector<std::string> SweepInfo::text_axes() const {
+  std::vector<std::string> keys;
+  for (const auto& axis : grid["axes"]) {
+    bool numeric = !axis["values"].empty();
+    for (const auto& v : axis["values"]) numeric &= v.is_number();
+    if (!numeric) keys.push_back(axis["key"].get<std::string>());
+  }
+  return keys;
+}
+
+std::vector<SweepInfo> load_sweeps(const storage::Database& db) {
+  std::vector<SweepInfo> all;
+  const std::vector<storage::SweepProgress> progress = storage::sweep_progress(db);
+  storage::Statement s = db.prepare("SELECT id, name, scenario, family, description, status, grid FROM sweeps ORDER BY id");
+  while (s.step()) {
+    SweepInfo info;
+    info.id = s.column_int(0);
+    info.name = s.column_text(1);
+    info.scenario = s.column_text(2);
+    info.family = s.column_text(3);
+    info.description = s.column_text(4);
+    info.status = s.column_text(5);
+    info.grid = nlohmann::json::parse(s.column_text(6));
+    info.view = "v_" + info.family;
+    for (const auto& p : progress) {
+      if (p.name == info.name) {
+        info.total = p.total;
+        info.ok = p.ok;
+        info.failed = p.failed;
+      }
+    }
+    all.push_back(std::move(info));
+  }
+  return all;
+}
+
+std::vector<PointRow> load_points(const storage::Database& db, const SweepInfo& sweep,
+                                  const std::vector<std::string>& metrics) {
+  std::string columns;
+  for (const auto& m : metrics) columns += fmt::format(", r.\"{}\"", m);
+  storage::Statement s = db.prepare(fmt::format(
+      "SELECT p.point_index, p.method, r.status, p.params{} FROM points AS p JOIN results_{} AS r "
+      "ON r.sweep_id = p.sweep_id AND r.point_index = p.point_index WHERE p.sweep_id = ? ORDER BY p.point_index",
+      columns, sweep.family));
+  s.bind(1, sweep.id);
+  std::vector<PointRow> rows;
+  while (s.step()) {
+    PointRow row;
+    row.index = s.column_int(0);
+    row.method = s.column_text(1);
+    row.status = s.column_text(2);
+    row.grid = nlohmann::json::parse(s.column_text(3));
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      const int c = static_cast<int>(4 + m);
+      row.metrics.push_back(s.is_null(c) ? NAN : s.column_double(c));
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+std::string grid_label(const nlohmann::json& grid, const std::vector<std::string>& keys) {
+  std::string label;
+  for (const auto& k : keys) {
+    if (!grid.contains(k)) continue;
+    const auto& v = grid[k];
+    label += fmt::format("{}{}={}", label.empty() ? "" : ", ", k,
+                         v.is_string() ? v.get<std::string>() : v.is_number() ? fmt::format("{:.6g}", v.get<double>()) : v.dump());
+  }
+  return label;
+}
+
+}  // namespace ctrlsweep::reports

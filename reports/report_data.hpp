@@ -1,0 +1,42 @@
+#pragma once
+// What a report reads from a results database: each sweep's identity, progress and
+// grid, and its points (grid values, status and the requested metrics).
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "storage/database.hpp"
+
+namespace ctrlsweep::reports {
+
+struct SweepInfo {
+  std::int64_t id = 0;
+  std::string name, scenario, family, description, status, view;
+  std::int64_t total = 0, ok = 0, failed = 0;
+  nlohmann::json grid;  // sweeps.grid: method_parameter, methods, axes, dimensions
+  bool partial() const { return ok + failed < total; }
+  std::vector<std::string> numeric_axes() const;  // axes whose values are all numbers
+  std::vector<std::string> text_axes() const;
+};
+
+struct PointRow {
+  std::int64_t index = 0;
+  std::string method, status;
+  nlohmann::json grid;          // the point's grid values (method included)
+  std::vector<double> metrics;  // NaN for NULL
+};
+
+std::vector<SweepInfo> load_sweeps(const storage::Database& db);
+
+// Every stored point of the sweep with the given view columns as metrics.
+std::vector<PointRow> load_points(const storage::Database& db, const SweepInfo& sweep,
+                                  const std::vector<std::string>& metrics);
+
+// Compact label of grid values: "w_d=100, l=1" (the keys listed, in order).
+std::string grid_label(const nlohmann::json& grid, const std::vector<std::string>& keys);
+
+}  // namespace ctrlsweep::reports

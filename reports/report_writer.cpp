@@ -1,0 +1,198 @@
+#include "reports/report_writer.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "engine/input_error.hpp"
+#include "reports/findings.hpp"
+#include "reports/gnuplot_figure.hpp"
+#include "reports/report_data.hpp"
+#include "reports/sweep_figures.hpp"
+#include "storage/schema.hpp"
+#include "storage/sweep_store.hpp"
+
+namespace ctrlsweep::reports {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string html_escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string read_file(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// The SVG element itself, without the XML prolog and doctype, for inlining.
+std::string inline_svg(const fs::path& path) {
+  const std::string svg = read_file(path);
+  const auto start = svg.find("<svg");
+  return start == std::string::npos ? std::string() : svg.substr(start);
+}
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+// Every row of the sweep's family view, as CSV.
+void write_csv(const storage::Database& db, const SweepInfo& sweep, const fs::path& path) {
+  std::ofstream out(path);
+  storage::Statement s = db.prepare(fmt::format("SELECT * FROM {} WHERE sweep = ? ORDER BY point_index", sweep.view));
+  s.bind(1, sweep.name);
+  for (int c = 0; c < s.columns(); ++c) out << (c ? "," : "") << csv_field(s.column_name(c));
+  out << "\n";
+  while (s.step()) {
+    for (int c = 0; c < s.columns(); ++c) {
+      if (c) out << ',';
+      if (s.is_null(c)) continue;
+      out << (s.column_type(c) == 2 ? fmt::format("{:.17g}", s.column_double(c)) : csv_field(s.column_text(c)));
+    }
+    out << "\n";
+  }
+}
+
+struct SweepSection {
+  SweepInfo info;
+  std::vector<RenderedFigure> figures;
+  std::string csv;
+};
+
+std::string progress_line(const SweepInfo& s) {
+  return fmt::format("{} of {} points stored ({} ok, {} failed, {} pending); status {}{}", s.ok + s.failed, s.total,
+                     s.ok, s.failed, s.total - s.ok - s.failed, s.status,
+                     s.partial() ? " — PARTIAL: the figures and tables show only the stored points" : "");
+}
+
+}  // namespace
+
+ReportSummary write_report(const ReportOptions& options) {
+  const storage::Database db = storage::open_results_database_readonly(options.database);
+  std::vector<SweepInfo> sweeps = load_sweeps(db);
+  if (!options.sweep.empty()) {
+    std::erase_if(sweeps, [&](const SweepInfo& s) { return s.name != options.sweep; });
+    if (sweeps.empty()) throw InputError(fmt::format("--sweep: no sweep named '{}' in {}", options.sweep, options.database));
+  }
+  const fs::path dir(options.directory);
+  std::error_code ec;
+  fs::create_directories(dir / "figures", ec);
+  fs::create_directories(dir / "csv", ec);
+  if (ec) throw InputError(fmt::format("--out: cannot create '{}': {}", options.directory, ec.message()));
+  const std::string gnuplot = options.gnuplot == "none" ? "" : options.gnuplot.empty() ? find_gnuplot() : options.gnuplot;
+
+  ReportSummary summary;
+  std::vector<SweepSection> sections;
+  for (const SweepInfo& sweep : sweeps) {
+    SweepSection section{sweep, {}, "csv/" + sweep.name + ".csv"};
+    write_csv(db, sweep, dir / section.csv);
+    for (const GnuplotFigure& f : sweep_figures(db, sweep)) {
+      section.figures.push_back(render(f, (dir / "figures").string(), gnuplot));
+      ++(section.figures.back().svg.empty() ? summary.figures_missing : summary.figures);
+    }
+    sections.push_back(std::move(section));
+  }
+  const std::vector<Finding> findings = compute_findings(db);
+  summary.sweeps = static_cast<int>(sections.size());
+  summary.findings = static_cast<int>(findings.size());
+
+  const std::string generated = storage::utc_now();
+  std::ostringstream md, html;
+  md << "# ctrlsweep report\n\nDatabase: `" << options.database << "`, generated " << generated << ". "
+     << sections.size() << " sweep(s), " << summary.figures << " figure(s)"
+     << (summary.figures_missing ? fmt::format(", {} figure(s) not rendered", summary.figures_missing) : "") << ".\n\n";
+  html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>ctrlsweep report</title>\n"
+          "<style>body{font-family:Helvetica,Arial,sans-serif;max-width:1000px;margin:2em auto;color:#222}"
+          "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:4px 8px;text-align:left}"
+          "figure{margin:1.5em 0}figcaption{font-size:90%;color:#444}.partial{color:#a00;font-weight:bold}"
+          ".verdict{font-weight:bold}.missing{color:#a00}</style></head><body>\n"
+       << "<h1>ctrlsweep report</h1>\n<p>Database: <code>" << html_escape(options.database) << "</code>, generated "
+       << generated << ". " << sections.size() << " sweep(s), " << summary.figures << " figure(s)"
+       << (summary.figures_missing ? fmt::format(", {} figure(s) not rendered", summary.figures_missing) : "")
+       << ".</p>\n";
+
+  md << "## Findings\n\n| claim | verdict | what the data says |\n| --- | --- | --- |\n";
+  html << "<h2 id=\"findings\">Findings</h2>\n<table><tr><th>claim</th><th>verdict</th><th>what the data says</th></tr>\n";
+  for (const Finding& f : findings) {
+    md << "| " << f.claim << " | **" << f.verdict << "** | " << f.evidence << " |\n";
+    html << "<tr><td>" << html_escape(f.claim) << "</td><td class=\"verdict\">" << html_escape(f.verdict) << "</td><td>"
+         << html_escape(f.evidence) << "</td></tr>\n";
+  }
+  html << "</table>\n";
+  md << "\n## Sweeps\n\n| sweep | scenario | status | stored | ok | failed | total |\n| --- | --- | --- | --- | --- | --- | --- |\n";
+  html << "<h2>Sweeps</h2>\n<table><tr><th>sweep</th><th>scenario</th><th>status</th><th>ok</th><th>failed</th>"
+          "<th>total</th></tr>\n";
+  for (const auto& s : sections) {
+    const SweepInfo& i = s.info;
+    md << "| " << i.name << " | " << i.scenario << " | " << i.status << (i.partial() ? " (partial)" : "") << " | "
+       << i.ok + i.failed << " | " << i.ok << " | " << i.failed << " | " << i.total << " |\n";
+    html << "<tr><td><a href=\"#" << html_escape(i.name) << "\">" << html_escape(i.name) << "</a></td><td>"
+         << html_escape(i.scenario) << "</td><td" << (i.partial() ? " class=\"partial\"" : "") << ">"
+         << html_escape(i.status) << (i.partial() ? " (partial)" : "") << "</td><td>" << i.ok << "</td><td>"
+         << i.failed << "</td><td>" << i.total << "</td></tr>\n";
+  }
+  html << "</table>\n";
+  for (const auto& s : sections) {
+    const SweepInfo& i = s.info;
+    md << "\n## " << i.name << "\n\n" << i.description << "\n\n" << progress_line(i) << ". Data: [" << s.csv << "]("
+       << s.csv << ").\n";
+    html << "<h2 id=\"" << html_escape(i.name) << "\">" << html_escape(i.name) << "</h2>\n<p>"
+         << html_escape(i.description) << "</p>\n<p" << (i.partial() ? " class=\"partial\"" : "") << ">"
+         << html_escape(progress_line(i)) << ". Data: <a href=\"" << html_escape(s.csv) << "\">" << html_escape(s.csv)
+         << "</a>.</p>\n";
+    for (const RenderedFigure& f : s.figures) {
+      if (f.svg.empty()) {
+        md << "\n*Figure `" << f.name << "` not rendered: " << f.reason << ".*\n";
+        html << "<p class=\"missing\">Figure <code>" << html_escape(f.name) << "</code> not rendered: "
+             << html_escape(f.reason) << ".</p>\n";
+        continue;
+      }
+      md << "\n![" << f.title << "](figures/" << f.svg << ")\n\n" << f.caption << " (data: figures/" << f.name
+         << ".dat, script: figures/" << f.name << ".gp)\n";
+      html << "<figure id=\"" << html_escape(f.name) << "\">" << inline_svg(dir / "figures" / f.svg) << "<figcaption>"
+           << html_escape(f.caption)
+           << " Data: <code>figures/" << html_escape(f.name) << ".dat</code>, script: <code>figures/"
+           << html_escape(f.name) << ".gp</code>.</figcaption></figure>\n";
+    }
+  }
+  // A self-check a browser runs on load: every inline figure must have a drawn extent.
+  html << "<p id=\"render-check\">render check: not run (JavaScript is off)</p>\n<script>\n"
+          "(function () {\n"
+          "  var figures = document.querySelectorAll('figure > svg'), drawn = 0;\n"
+          "  for (var i = 0; i < figures.length; ++i) {\n"
+          "    var box = figures[i].getBBox();\n"
+          "    if (box.width > 0 && box.height > 0) ++drawn;\n"
+          "    else console.error('figure not rendered: ' + figures[i].parentNode.id);\n"
+          "  }\n"
+          "  document.getElementById('render-check').textContent =\n"
+          "      'render check: ' + drawn + ' of ' + figures.length + ' figures rendered';\n"
+          "})();\n</script>\n</body></html>\n";
+  summary.html = (dir / "index.html").string();
+  summary.markdown = (dir / "report.md").string();
+  std::ofstream(summary.html) << html.str();
+  std::ofstream(summary.markdown) << md.str();
+  return summary;
+}
+
+}  // namespace ctrlsweep::reports

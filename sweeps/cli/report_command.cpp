@@ -1,0 +1,27 @@
+// ctrlsweep report: HTML, Markdown and CSV from a results database.
+#include <memory>
+#include <ostream>
+
+#include <fmt/format.h>
+
+#include "reports/report_writer.hpp"
+#include "sweeps/cli/commands.hpp"
+
+namespace ctrlsweep::cli {
+
+void add_report_command(CLI::App& app, std::ostream& out) {
+  auto o = std::make_shared<reports::ReportOptions>();
+  CLI::App* cmd = app.add_subcommand("report", "write an HTML/Markdown/CSV report with figures and findings");
+  cmd->add_option("--db", o->database, "SQLite results database")->required();
+  cmd->add_option("--sweep", o->sweep, "only this sweep (default: all)");
+  cmd->add_option("--out", o->directory, "output directory (created if missing)")->required();
+  cmd->add_option("--gnuplot", o->gnuplot, "gnuplot program (default: from PATH; 'none': no figures)");
+  cmd->callback([o, &out] {
+    const reports::ReportSummary s = reports::write_report(*o);
+    out << fmt::format("report: {} sweep(s), {} figure(s){}, {} finding(s)\n  {}\n  {}\n", s.sweeps, s.figures,
+                       s.figures_missing ? fmt::format(" ({} not rendered: see the report)", s.figures_missing) : "",
+                       s.findings, s.html, s.markdown);
+  });
+}
+
+}  // namespace ctrlsweep::cli

@@ -1,0 +1,4 @@
+ctrlsweep_add_test(NAME report_writer_test SOURCES report_writer_test.cpp LIBS ctrlsweep_reports ctrlsweep_sweeps
+                   LABELS reports)
+target_compile_definitions(report_writer_test PRIVATE CTRLSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                      CTRLSWEEP_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")

@@ -1,0 +1,167 @@
+// Reports from a results database alone: findings computed from the data (change the
+// data, the sentence changes), figures with their .dat/.gp, partial sweeps marked, a
+// report without gnuplot, and the HTML loaded in headless Chromium with every figure
+// drawn, no console errors, and a screenshot left for inspection.
+#include "reports/report_writer.hpp"
+
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "reports/findings.hpp"
+#include "storage/schema.hpp"
+#include "sweeps/sweep_runner.hpp"
+
+namespace ctrlsweep::reports {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::string spec_path(const std::string& name) {
+  return std::string(CTRLSWEEP_SOURCE_DIR) + "/sweeps/specs/" + name + ".toml";
+}
+
+class ReportTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / "ctrlsweep_report_test";
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    db_ = (dir_ / "results.db").string();
+    RunOptions options;
+    options.threads = 2;
+    for (const char* spec : {"cra_theorem1_family", "cra_theorem2_families", "pendubot_table1", "demo_cra_cdm_orders",
+                             "didf_ex1_time_responses", "didf_ex2_printed_gain", "demo_didf_frequency"}) {
+      run_sweep(load_sweep_spec(spec_path(spec)), db_, options);
+    }
+    // A partial sweep: one shard of two.
+    options.shard_count = 2;
+    run_sweep(load_sweep_spec(spec_path("pendubot_k_scaling")), db_, options);
+  }
+  static const Finding& finding(const std::vector<Finding>& all, const std::string& start) {
+    for (const auto& f : all) {
+      if (f.claim.rfind(start, 0) == 0) return f;
+    }
+    static const Finding none{"", "missing", ""};
+    ADD_FAILURE() << "no finding starting " << start;
+    return none;
+  }
+  static fs::path dir_;
+  static std::string db_;
+};
+
+fs::path ReportTest::dir_;
+std::string ReportTest::db_;
+
+TEST_F(ReportTest, FindingsComeFromTheData) {
+  {
+    const storage::Database db = storage::open_results_database_readonly(db_);
+    const std::vector<Finding> all = compute_findings(db);
+    EXPECT_EQ(finding(all, "Theorem 1").verdict, "holds");
+    EXPECT_EQ(finding(all, "Theorem 2").verdict, "holds");
+    EXPECT_NE(finding(all, "Theorem 2").evidence.find("4/4"), std::string::npos) << finding(all, "Theorem 2").evidence;
+    EXPECT_EQ(finding(all, "Pendubot").verdict, "holds");
+    EXPECT_EQ(finding(all, "SPEC 4.2").verdict, "holds");
+    EXPECT_EQ(finding(all, "SPEC 4.4").verdict, "holds");
+    EXPECT_NE(finding(all, "SPEC 4.4").evidence.find("kc = 50: unstable_nominal"), std::string::npos);
+    EXPECT_NE(finding(all, "DIDF with").evidence.find("demo-didf-frequency"), std::string::npos);
+    EXPECT_EQ(finding(all, "CRA (alpha").verdict, "holds");
+  }
+  // Change the data: the sentences follow.
+  const std::string copy = (dir_ / "edited.db").string();
+  {
+    storage::Database source = storage::open_results_database(db_);
+    source.execute("PRAGMA wal_checkpoint(TRUNCATE)");
+  }
+  fs::copy_file(db_, copy, fs::copy_options::overwrite_existing);
+  {
+    storage::Database db = storage::open_results_database(copy);
+    db.execute("UPDATE results_pendubot SET k1 = k1 + 0.5 WHERE linearization = 'top' AND design = 'cdm'");
+    db.execute("UPDATE results_transient SET overshoot_pct = overshoot_pct + 3 WHERE design = 'scaled' AND "
+               "scaling = 'ratio' AND base = 'chebyshev7' AND abs(k - 2) < 1e-9");
+  }
+  const storage::Database db = storage::open_results_database_readonly(copy);
+  const std::vector<Finding> all = compute_findings(db);
+  EXPECT_EQ(finding(all, "Pendubot").verdict, "fails");
+  EXPECT_NE(finding(all, "Pendubot").evidence.find("0.4965"), std::string::npos) << finding(all, "Pendubot").evidence;
+  EXPECT_EQ(finding(all, "Theorem 2").verdict, "mixed");
+  EXPECT_NE(finding(all, "Theorem 2").evidence.find("chebyshev7 fails"), std::string::npos);
+  EXPECT_NE(finding(all, "Theorem 2").evidence.find("3/4"), std::string::npos);
+}
+
+TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
+  ReportOptions options{db_, "", (dir_ / "report").string(), ""};
+  const ReportSummary s = write_report(options);
+  EXPECT_EQ(s.sweeps, 8);
+  EXPECT_GT(s.figures, 15);
+  EXPECT_EQ(s.figures_missing, 0);
+  const std::string html = read(s.html);
+  const std::string md = read(s.markdown);
+  EXPECT_NE(html.find("<h2 id=\"findings\">Findings</h2>"), std::string::npos);
+  EXPECT_NE(html.find("PARTIAL"), std::string::npos);  // pendubot-k-scaling: one shard of two
+  EXPECT_NE(md.find("pendubot-k-scaling | pendubot | incomplete (partial) | 25 | 25 | 0 | 50"), std::string::npos);
+  for (const char* stem : {"demo-didf-frequency-attenuation_db-vs-w_d", "pendubot-table1-trace-theta1",
+                           "cra-theorem2-families-overshoot_pct-vs-k"}) {
+    for (const char* ext : {".svg", ".dat", ".gp"}) {
+      EXPECT_TRUE(fs::exists(dir_ / "report" / "figures" / (std::string(stem) + ext))) << stem << ext;
+    }
+    EXPECT_NE(md.find(std::string("figures/") + stem + ".svg"), std::string::npos);
+  }
+  // The CSV holds every stored point of its sweep.
+  const std::string csv = read(dir_ / "report" / "csv" / "demo-didf-frequency.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 106);
+  // Failed points are drawn, not dropped: the injection figure lists the diverged runs.
+  const std::string gp = read(dir_ / "report" / "figures" / "didf-ex1-time-responses-attenuation_db-vs-kp.gp");
+  EXPECT_NE(gp.find("diverged: 2 point(s)"), std::string::npos) << gp;
+}
+
+TEST_F(ReportTest, WithoutGnuplotTablesRemainAndMissingFiguresAreExplained) {
+  ReportOptions options{db_, "pendubot-table1", (dir_ / "plain").string(), "none"};
+  const ReportSummary s = write_report(options);
+  EXPECT_EQ(s.figures, 0);
+  EXPECT_GT(s.figures_missing, 0);
+  const std::string html = read(s.html);
+  EXPECT_NE(html.find("not rendered: gnuplot is not installed"), std::string::npos);
+  EXPECT_NE(html.find("<td>pendubot</td>"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir_ / "plain" / "figures" / "pendubot-table1-trace-u.gp"));
+  EXPECT_THROW(write_report({db_, "no-such-sweep", (dir_ / "x").string(), "none"}), InputError);
+}
+
+TEST_F(ReportTest, LoadsInHeadlessChromiumWithEveryFigureDrawn) {
+  const fs::path out = dir_ / "browser";
+  const ReportSummary s = write_report({db_, "", out.string(), ""});
+  ASSERT_GT(s.figures, 0);
+  const fs::path screenshot = fs::path(CTRLSWEEP_BINARY_DIR) / "report_screenshot.png";
+  fs::remove(screenshot);
+  const std::string url = "file://" + fs::absolute(out / "index.html").string();
+  const std::string flags = "--headless=new --no-sandbox --disable-gpu --hide-scrollbars --enable-logging=stderr "
+                            "--log-level=0 --window-size=1100,2400";
+  const std::string dom_file = (dir_ / "dom.html").string(), log_file = (dir_ / "chromium.log").string();
+  ASSERT_EQ(std::system(("chromium " + flags + " --dump-dom '" + url + "' > " + dom_file + " 2> " + log_file).c_str()), 0)
+      << read(log_file);
+  const std::string dom = read(dom_file);
+  EXPECT_NE(dom.find("render check: " + std::to_string(s.figures) + " of " + std::to_string(s.figures) +
+                     " figures rendered"),
+            std::string::npos)
+      << dom.substr(dom.find("render check"), 80);
+  const std::string log = read(log_file);
+  EXPECT_EQ(log.find(":CONSOLE"), std::string::npos) << log;
+  ASSERT_EQ(std::system(("chromium " + flags + " --screenshot=" + screenshot.string() + " '" + url + "' > /dev/null 2>&1").c_str()), 0);
+  ASSERT_TRUE(fs::exists(screenshot));
+  EXPECT_GT(fs::file_size(screenshot), 50'000u);  // a page of tables and plots, not a blank one
+}
+
+}  // namespace
+}  // namespace ctrlsweep::reports
