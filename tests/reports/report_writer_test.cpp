@@ -5,6 +5,7 @@
 #include "reports/report_writer.hpp"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -36,7 +37,8 @@ std::string spec_path(const std::string& name) {
 class ReportTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / "ctrlsweep_report_test";
+    // One directory per process: ctest runs each test of the suite in its own process.
+    dir_ = fs::temp_directory_path() / ("ctrlsweep_report_test_" + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     db_ = (dir_ / "results.db").string();
@@ -50,6 +52,7 @@ class ReportTest : public ::testing::Test {
     options.shard_count = 2;
     run_sweep(load_sweep_spec(spec_path("pendubot_k_scaling")), db_, options);
   }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
   static const Finding& finding(const std::vector<Finding>& all, const std::string& start) {
     for (const auto& f : all) {
       if (f.claim.rfind(start, 0) == 0) return f;
