@@ -4,6 +4,8 @@ add_library(ctrlsweep_reports
   gnuplot_figure.cpp
   report_data.cpp
   sweep_figures.cpp
+  design_figures.cpp
+  paper_references.cpp
   findings.cpp
   report_writer.cpp
 )

@@ -7,8 +7,10 @@
 #include <fmt/format.h>
 
 #include "engine/input_error.hpp"
+#include "reports/design_figures.hpp"
 #include "reports/findings.hpp"
 #include "reports/gnuplot_figure.hpp"
+#include "reports/paper_references.hpp"
 #include "reports/report_data.hpp"
 #include "reports/sweep_figures.hpp"
 #include "storage/schema.hpp"
@@ -107,7 +109,9 @@ ReportSummary write_report(const ReportOptions& options) {
   for (const SweepInfo& sweep : sweeps) {
     SweepSection section{sweep, {}, "csv/" + sweep.name + ".csv"};
     write_csv(db, sweep, dir / section.csv);
-    for (const GnuplotFigure& f : sweep_figures(db, sweep)) {
+    std::vector<GnuplotFigure> figures = sweep_figures(db, sweep);
+    for (auto& f : design_figures(db, sweep)) figures.push_back(std::move(f));
+    for (const GnuplotFigure& f : figures) {
       section.figures.push_back(render(f, (dir / "figures").string(), gnuplot));
       ++(section.figures.back().svg.empty() ? summary.figures_missing : summary.figures);
     }
@@ -155,10 +159,14 @@ ReportSummary write_report(const ReportOptions& options) {
   html << "</table>\n";
   for (const auto& s : sections) {
     const SweepInfo& i = s.info;
-    md << "\n## " << i.name << "\n\n" << i.description << "\n\n" << progress_line(i) << ". Data: [" << s.csv << "]("
-       << s.csv << ").\n";
+    const std::string reference = paper_reference(i.name);
+    md << "\n## " << i.name << "\n\n" << i.description << "\n\n";
+    if (!reference.empty()) md << "*Paper:* " << reference << "\n\n";
+    md << progress_line(i) << ". Data: [" << s.csv << "](" << s.csv << ").\n";
     html << "<h2 id=\"" << html_escape(i.name) << "\">" << html_escape(i.name) << "</h2>\n<p>"
-         << html_escape(i.description) << "</p>\n<p" << (i.partial() ? " class=\"partial\"" : "") << ">"
+         << html_escape(i.description) << "</p>\n";
+    if (!reference.empty()) html << "<p><em>Paper:</em> " << html_escape(reference) << "</p>\n";
+    html << "<p" << (i.partial() ? " class=\"partial\"" : "") << ">"
          << html_escape(progress_line(i)) << ". Data: <a href=\"" << html_escape(s.csv) << "\">" << html_escape(s.csv)
          << "</a>.</p>\n";
     for (const RenderedFigure& f : s.figures) {

@@ -122,10 +122,24 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
     for (const auto& v : a["values"]) lo = std::min(lo, v.get<double>()), hi = std::max(hi, v.get<double>());
   }
   f.log_x = lo > 0 && hi / lo > 50;
-  f.caption = fmt::format("{} {} against {}; {} ok, {} failed{}.", label.first,
+  // What this run shows: the extremes of the metric, where they occur.
+  const PointRow* best = nullptr;
+  const PointRow* worst = nullptr;
+  for (const auto& p : points) {
+    if (p.status != "ok" || !std::isfinite(p.metrics[metric])) continue;
+    if (!best || p.metrics[metric] < best->metrics[metric]) best = &p;
+    if (!worst || p.metrics[metric] > worst->metrics[metric]) worst = &p;
+  }
+  std::string extremes;
+  if (best) {
+    extremes = fmt::format(" Lowest {:.4g} ({}, {} = {:.4g}); highest {:.4g} ({}, {} = {:.4g}).", best->metrics[metric],
+                           best->method, axis, axis_value(*best, axis), worst->metrics[metric], worst->method, axis,
+                           axis_value(*worst, axis));
+  }
+  f.caption = fmt::format("{} {} against {}; {} ok, {} failed{}.{}", label.first,
                           aggregate ? "(mean and range over the other axes, per method)" : "of every stored point",
                           axis, sweep.ok, sweep.failed,
-                          failures.empty() ? "" : " (failed points are the crosses at the top)");
+                          failures.empty() ? "" : " (failed points are the crosses at the top)", extremes);
   return f;
 }
 

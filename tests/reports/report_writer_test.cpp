@@ -45,7 +45,9 @@ class ReportTest : public ::testing::Test {
     RunOptions options;
     options.threads = 2;
     for (const char* spec : {"cra_theorem1_family", "cra_theorem2_families", "pendubot_table1", "demo_cra_cdm_orders",
-                             "didf_ex1_time_responses", "didf_ex2_printed_gain", "demo_didf_frequency"}) {
+                             "didf_ex1_time_responses", "didf_ex2_printed_gain", "demo_didf_frequency",
+                             "didf_ex1_frequency", "didf_ex2_l_study", "didf_ex2_adaptive_comparison",
+                             "cra_vs_cdm_orders"}) {
       run_sweep(load_sweep_spec(spec_path(spec)), db_, options);
     }
     // A partial sweep: one shard of two.
@@ -79,7 +81,7 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
     EXPECT_EQ(finding(all, "SPEC 4.2").verdict, "holds");
     EXPECT_EQ(finding(all, "SPEC 4.4").verdict, "holds");
     EXPECT_NE(finding(all, "SPEC 4.4").evidence.find("kc = 50: unstable_nominal"), std::string::npos);
-    EXPECT_NE(finding(all, "DIDF with").evidence.find("demo-didf-frequency"), std::string::npos);
+    EXPECT_NE(finding(all, "DIDF with").evidence.find("Sweep didf-ex1-frequency"), std::string::npos);  // the largest
     EXPECT_EQ(finding(all, "CRA (alpha").verdict, "holds");
   }
   // Change the data: the sentences follow.
@@ -107,7 +109,7 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
 TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
   ReportOptions options{db_, "", (dir_ / "report").string(), ""};
   const ReportSummary s = write_report(options);
-  EXPECT_EQ(s.sweeps, 8);
+  EXPECT_EQ(s.sweeps, 12);
   EXPECT_GT(s.figures, 15);
   EXPECT_EQ(s.figures_missing, 0);
   const std::string html = read(s.html);
@@ -122,6 +124,33 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
     }
     EXPECT_NE(md.find(std::string("figures/") + stem + ".svg"), std::string::npos);
   }
+  // Every reproduced paper figure (SPEC 8) is there.
+  const std::vector<std::pair<std::string, std::string>> reproductions = {
+      {"DIDF Fig. 6-7", "didf-ex1-time-responses-trace-e"},
+      {"DIDF Fig. 6-7", "didf-ex1-time-responses-trace-c"},
+      {"DIDF Fig. 8-9", "didf-ex1-frequency-attenuation_db-vs-w_d"},
+      {"DIDF Fig. 8-9", "didf-ex1-frequency-residual_amplitude-vs-w_d"},
+      {"DIDF Fig. 9", "didf-ex2-l-study-nyquist"},
+      {"DIDF Fig. 10", "didf-ex2-l-study-root-locus-l"},
+      {"DIDF Fig. 11", "didf-ex2-l-study-residual_amplitude-vs-l"},
+      {"DIDF Fig. 12-13", "didf-ex2-adaptive-comparison-trace-e"},
+      {"DIDF Fig. 12-13", "didf-ex2-adaptive-comparison-trace-w_hat"},
+      {"CRA Fig. 1", "cra-theorem1-family-trace-y"},
+      {"CRA Fig. 3-11", "cra-theorem2-families-trace-y"},
+      {"CRA Fig. 3-11", "cra-theorem2-families-pole-map"},
+      {"CRA Fig. 3-11", "cra-theorem2-families-frequency-response"},
+      {"CRA Fig. 3-11", "cra-theorem2-families-overshoot_pct-vs-k"},
+      {"CRA Fig. 13-18", "pendubot-table1-trace-theta1"},
+      {"CRA Fig. 13-18", "pendubot-table1-trace-theta2"},
+      {"CRA Fig. 13-18", "pendubot-table1-trace-u"},
+      {"CRA Fig. 19", "pendubot-table1-coefficient-diagram"},
+      {"CRA vs CDM", "cra-vs-cdm-orders-settling_time-vs-order"},
+  };
+  for (const auto& [paper, stem] : reproductions) {
+    EXPECT_TRUE(fs::exists(dir_ / "report" / "figures" / (stem + ".svg"))) << paper << ": " << stem;
+    EXPECT_NE(html.find("<figure id=\"" + stem + "\">"), std::string::npos) << paper << ": " << stem;
+  }
+  EXPECT_NE(html.find("<em>Paper:</em> DIDF paper, Fig. 10-11"), std::string::npos);
   // The CSV holds every stored point of its sweep.
   const std::string csv = read(dir_ / "report" / "csv" / "demo-didf-frequency.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 106);

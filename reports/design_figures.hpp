@@ -1,0 +1,17 @@
+#pragma once
+// Figures recomputed with the engine from a sweep's stored parameters (the database
+// holds the designs, not every curve): the root locus in l and the Nyquist plot with the
+// -1/N locus for DIDF sweeps with an l axis (DIDF Fig. 9-10), and for transient and
+// Pendubot sweeps the pole map, the frequency responses and the coefficient diagram of
+// the stored closed-loop polynomials (CRA Fig. 3-11, 19).
+
+#include <vector>
+
+#include "reports/gnuplot_figure.hpp"
+#include "reports/report_data.hpp"
+
+namespace ctrlsweep::reports {
+
+std::vector<GnuplotFigure> design_figures(const storage::Database& db, const SweepInfo& sweep);
+
+}  // namespace ctrlsweep::reports
