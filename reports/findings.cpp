@@ -146,8 +146,8 @@ Finding pendubot_table(const Database& db) {
 
 Finding didf_vs_adaptive(const Database& db) {
   const std::string claim =
-      "DIDF with coefficients designed at w0 = 100 rad/s against adaptive cancellation across w_d = 50-150 rad/s "
-      "(Example 1).";
+      "DIDF with the coefficients designed at w0 = 100 rad/s (and the paper's manual -100, -3) against adaptive "
+      "cancellation across w_d = 50-150 rad/s (Example 1).";
   // The sweep with the most points spanning 50-150 rad/s; designed coefficients (math, l = 1).
   const std::string where =
       "scenario = 'didf_ex1' AND injection = 'subtract' AND profile = 'constant' AND "
@@ -166,9 +166,24 @@ Finding didf_vs_adaptive(const Database& db) {
     parts.push_back(fmt::format("{}: mean {:.1f} dB, worst {:.1f} dB ({} of {} points ok)", s.column_text(1),
                                 value(s, 4), value(s, 5), s.column_int(3), s.column_int(2)));
   }
+  // The manual coefficients over the same range, when a sweep has them.
+  Statement manual = db.prepare(
+      "SELECT sweep, method, count(*), sum(status = 'ok'), avg(CASE WHEN status = 'ok' THEN attenuation_db END), "
+      "max(CASE WHEN status = 'ok' THEN attenuation_db END) FROM v_disturbance WHERE scenario = 'didf_ex1' AND "
+      "injection = 'subtract' AND profile = 'constant' AND design = 'manual' AND abs(kp + 100) < 1e-9 AND "
+      "abs(kq + 3) < 1e-9 AND abs(l - 1) < 1e-12 GROUP BY sweep, method HAVING min(w_d) <= 50 AND max(w_d) >= 150 "
+      "ORDER BY 5");
+  std::vector<std::string> manual_parts;
+  while (manual.step()) {
+    manual_parts.push_back(fmt::format("{} (-100, -3): mean {:.1f} dB, worst {:.1f} dB ({} of {} points ok) [{}]",
+                                       manual.column_text(1), value(manual, 4), value(manual, 5), manual.column_int(3),
+                                       manual.column_int(2), manual.column_text(0)));
+  }
   return {claim, "measured",
-          fmt::format("Sweep {}, attenuation relative to the uncompensated loop, best first: {}.", *chosen,
-                      fmt::join(parts, "; "))};
+          fmt::format("Sweep {}, attenuation relative to the uncompensated loop, best first: {}.{}", *chosen,
+                      fmt::join(parts, "; "),
+                      manual_parts.empty() ? std::string(" (Manual coefficients: run sweeps/specs/didf_ex1_frequency_manual.toml.)")
+                                           : fmt::format(" Manual coefficients: {}.", fmt::join(manual_parts, "; ")))};
 }
 
 Finding injection_sign(const Database& db) {

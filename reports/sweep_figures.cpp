@@ -198,8 +198,17 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
     f.title = fmt::format("{}: {}(t)", sweep.name, signal);
     f.xlabel = "t (s)";
     f.ylabel = signal;
+    // What this run shows: the largest |signal| and where it occurs.
+    double peak = 0.0, peak_t = 0.0;
+    std::string peak_of;
+    for (const auto& [point, one] : series) {
+      for (const auto& row : one.rows) {
+        if (std::isfinite(row[1]) && std::abs(row[1]) > peak) peak = std::abs(row[1]), peak_t = row[0], peak_of = one.title;
+      }
+    }
     for (auto& [point, one] : series) f.series.push_back(std::move(one));
-    f.caption = fmt::format("Stored time series of {} ({} point(s) shown).", signal, f.series.size());
+    f.caption = fmt::format("Stored time series of {} ({} point(s) shown); the largest |{}| is {:.4g} at t = {:.4g} s ({}).",
+                            signal, f.series.size(), signal, peak, peak_t, peak_of);
     figures.push_back(std::move(f));
   }
   return figures;

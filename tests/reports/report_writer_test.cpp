@@ -46,7 +46,7 @@ class ReportTest : public ::testing::Test {
     options.threads = 2;
     for (const char* spec : {"cra_theorem1_family", "cra_theorem2_families", "pendubot_table1", "demo_cra_cdm_orders",
                              "didf_ex1_time_responses", "didf_ex2_printed_gain", "demo_didf_frequency",
-                             "didf_ex1_frequency", "didf_ex2_l_study", "didf_ex2_adaptive_comparison",
+                             "didf_ex1_frequency", "didf_ex1_frequency_manual", "didf_ex2_l_study", "didf_ex2_adaptive_comparison",
                              "cra_vs_cdm_orders"}) {
       run_sweep(load_sweep_spec(spec_path(spec)), db_, options);
     }
@@ -82,6 +82,8 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
     EXPECT_EQ(finding(all, "SPEC 4.4").verdict, "holds");
     EXPECT_NE(finding(all, "SPEC 4.4").evidence.find("kc = 50: unstable_nominal"), std::string::npos);
     EXPECT_NE(finding(all, "DIDF with").evidence.find("Sweep didf-ex1-frequency"), std::string::npos);  // the largest
+    EXPECT_NE(finding(all, "DIDF with").evidence.find("didf (-100, -3): mean -28"), std::string::npos)
+        << finding(all, "DIDF with").evidence;
     EXPECT_EQ(finding(all, "CRA (alpha").verdict, "holds");
   }
   // Change the data: the sentences follow.
@@ -109,7 +111,7 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
 TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
   ReportOptions options{db_, "", (dir_ / "report").string(), ""};
   const ReportSummary s = write_report(options);
-  EXPECT_EQ(s.sweeps, 12);
+  EXPECT_EQ(s.sweeps, 13);
   EXPECT_GT(s.figures, 15);
   EXPECT_EQ(s.figures_missing, 0);
   const std::string html = read(s.html);
