@@ -18,14 +18,6 @@ namespace {
 using Complex = std::complex<double>;
 constexpr std::size_t kMaxCurves = 12;
 
-std::string stem(const std::string& sweep, const std::string& what) {
-  std::string s = sweep + "-" + what;
-  for (char& c : s) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
-  }
-  return s;
-}
-
 std::vector<double> logspace(double lo, double hi, int n) {
   std::vector<double> v(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) v[static_cast<std::size_t>(i)] = lo * std::pow(hi / lo, static_cast<double>(i) / (n - 1));
@@ -58,7 +50,7 @@ std::vector<GnuplotFigure> didf_locus(const storage::Database& db, const SweepIn
   const disturbance::RootLocusResult locus = disturbance::didf_root_locus(loop, kp, kq, w0, injection, shifter, grid);
 
   GnuplotFigure f;
-  f.name = stem(sweep.name, "root-locus-l");
+  f.name = figure_stem(sweep.name, "root-locus-l");
   f.title = fmt::format("{}: root locus in l (kp = {:.5g}, kq = {:.5g}, {})", sweep.name, kp, kq, s.column_text(3));
   f.xlabel = "Re s";
   f.ylabel = "Im s";
@@ -79,7 +71,7 @@ std::vector<GnuplotFigure> didf_locus(const storage::Database& db, const SweepIn
   figures.push_back(f);
 
   GnuplotFigure n;
-  n.name = stem(sweep.name, "nyquist");
+  n.name = figure_stem(sweep.name, "nyquist");
   n.title = fmt::format("{}: Nyquist plot of G_n = K G and -1/N(l)", sweep.name);
   n.xlabel = "Re";
   n.ylabel = "Im";
@@ -129,17 +121,17 @@ std::vector<GnuplotFigure> polynomial_figures(const storage::Database& db, const
   std::vector<GnuplotFigure> figures;
   if (polys.empty()) return figures;
   GnuplotFigure poles, freq, cdm;
-  poles.name = stem(sweep.name, "pole-map");
+  poles.name = figure_stem(sweep.name, "pole-map");
   poles.title = fmt::format("{}: closed-loop poles", sweep.name);
   poles.xlabel = "Re s";
   poles.ylabel = "Im s";
   poles.extra = {"set xzeroaxis lt -1", "set yzeroaxis lt -1"};
-  freq.name = stem(sweep.name, "frequency-response");
+  freq.name = figure_stem(sweep.name, "frequency-response");
   freq.title = fmt::format("{}: |G(jw)|, G = a_0 / P(s)", sweep.name);
   freq.xlabel = "w (rad/s)";
   freq.ylabel = "|G(jw)| (dB)";
   freq.log_x = true;
-  cdm.name = stem(sweep.name, "coefficient-diagram");
+  cdm.name = figure_stem(sweep.name, "coefficient-diagram");
   cdm.title = fmt::format("{}: coefficient diagram", sweep.name);
   cdm.xlabel = "i (power of s)";
   cdm.ylabel = "log10 a_i";

@@ -27,6 +27,14 @@ std::string number(double x) {
 
 }  // namespace
 
+std::string figure_stem(const std::string& sweep, const std::string& what) {
+  std::string s = sweep + "-" + what;
+  for (char& c : s) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  }
+  return s;
+}
+
 std::string find_gnuplot() {
   const char* path = std::getenv("PATH");
   if (path == nullptr) return "";

@@ -40,6 +40,9 @@ struct RenderedFigure {
 // `gnuplot` is the program to run ("" disables rendering, e.g. when it is not installed).
 RenderedFigure render(const GnuplotFigure& figure, const std::string& directory, const std::string& gnuplot);
 
+// A figure's file stem: "SWEEP-WHAT" with anything but letters, digits, - and _ made _.
+std::string figure_stem(const std::string& sweep, const std::string& what);
+
 // The gnuplot executable on PATH, or "" when there is none.
 std::string find_gnuplot();
 

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "engine/input_error.hpp"
+#include "reports/csv_field.hpp"
 #include "reports/design_figures.hpp"
 #include "reports/findings.hpp"
 #include "reports/gnuplot_figure.hpp"
@@ -47,16 +48,6 @@ std::string inline_svg(const fs::path& path) {
   const std::string svg = read_file(path);
   const auto start = svg.find("<svg");
   return start == std::string::npos ? std::string() : svg.substr(start);
-}
-
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  return quoted + "\"";
 }
 
 // Every row of the sweep's family view, as CSV.

@@ -15,14 +15,6 @@ constexpr std::size_t kMaxSeries = 12;
 // range (min, max) at each axis value instead of every point.
 constexpr std::size_t kMaxScatter = 5000;
 
-std::string stem(const std::string& sweep, const std::string& what) {
-  std::string s = sweep + "-" + what;
-  for (char& c : s) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
-  }
-  return s;
-}
-
 double axis_value(const PointRow& p, const std::string& key) {
   return p.grid.contains(key) && p.grid[key].is_number() ? p.grid[key].get<double>() : NAN;
 }
@@ -30,7 +22,7 @@ double axis_value(const PointRow& p, const std::string& key) {
 GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>& points, std::size_t metric,
                              const std::pair<std::string, std::string>& label, const std::string& axis) {
   GnuplotFigure f;
-  f.name = stem(sweep.name, label.first + "-vs-" + axis);
+  f.name = figure_stem(sweep.name, label.first + "-vs-" + axis);
   f.title = fmt::format("{}: {} vs {}", sweep.name, label.first, axis);
   f.xlabel = axis;
   f.ylabel = label.second;
@@ -147,7 +139,7 @@ GnuplotFigure heat_map(const SweepInfo& sweep, const std::vector<PointRow>& poin
                        const std::pair<std::string, std::string>& label, const std::string& x_axis,
                        const std::string& y_axis) {
   GnuplotFigure f;
-  f.name = stem(sweep.name, label.first + "-map-" + method);
+  f.name = figure_stem(sweep.name, label.first + "-map-" + method);
   f.title = fmt::format("{}: {} over ({}, {}), {}", sweep.name, label.first, x_axis, y_axis, method);
   f.xlabel = x_axis;
   f.ylabel = y_axis;
@@ -175,41 +167,70 @@ GnuplotFigure heat_map(const SweepInfo& sweep, const std::vector<PointRow>& poin
   return f;
 }
 
+// One figure per signal, and per combination of the sweep's text axes (e.g. one per base
+// polynomial or injection sign) when there are few, so that a diverging run does not
+// flatten the others and each family of step responses has its own plot.
 std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const SweepInfo& sweep) {
-  std::map<std::string, std::map<std::int64_t, Series>> by_signal;
+  constexpr std::size_t kMaxCurves = 24, kMaxGroups = 8;
+  struct Curve {
+    std::string label, group;
+    std::vector<std::vector<double>> rows;
+  };
+  std::map<std::string, std::map<std::int64_t, Curve>> by_signal;  // signal -> point -> curve
   storage::Statement s = db.prepare("SELECT t.point_index, t.signal, t.t, t.value, p.params FROM traces AS t JOIN points AS p "
                                     "ON p.sweep_id = t.sweep_id AND p.point_index = t.point_index WHERE t.sweep_id = ? "
                                     "ORDER BY t.signal, t.point_index, t.sample");
   s.bind(1, sweep.id);
-  std::vector<std::string> keys = {std::string(sweep.grid["method_parameter"])};
-  for (const auto& a : sweep.grid["axes"]) keys.push_back(a["key"]);
+  const std::vector<std::string> group_keys = sweep.text_axes();
+  std::vector<std::string> label_keys = {std::string(sweep.grid["method_parameter"])};
+  for (const auto& a : sweep.grid["axes"]) {
+    if (std::find(group_keys.begin(), group_keys.end(), a["key"].get<std::string>()) == group_keys.end()) {
+      label_keys.push_back(a["key"]);
+    }
+  }
   while (s.step()) {
-    const std::int64_t point = s.column_int(0);
-    auto& signal = by_signal[s.column_text(1)];
-    if (!signal.count(point) && signal.size() >= kMaxSeries) continue;
-    Series& series = signal[point];
-    if (series.title.empty()) series.title = grid_label(nlohmann::json::parse(s.column_text(4)), keys);
-    series.rows.push_back({s.column_double(2), s.is_null(3) ? NAN : s.column_double(3)});
+    Curve& curve = by_signal[s.column_text(1)][s.column_int(0)];
+    if (curve.rows.empty()) {
+      const nlohmann::json grid = nlohmann::json::parse(s.column_text(4));
+      curve.label = grid_label(grid, label_keys);
+      curve.group = grid_label(grid, group_keys);
+    }
+    curve.rows.push_back({s.column_double(2), s.is_null(3) ? NAN : s.column_double(3)});
   }
   std::vector<GnuplotFigure> figures;
-  for (auto& [signal, series] : by_signal) {
-    GnuplotFigure f;
-    f.name = stem(sweep.name, "trace-" + signal);
-    f.title = fmt::format("{}: {}(t)", sweep.name, signal);
-    f.xlabel = "t (s)";
-    f.ylabel = signal;
-    // What this run shows: the largest |signal| and where it occurs.
-    double peak = 0.0, peak_t = 0.0;
-    std::string peak_of;
-    for (const auto& [point, one] : series) {
-      for (const auto& row : one.rows) {
-        if (std::isfinite(row[1]) && std::abs(row[1]) > peak) peak = std::abs(row[1]), peak_t = row[0], peak_of = one.title;
-      }
+  for (auto& [signal, curves] : by_signal) {
+    std::map<std::string, std::vector<Curve*>> groups;
+    for (auto& [point, curve] : curves) {
+      // A signal a method does not have (w_hat without adaptation) is all NaN: leave it out.
+      const bool any = std::any_of(curve.rows.begin(), curve.rows.end(), [](const auto& r) { return std::isfinite(r[1]); });
+      if (any) groups[curve.group].push_back(&curve);
     }
-    for (auto& [point, one] : series) f.series.push_back(std::move(one));
-    f.caption = fmt::format("Stored time series of {} ({} point(s) shown); the largest |{}| is {:.4g} at t = {:.4g} s ({}).",
-                            signal, f.series.size(), signal, peak, peak_t, peak_of);
-    figures.push_back(std::move(f));
+    if (groups.size() > kMaxGroups) {
+      std::vector<Curve*> all;
+      for (auto& [g, members] : groups) all.insert(all.end(), members.begin(), members.end());
+      groups = {{"", all}};
+    }
+    for (auto& [group, members] : groups) {
+      GnuplotFigure f;
+      f.name = figure_stem(sweep.name, "trace-" + signal + (groups.size() > 1 ? "-" + group : ""));
+      f.title = fmt::format("{}: {}(t){}", sweep.name, signal, group.empty() ? "" : " (" + group + ")");
+      f.xlabel = "t (s)";
+      f.ylabel = signal;
+      // At most kMaxCurves, evenly spread (first and last kept).
+      const std::size_t n = members.size(), shown = std::min(n, kMaxCurves);
+      double peak = 0.0, peak_t = 0.0;
+      std::string peak_of;
+      for (std::size_t k = 0; k < shown; ++k) {
+        const Curve& c = *members[shown == 1 ? 0 : k * (n - 1) / (shown - 1)];
+        for (const auto& row : c.rows) {
+          if (std::isfinite(row[1]) && std::abs(row[1]) > peak) peak = std::abs(row[1]), peak_t = row[0], peak_of = c.label;
+        }
+        f.series.push_back(Series{c.label, "lines", c.rows, 7});
+      }
+      f.caption = fmt::format("Stored time series of {}{} ({} of {} point(s)); the largest |{}| is {:.4g} at t = {:.4g} s ({}).",
+                              signal, group.empty() ? "" : " for " + group, shown, n, signal, peak, peak_t, peak_of);
+      figures.push_back(std::move(f));
+    }
   }
   return figures;
 }

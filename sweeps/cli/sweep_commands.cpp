@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "engine/input_error.hpp"
+#include "reports/csv_field.hpp"
 #include "engine/parameter_schema.hpp"
 #include "storage/merge.hpp"
 #include "storage/read_only_query.hpp"
@@ -182,16 +183,6 @@ std::string cell_text(const storage::QueryCell& cell, bool compact) {
       cell);
 }
 
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) {
-    if (c == '"') quoted += '"';
-    quoted += c;
-  }
-  return quoted + "\"";
-}
-
 class TableSink final : public storage::RowSink {
  public:
   explicit TableSink(std::ostream& out) : out_(out) {}
@@ -221,7 +212,7 @@ class CsvSink final : public storage::RowSink {
 
  private:
   void write(const std::vector<std::string>& fields) {
-    for (std::size_t i = 0; i < fields.size(); ++i) out_ << (i ? "," : "") << csv_field(fields[i]);
+    for (std::size_t i = 0; i < fields.size(); ++i) out_ << (i ? "," : "") << reports::csv_field(fields[i]);
     out_ << "\n";
   }
   std::ostream& out_;

@@ -119,7 +119,7 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
   EXPECT_NE(html.find("<h2 id=\"findings\">Findings</h2>"), std::string::npos);
   EXPECT_NE(html.find("PARTIAL"), std::string::npos);  // pendubot-k-scaling: one shard of two
   EXPECT_NE(md.find("pendubot-k-scaling | pendubot | incomplete (partial) | 25 | 25 | 0 | 50"), std::string::npos);
-  for (const char* stem : {"demo-didf-frequency-attenuation_db-vs-w_d", "pendubot-table1-trace-theta1",
+  for (const char* stem : {"demo-didf-frequency-attenuation_db-vs-w_d", "pendubot-table1-trace-theta1-linearization_top",
                            "cra-theorem2-families-overshoot_pct-vs-k"}) {
     for (const char* ext : {".svg", ".dat", ".gp"}) {
       EXPECT_TRUE(fs::exists(dir_ / "report" / "figures" / (std::string(stem) + ext))) << stem << ext;
@@ -128,8 +128,8 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
   }
   // Every reproduced paper figure (SPEC 8) is there.
   const std::vector<std::pair<std::string, std::string>> reproductions = {
-      {"DIDF Fig. 6-7", "didf-ex1-time-responses-trace-e"},
-      {"DIDF Fig. 6-7", "didf-ex1-time-responses-trace-c"},
+      {"DIDF Fig. 6-7", "didf-ex1-time-responses-trace-e-injection_subtract"},
+      {"DIDF Fig. 6-7", "didf-ex1-time-responses-trace-c-injection_subtract"},
       {"DIDF Fig. 8-9", "didf-ex1-frequency-attenuation_db-vs-w_d"},
       {"DIDF Fig. 8-9", "didf-ex1-frequency-residual_amplitude-vs-w_d"},
       {"DIDF Fig. 9", "didf-ex2-l-study-nyquist"},
@@ -138,13 +138,15 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
       {"DIDF Fig. 12-13", "didf-ex2-adaptive-comparison-trace-e"},
       {"DIDF Fig. 12-13", "didf-ex2-adaptive-comparison-trace-w_hat"},
       {"CRA Fig. 1", "cra-theorem1-family-trace-y"},
-      {"CRA Fig. 3-11", "cra-theorem2-families-trace-y"},
+      {"CRA Fig. 3-11", "cra-theorem2-families-trace-y-base_butterworth6"},
+      {"CRA Fig. 3-11", "cra-theorem2-families-trace-y-base_chebyshev7"},
+      {"CRA Fig. 3-11", "cra-theorem2-families-trace-y-base_arbitrary5"},
       {"CRA Fig. 3-11", "cra-theorem2-families-pole-map"},
       {"CRA Fig. 3-11", "cra-theorem2-families-frequency-response"},
       {"CRA Fig. 3-11", "cra-theorem2-families-overshoot_pct-vs-k"},
-      {"CRA Fig. 13-18", "pendubot-table1-trace-theta1"},
-      {"CRA Fig. 13-18", "pendubot-table1-trace-theta2"},
-      {"CRA Fig. 13-18", "pendubot-table1-trace-u"},
+      {"CRA Fig. 13-18", "pendubot-table1-trace-theta1-linearization_top"},
+      {"CRA Fig. 13-18", "pendubot-table1-trace-theta2-linearization_mid"},
+      {"CRA Fig. 13-18", "pendubot-table1-trace-u-linearization_top"},
       {"CRA Fig. 19", "pendubot-table1-coefficient-diagram"},
       {"CRA vs CDM", "cra-vs-cdm-orders-settling_time-vs-order"},
   };
@@ -169,7 +171,7 @@ TEST_F(ReportTest, WithoutGnuplotTablesRemainAndMissingFiguresAreExplained) {
   const std::string html = read(s.html);
   EXPECT_NE(html.find("not rendered: gnuplot is not installed"), std::string::npos);
   EXPECT_NE(html.find("<td>pendubot</td>"), std::string::npos);
-  EXPECT_TRUE(fs::exists(dir_ / "plain" / "figures" / "pendubot-table1-trace-u.gp"));
+  EXPECT_TRUE(fs::exists(dir_ / "plain" / "figures" / "pendubot-table1-trace-u-linearization_mid.gp"));
   EXPECT_THROW(write_report({db_, "no-such-sweep", (dir_ / "x").string(), "none"}), InputError);
 }
 
