@@ -16,6 +16,10 @@ std::string paper_reference(const std::string& sweep_name) {
        "frequency moves over 50-150 rad/s, against adaptive cancellation (this project's stand-ins for Bodson & "
        "Douglas 1997)."},
       {"demo-didf-frequency", "A coarse version of DIDF Fig. 8-9 (21 frequencies)."},
+      {"didf-ex1-low-high-frequency",
+       "DIDF paper, Fig. 8 (low frequency) and Fig. 9 (high frequency): the error when the disturbance frequency "
+       "differs from the design frequency, DIDF against the adaptive method."},
+      {"didf-ex1-frequency-manual", "DIDF Fig. 8-9 over 50-150 rad/s with the paper's manual kp, kq = -100, -3."},
       {"didf-ex2-l-study",
        "DIDF paper, Fig. 10-11 (Example 2): the root locus in the dither amplitude l at fixed kp, kq, and the "
        "resulting residual; the paper draws the locus with an ideal j (complex coefficients), shown here beside the "

@@ -46,7 +46,7 @@ class ReportTest : public ::testing::Test {
     options.threads = 2;
     for (const char* spec : {"cra_theorem1_family", "cra_theorem2_families", "pendubot_table1", "demo_cra_cdm_orders",
                              "didf_ex1_time_responses", "didf_ex2_printed_gain", "demo_didf_frequency",
-                             "didf_ex1_frequency", "didf_ex1_frequency_manual", "didf_ex2_l_study", "didf_ex2_adaptive_comparison",
+                             "didf_ex1_frequency", "didf_ex1_frequency_manual", "didf_ex1_low_high_frequency", "didf_ex2_l_study", "didf_ex2_adaptive_comparison",
                              "cra_vs_cdm_orders"}) {
       run_sweep(load_sweep_spec(spec_path(spec)), db_, options);
     }
@@ -111,7 +111,7 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
 TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
   ReportOptions options{db_, "", (dir_ / "report").string(), ""};
   const ReportSummary s = write_report(options);
-  EXPECT_EQ(s.sweeps, 13);
+  EXPECT_EQ(s.sweeps, 14);
   EXPECT_GT(s.figures, 15);
   EXPECT_EQ(s.figures_missing, 0);
   const std::string html = read(s.html);
@@ -132,7 +132,8 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
       {"DIDF Fig. 6-7", "didf-ex1-time-responses-trace-c-injection_subtract"},
       {"DIDF Fig. 8-9", "didf-ex1-frequency-attenuation_db-vs-w_d"},
       {"DIDF Fig. 8-9", "didf-ex1-frequency-residual_amplitude-vs-w_d"},
-      {"DIDF Fig. 9", "didf-ex2-l-study-nyquist"},
+      {"DIDF Fig. 8-9", "didf-ex1-low-high-frequency-trace-e"},
+      {"Nyquist and -1/N", "didf-ex2-l-study-nyquist"},
       {"DIDF Fig. 10", "didf-ex2-l-study-root-locus-l"},
       {"DIDF Fig. 11", "didf-ex2-l-study-residual_amplitude-vs-l"},
       {"DIDF Fig. 12-13", "didf-ex2-adaptive-comparison-trace-e"},
@@ -182,8 +183,11 @@ TEST_F(ReportTest, LoadsInHeadlessChromiumWithEveryFigureDrawn) {
   const fs::path screenshot = fs::path(CTRLSWEEP_BINARY_DIR) / "report_screenshot.png";
   fs::remove(screenshot);
   const std::string url = "file://" + fs::absolute(out / "index.html").string();
-  const std::string flags = "--headless=new --no-sandbox --disable-gpu --hide-scrollbars --enable-logging=stderr "
-                            "--log-level=0 --window-size=1100,2400";
+  // Its own profile directory and no /dev/shm: CI containers have neither a writable
+  // HOME nor a large shared-memory mount to rely on.
+  const std::string flags = "--headless=new --no-sandbox --disable-gpu --disable-dev-shm-usage --hide-scrollbars "
+                            "--enable-logging=stderr --log-level=0 --window-size=1100,2400 --user-data-dir=" +
+                            (dir_ / "chromium-profile").string();
   const std::string dom_file = (dir_ / "dom.html").string(), log_file = (dir_ / "chromium.log").string();
   ASSERT_EQ(std::system(("chromium " + flags + " --dump-dom '" + url + "' > " + dom_file + " 2> " + log_file).c_str()), 0)
       << read(log_file);
