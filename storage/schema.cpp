@@ -156,6 +156,10 @@ void migrate(Database& db, int target) {
 }
 
 Database open_results_database(const std::string& path) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent)) {
+    throw InputError(fmt::format("--db {}: no such directory '{}'", path, parent.string()));
+  }
   Database db(path, Database::Mode::kReadWriteCreate);
   try {
     // Large pages for a new file: a sweep appends wide rows, and every page is a write
