@@ -92,8 +92,8 @@ Finding theorem2(const Database& db) {
 
 Finding cra_vs_cdm(const Database& db) {
   const std::string claim =
-      "CRA (alpha = 2.45) against CDM (standard form): CRA trades a slightly larger overshoot at low orders for "
-      "a faster response; both keep the overshoot small at every order.";
+      "CRA (alpha = 2.45, tau = 1) against CDM's standard form (tau = 1) across the order: overshoot and settling "
+      "time per order.";
   Statement s = db.prepare(
       "SELECT \"order\", design, avg(overshoot_pct), avg(settling_time) FROM v_transient WHERE design IN ('cra', 'cdm') "
       "AND status = 'ok' AND abs(tau - 1) < 1e-9 AND scaling = 'ratio' AND abs(k - 1) < 1e-12 GROUP BY 1, 2 ORDER BY 1, 2");
@@ -113,7 +113,7 @@ Finding cra_vs_cdm(const Database& db) {
                                a.second, c.second));
   }
   if (compared == 0) return not_tested(claim, "cra_vs_cdm_orders.toml");
-  return {claim, max_overshoot < 2.0 ? (cra_faster * 2 >= compared ? "holds" : "mixed") : "fails",
+  return {claim, "measured",
           fmt::format("CRA settles faster at {}/{} orders; the largest overshoot of either is {:.3g} %. Per order "
                       "(CRA vs CDM): {}.",
                       cra_faster, compared, max_overshoot, fmt::join(rows, "; "))};

@@ -84,7 +84,9 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
     EXPECT_NE(finding(all, "DIDF with").evidence.find("Sweep didf-ex1-frequency"), std::string::npos);  // the largest
     EXPECT_NE(finding(all, "DIDF with").evidence.find("didf (-100, -3): mean -28"), std::string::npos)
         << finding(all, "DIDF with").evidence;
-    EXPECT_EQ(finding(all, "CRA (alpha").verdict, "holds");
+    EXPECT_EQ(finding(all, "CRA (alpha").verdict, "measured");
+    EXPECT_NE(finding(all, "CRA (alpha").evidence.find("CRA settles faster at 7/8 orders"), std::string::npos)
+        << finding(all, "CRA (alpha").evidence;
   }
   // Change the data: the sentences follow.
   const std::string copy = (dir_ / "edited.db").string();
