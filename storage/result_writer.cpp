@@ -2,7 +2,9 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 #include <type_traits>
 #include <variant>
 
@@ -51,6 +53,7 @@ ResultWriter::ResultWriter(Database db, std::int64_t sweep_id, Family family,
                                 "VALUES (?,?,?,?,?,?)")),
       update_sweep_(db_.prepare("UPDATE sweeps SET elapsed_seconds = ?, updated_at = ? WHERE id = ?")),
       started_(Clock::now()) {
+  spent_.resize(static_cast<std::size_t>(std::max(1, options_.producers)));
   thread_ = std::thread([this] { loop(); });
 }
 
@@ -63,15 +66,21 @@ ResultWriter::~ResultWriter() {
   }
 }
 
-void ResultWriter::push(std::vector<StoredPoint>&& points) {
+void ResultWriter::push(std::vector<StoredPoint>&& points, int producer) {
   if (points.empty()) return;
   std::unique_lock lock(mutex_);
   not_full_.wait(lock, [this] {
     return static_cast<int>(queue_.size()) < options_.queue_batches || failed_.load();
   });
   if (failed_.load()) return;  // close() reports the error
-  queue_.push_back(std::move(points));
+  queue_.push_back(Batch{producer, std::move(points)});
   not_empty_.notify_one();
+}
+
+std::vector<std::vector<StoredPoint>> ResultWriter::reclaim(int producer) {
+  std::lock_guard lock(mutex_);
+  if (producer < 0 || producer >= static_cast<int>(spent_.size())) return {};
+  return std::exchange(spent_[static_cast<std::size_t>(producer)], {});
 }
 
 ResultWriterSummary ResultWriter::close() {
@@ -147,7 +156,7 @@ void ResultWriter::loop() {
     // A larger page cache keeps the B-tree pages of a long sweep's tables in memory.
     db_.execute("PRAGMA cache_size = -8192");
     for (;;) {
-      std::deque<std::vector<StoredPoint>> work;
+      std::deque<Batch> work;
       bool closing = false;
       {
         std::unique_lock lock(mutex_);
@@ -159,7 +168,7 @@ void ResultWriter::loop() {
       if (!work.empty()) {
         const Clock::time_point t0 = Clock::now();
         for (const auto& batch : work) {
-          for (const StoredPoint& p : batch) {
+          for (const StoredPoint& p : batch.points) {
             if (!in_transaction_) {
               db_.execute("BEGIN IMMEDIATE");
               in_transaction_ = true;
@@ -170,6 +179,12 @@ void ResultWriter::loop() {
           }
         }
         summary_.storage_seconds += seconds_since(t0);
+        // Stored: hand the points back to the threads that made them (see push()).
+        std::lock_guard lock(mutex_);
+        for (auto& batch : work) {
+          const auto owner = static_cast<std::size_t>(std::clamp(batch.producer, 0, static_cast<int>(spent_.size()) - 1));
+          spent_[owner].push_back(std::move(batch.points));
+        }
       }
       if (in_transaction_ && (closing || seconds_since(transaction_started_) >= options_.batch_seconds)) {
         const Clock::time_point t0 = Clock::now();

@@ -40,6 +40,7 @@ struct ResultWriterOptions {
   int batch_rows = 4096;
   double batch_seconds = 0.5;
   int queue_batches = 64;  // bound on the queue, in pushed batches
+  int producers = 1;       // threads that push (see push())
   double elapsed_before = 0.0;  // the sweep's elapsed time from earlier runs
   std::function<void()> tick;   // called from the writer thread about every 0.1 s
 };
@@ -60,7 +61,12 @@ class ResultWriter {
   ResultWriter(const ResultWriter&) = delete;
   ResultWriter& operator=(const ResultWriter&) = delete;
 
-  void push(std::vector<StoredPoint>&& points);
+  // `producer` (0 .. producers-1) names the pushing thread: the points it pushed come back
+  // to it through reclaim() once stored, so that their memory is freed by the thread that
+  // allocated it (a free into another thread's malloc arena takes that arena's lock, which
+  // the allocating worker is contending for).
+  void push(std::vector<StoredPoint>&& points, int producer = 0);
+  std::vector<std::vector<StoredPoint>> reclaim(int producer);
   ResultWriterSummary close();
   bool failed() const { return failed_.load(std::memory_order_relaxed); }
   std::int64_t committed() const { return committed_.load(std::memory_order_relaxed); }
@@ -74,12 +80,17 @@ class ResultWriter {
   std::int64_t sweep_id_;
   std::size_t column_count_;
   ResultWriterOptions options_;
+  struct Batch {
+    int producer = 0;
+    std::vector<StoredPoint> points;
+  };
   Statement insert_point_, insert_result_, insert_trace_, update_sweep_;
   std::chrono::steady_clock::time_point started_;
 
   std::mutex mutex_;
   std::condition_variable not_empty_, not_full_;
-  std::deque<std::vector<StoredPoint>> queue_;
+  std::deque<Batch> queue_;
+  std::vector<std::vector<std::vector<StoredPoint>>> spent_;  // per producer, stored batches
   bool closing_ = false;
 
   bool in_transaction_ = false;

@@ -108,11 +108,16 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
   writer_options.batch_rows = options.batch_rows;
   writer_options.batch_seconds = options.batch_seconds;
   writer_options.elapsed_before = elapsed_before;
+  writer_options.producers = summary.threads;
   if (progress) writer_options.tick = [&] { progress->update(computed.load(), failed.load()); };
   std::optional<storage::ResultWriter> writer;
   if (db) writer.emplace(std::move(*db), sweep_id, scenario.family(), scenario.result_columns(), writer_options);
+  // Each thread frees the points it made (returned by the writer once stored).
   const auto deliver = [&](std::vector<storage::StoredPoint>&& points) {
-    if (writer) writer->push(std::move(points));
+    if (!writer) return;
+    const int thread = omp_get_thread_num();
+    writer->push(std::move(points), thread);
+    (void)writer->reclaim(thread);
   };
 
   const auto stop_requested = [&] {
