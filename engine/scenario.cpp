@@ -22,6 +22,13 @@ std::string_view to_string(Family family) {
   return "?";
 }
 
+Family parse_family(std::string_view name) {
+  for (Family family : kFamilies) {
+    if (to_string(family) == name) return family;
+  }
+  throw InputError(fmt::format("unknown scenario family '{}' (known: disturbance, transient, pendubot)", name));
+}
+
 const std::vector<std::unique_ptr<Scenario>>& scenario_registry() {
   static const std::vector<std::unique_ptr<Scenario>> registry = [] {
     std::vector<std::unique_ptr<Scenario>> all = disturbance::make_disturbance_sweep_scenarios();

@@ -24,7 +24,9 @@
 namespace ctrlsweep {
 
 enum class Family { kDisturbance, kTransient, kPendubot };
+inline constexpr Family kFamilies[] = {Family::kDisturbance, Family::kTransient, Family::kPendubot};
 std::string_view to_string(Family family);  // "disturbance" | "transient" | "pendubot"
+Family parse_family(std::string_view name);  // InputError for any other name
 
 enum class ColumnType { kReal, kInteger, kText };
 

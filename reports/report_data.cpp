@@ -8,46 +8,34 @@
 
 namespace ctrlsweep::reports {
 
-std::vector<std::string> SweepInfo::numeric_axes() const {
+std::vector<std::string> SweepInfo::axes(bool numeric) const {
   std::vector<std::string> keys;
   for (const auto& axis : grid["axes"]) {
-    bool numeric = !axis["values"].empty();
-    for (const auto& v : axis["values"]) numeric &= v.is_number();
-    if (numeric) keys.push_back(axis["key"].get<std::string>());
-  }
-  return keys;
-}
-
-std::vector<std::string> SweepInfo::text_axes() const {
-  std::vector<std::string> keys;
-  for (const auto& axis : grid["axes"]) {
-    bool numeric = !axis["values"].empty();
-    for (const auto& v : axis["values"]) numeric &= v.is_number();
-    if (!numeric) keys.push_back(axis["key"].get<std::string>());
+    bool all_numbers = !axis["values"].empty();
+    for (const auto& v : axis["values"]) all_numbers &= v.is_number();
+    if (all_numbers == numeric) keys.push_back(axis["key"].get<std::string>());
   }
   return keys;
 }
 
 std::vector<SweepInfo> load_sweeps(const storage::Database& db) {
   std::vector<SweepInfo> all;
-  const std::vector<storage::SweepProgress> progress = storage::sweep_progress(db);
-  storage::Statement s = db.prepare("SELECT id, name, scenario, family, description, status, grid FROM sweeps ORDER BY id");
-  while (s.step()) {
+  for (const storage::SweepProgress& p : storage::sweep_progress(db)) {
     SweepInfo info;
-    info.id = s.column_int(0);
-    info.name = s.column_text(1);
-    info.scenario = s.column_text(2);
-    info.family = s.column_text(3);
-    info.description = s.column_text(4);
-    info.status = s.column_text(5);
-    info.grid = nlohmann::json::parse(s.column_text(6));
-    info.view = "v_" + info.family;
-    for (const auto& p : progress) {
-      if (p.name == info.name) {
-        info.total = p.total;
-        info.ok = p.ok;
-        info.failed = p.failed;
-      }
+    info.id = p.id;
+    info.name = p.name;
+    info.scenario = p.scenario;
+    info.family = p.family;
+    info.status = p.status;
+    info.view = "v_" + p.family;
+    info.total = p.total;
+    info.ok = p.ok;
+    info.failed = p.failed;
+    storage::Statement s = db.prepare("SELECT description, grid FROM sweeps WHERE id = ?");
+    s.bind(1, p.id);
+    if (s.step()) {
+      info.description = s.column_text(0);
+      info.grid = nlohmann::json::parse(s.column_text(1));
     }
     all.push_back(std::move(info));
   }

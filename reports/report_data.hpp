@@ -19,8 +19,9 @@ struct SweepInfo {
   std::int64_t total = 0, ok = 0, failed = 0;
   nlohmann::json grid;  // sweeps.grid: method_parameter, methods, axes, dimensions
   bool partial() const { return ok + failed < total; }
-  std::vector<std::string> numeric_axes() const;  // axes whose values are all numbers
-  std::vector<std::string> text_axes() const;
+  std::vector<std::string> numeric_axes() const { return axes(true); }  // all values numbers
+  std::vector<std::string> text_axes() const { return axes(false); }
+  std::vector<std::string> axes(bool numeric) const;
 };
 
 struct PointRow {

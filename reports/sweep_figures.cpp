@@ -41,6 +41,7 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
   const bool with_others = groups.size() <= kMaxSeries;
   std::map<std::string, Series> series;
   std::map<std::string, Series> failures;
+  std::map<std::string, std::size_t> failure_counts;  // the crosses may be merged, the counts not
   double y_max = -INFINITY, y_min = INFINITY;
   for (const auto& p : points) {
     const double y = p.metrics[metric];
@@ -55,7 +56,7 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
     const double x = axis_value(p, axis), y = p.metrics[metric];
     if (p.status != "ok" || !std::isfinite(y)) {
       Series& s = failures[p.status];
-      s.title = fmt::format("{}: {} point(s), drawn at the top", p.status == "ok" ? "no value" : p.status, 0);
+      ++failure_counts[p.status];
       s.style = "points";
       s.point_type = 2;
       s.rows.push_back({x, top});
@@ -98,10 +99,6 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
       std::sort(s.rows.begin(), s.rows.end());
       s.rows.erase(std::unique(s.rows.begin(), s.rows.end()), s.rows.end());
     }
-  }
-  std::map<std::string, std::size_t> failure_counts;
-  for (const auto& p : points) {
-    if (p.status != "ok" || !std::isfinite(p.metrics[metric])) ++failure_counts[p.status];
   }
   for (auto& [status, s] : failures) {
     s.title = fmt::format("{}: {} point(s), drawn at the top", status, failure_counts[status]);

@@ -8,18 +8,6 @@
 #include "storage/schema.hpp"
 #include "storage/sweep_store.hpp"
 
-namespace ctrlsweep::storage {
-namespace {
-
-std::string results_table_name(std::string_view family) {
-  for (std::string_view known : kFamilyNames) {
-    if (known == family) return fmt::format("results_{}", family);
-  }
-  throw InputError(fmt::format("merge: unknown sweep family '{}'", family));
-}
-
-}  // namespace
-}  // namespace ctrlsweep::storage
 
 namespace ctrlsweep::storage {
 
@@ -90,7 +78,8 @@ MergeSummary merge_databases(Database& out, const std::vector<std::string>& shar
         id = out.last_insert_rowid();
         ++summary.sweeps_created;
       }
-      const std::string family = out.scalar_text(fmt::format("SELECT family FROM shard.sweeps WHERE id = {}", shard_id)).value_or("");
+      const std::string results = results_table(
+          parse_family(out.scalar_text(fmt::format("SELECT family FROM shard.sweeps WHERE id = {}", shard_id)).value_or("")));
       out.execute("DROP TABLE IF EXISTS temp.new_points");
       Statement fresh = out.prepare(
           "CREATE TEMP TABLE new_points AS SELECT point_index FROM shard.points AS s WHERE s.sweep_id = ?2 "
@@ -101,7 +90,7 @@ MergeSummary merge_databases(Database& out, const std::vector<std::string>& shar
       const long long offered = out.scalar_int(fmt::format("SELECT count(*) FROM shard.points WHERE sweep_id = {}", shard_id));
       // Every column of the family's results table but sweep_id, in table order.
       std::string columns;
-      Statement info = out.prepare(fmt::format("PRAGMA main.table_info(results_{})", family));
+      Statement info = out.prepare(fmt::format("PRAGMA main.table_info({})", results));
       while (info.step()) {
         const std::string column = info.column_text(1);
         if (column != "sweep_id") columns += fmt::format(", \"{}\"", column);
@@ -115,7 +104,7 @@ MergeSummary merge_databases(Database& out, const std::vector<std::string>& shar
         insert.run();
       };
       copy_rows("points", ", point_index, point_key, method, params");
-      copy_rows(results_table_name(family), columns);
+      copy_rows(results, columns);
       copy_rows("traces", ", point_index, signal, sample, t, value");
       out.execute("DROP TABLE temp.new_points");
       Statement status = out.prepare(

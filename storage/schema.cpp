@@ -10,8 +10,6 @@
 namespace ctrlsweep::storage {
 namespace {
 
-constexpr Family kFamilies[] = {Family::kDisturbance, Family::kTransient, Family::kPendubot};
-
 // A scenario of the family: its result columns are the family's.
 const Scenario& representative(Family family) {
   for (const auto& s : scenario_registry()) {

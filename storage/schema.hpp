@@ -44,7 +44,4 @@ void migrate(Database& db, int target = kSchemaVersion);
 std::string results_table(Family family);  // "results_transient", ...
 std::string view_name(Family family);      // "v_transient", ...
 
-// Every table and view a ctrlsweep database has, for merge and checks.
-inline constexpr std::string_view kFamilyNames[] = {"disturbance", "transient", "pendubot"};
-
 }  // namespace ctrlsweep::storage

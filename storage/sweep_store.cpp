@@ -95,32 +95,33 @@ void end_sweep_run(Database& db, std::int64_t sweep_id, double elapsed_seconds,
 
 std::vector<SweepProgress> sweep_progress(const Database& db) {
   std::string counts;
-  for (std::string_view family : kFamilyNames) {
+  for (Family family : kFamilies) {
     counts += fmt::format(
-        "{}SELECT sweep_id, sum(status = 'ok') AS ok, sum(status <> 'ok') AS failed FROM results_{} GROUP BY sweep_id",
-        counts.empty() ? "" : " UNION ALL ", family);
+        "{}SELECT sweep_id, sum(status = 'ok') AS ok, sum(status <> 'ok') AS failed FROM {} GROUP BY sweep_id",
+        counts.empty() ? "" : " UNION ALL ", results_table(family));
   }
   Statement s = db.prepare(fmt::format(
-      "SELECT s.name, s.scenario, s.family, s.status, s.host, s.created_at, coalesce(s.updated_at, ''), "
+      "SELECT s.id, s.name, s.scenario, s.family, s.status, s.host, s.created_at, coalesce(s.updated_at, ''), "
       "coalesce(s.finished_at, ''), s.total_points, coalesce(c.ok, 0), coalesce(c.failed, 0), s.threads, "
       "s.elapsed_seconds FROM sweeps AS s LEFT JOIN ({}) AS c ON c.sweep_id = s.id ORDER BY s.id",
       counts));
   std::vector<SweepProgress> all;
   while (s.step()) {
     SweepProgress p;
-    p.name = s.column_text(0);
-    p.scenario = s.column_text(1);
-    p.family = s.column_text(2);
-    p.status = s.column_text(3);
-    p.host = s.column_text(4);
-    p.created_at = s.column_text(5);
-    p.updated_at = s.column_text(6);
-    p.finished_at = s.column_text(7);
-    p.total = s.column_int(8);
-    p.ok = s.column_int(9);
-    p.failed = s.column_int(10);
-    p.threads = static_cast<int>(s.column_int(11));
-    p.elapsed_seconds = s.column_double(12);
+    p.id = s.column_int(0);
+    p.name = s.column_text(1);
+    p.scenario = s.column_text(2);
+    p.family = s.column_text(3);
+    p.status = s.column_text(4);
+    p.host = s.column_text(5);
+    p.created_at = s.column_text(6);
+    p.updated_at = s.column_text(7);
+    p.finished_at = s.column_text(8);
+    p.total = s.column_int(9);
+    p.ok = s.column_int(10);
+    p.failed = s.column_int(11);
+    p.threads = static_cast<int>(s.column_int(12));
+    p.elapsed_seconds = s.column_double(13);
     all.push_back(p);
   }
   return all;

@@ -45,6 +45,7 @@ void end_sweep_run(Database& db, std::int64_t sweep_id, double elapsed_seconds,
                    const std::string& status_if_incomplete);
 
 struct SweepProgress {
+  std::int64_t id = 0;
   std::string name, scenario, family, status, host, created_at, updated_at, finished_at;
   std::int64_t total = 0, ok = 0, failed = 0;
   int threads = 0;
