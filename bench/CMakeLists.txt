@@ -4,12 +4,15 @@
 #   bench_disturbance    one didf_ex1 run per method and integrator
 #   bench_storage        ResultWriter insert throughput (SQLite)
 #   bench_sweep          whole sweeps against the thread count
+#   bench_report         the report of the 100k-point cra_100k sweep
 set(bench_libs_step_response ctrlsweep_engine)
 set(bench_libs_disturbance ctrlsweep_engine)
 set(bench_libs_storage ctrlsweep_storage)
 set(bench_libs_sweep ctrlsweep_sweeps)
-foreach(name IN ITEMS step_response disturbance storage sweep)
+set(bench_libs_report ctrlsweep_reports ctrlsweep_sweeps)
+foreach(name IN ITEMS step_response disturbance storage sweep report)
   add_executable(bench_${name} bench_${name}.cpp)
   target_link_libraries(bench_${name} PRIVATE ${bench_libs_${name}} benchmark::benchmark)
   ctrlsweep_set_warnings(bench_${name})
 endforeach()
+target_compile_definitions(bench_report PRIVATE CTRLSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
