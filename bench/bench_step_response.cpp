@@ -10,8 +10,11 @@
 #include "engine/cdm.hpp"
 #include "engine/cra.hpp"
 #include "engine/frequency_metrics.hpp"
+#include "engine/scenario.hpp"
 #include "engine/step_metrics.hpp"
+#include "engine/k_scaling.hpp"
 #include "engine/transient_analysis.hpp"
+#include "engine/transient_scenario.hpp"
 
 namespace ctrlsweep {
 namespace {
@@ -53,8 +56,7 @@ void BM_FrequencyMetrics(benchmark::State& state) {
   const TransferFunction tf =
       TransferFunction::all_pole(bench_polynomial(static_cast<int>(state.range(0)),
                                                   static_cast<int>(state.range(1))));
-  const auto poles = tf.poles();
-  for (auto _ : state) benchmark::DoNotOptimize(frequency_metrics(tf, poles));
+  for (auto _ : state) benchmark::DoNotOptimize(frequency_metrics(tf));
   state.SetLabel(family_name(static_cast<int>(state.range(0))));
 }
 
@@ -66,6 +68,26 @@ void BM_TransientAnalysis(benchmark::State& state) {
   state.SetLabel(family_name(static_cast<int>(state.range(0))));
 }
 
+// One transient sweep point end to end inside the scenario (design build, poles, step and
+// frequency metrics, the row), as the sweep runner calls it: the Butterworth-6 ratio
+// k-scaling whose poles spread from one decade (k = 1) to 0.32..752 rad/s (k = 3).
+// Argument: 100 k. The cost at k = 3 against k = 1 is the "does not grow with the pole
+// spread" ratio; `modal` says which evaluation served (1: partial fractions).
+void BM_TransientPoint(benchmark::State& state) {
+  const Scenario& scenario = find_scenario("transient");
+  const double k = static_cast<double>(state.range(0)) / 100.0;
+  const ParameterSet values = scenario.schema().resolve(
+      {{"design", "scaled"}, {"base", "butterworth6"}, {"scaling", "ratio"}, {"k", std::to_string(k)}},
+      "transient");
+  const auto workspace = scenario.make_workspace();
+  const EvaluateOptions options;
+  for (auto _ : state) benchmark::DoNotOptimize(scenario.evaluate(values, *workspace, options));
+  const TransientAnalysis a = analyze_transient(TransferFunction::all_pole(
+      apply_k_scaling(transient_base_polynomial("butterworth6"), k, KScaling::kRatio)));
+  state.counters["samples"] = a.samples;
+  state.counters["modal"] = a.modal;
+}
+
 void orders(benchmark::internal::Benchmark* b) {
   for (int family = 0; family < 3; ++family) {
     for (int order = 2; order <= 10; ++order) b->Args({family, order});
@@ -75,6 +97,7 @@ void orders(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_StepResponseAndMetrics)->Apply(orders)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FrequencyMetrics)->Args({0, 6})->Args({1, 6})->Args({2, 6})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TransientAnalysis)->Args({0, 6})->Args({1, 6})->Args({2, 6})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TransientPoint)->Arg(100)->Arg(150)->Arg(200)->Arg(300)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace ctrlsweep

@@ -27,6 +27,20 @@ tau = { logspace = [-1.0, 1.0, 10] }
 k = { linspace = [0.8, 1.25, 10] }
 )";
 
+// The Butterworth-6 ratio k-scaling over k = 1..3 (poles spread to 0.32..752 rad/s),
+// 20,000 points: the transient family's cost that does not grow with the spread.
+const char* kButterworthRatio = R"(
+[sweep]
+name = "bench-butterworth-ratio"
+scenario = "transient"
+methods = ["scaled"]
+[fixed]
+base = "butterworth6"
+scaling = "ratio"
+[grid]
+k = { linspace = [1.0, 3.0, 20000] }
+)";
+
 // 400 dithered DIDF runs of Example 1 (ARKODE), 1 s horizon each.
 const char* kDisturbance = R"(
 [sweep]
@@ -62,6 +76,7 @@ void run(benchmark::State& state, const char* text) {
 
 void BM_SweepTransient(benchmark::State& state) { run(state, kTransient); }
 void BM_SweepDidf(benchmark::State& state) { run(state, kDisturbance); }
+void BM_SweepButterworthRatio(benchmark::State& state) { run(state, kButterworthRatio); }
 
 BENCHMARK(BM_SweepTransient)
     ->ArgsProduct({{1, 2}, {0, 1}})
@@ -69,6 +84,12 @@ BENCHMARK(BM_SweepTransient)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(1);
+BENCHMARK(BM_SweepButterworthRatio)
+    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgNames({"threads", "store"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 BENCHMARK(BM_SweepDidf)
     ->ArgsProduct({{1, 2}, {0, 1}})
     ->ArgNames({"threads", "store"})

@@ -11,6 +11,9 @@ add_library(ctrlsweep_engine
   k_scaling.cpp
   pole_placement.cpp
   step_response.cpp
+  step_response_signal.cpp
+  modal_step_response.cpp
+  real_roots.cpp
   signal_track.cpp
   step_metrics.cpp
   frequency_metrics.cpp

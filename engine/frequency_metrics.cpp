@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "real_roots.hpp"
+
 namespace ctrlsweep {
 namespace {
 
@@ -16,17 +18,6 @@ Polynomial rescaled(const Polynomial& p, double w) {
     factor *= w;
   }
   return Polynomial(c);
-}
-
-template <typename F>
-double bisect_log(F f, double lo, double hi) {
-  const bool lo_negative = f(lo) < 0.0;
-  for (int i = 0; i < 100 && hi / lo > 1.0 + 1e-14; ++i) {
-    const double mid = std::sqrt(lo * hi);
-    if ((f(mid) < 0.0) == lo_negative) lo = mid;
-    else hi = mid;
-  }
-  return std::sqrt(lo * hi);
 }
 
 // |p(jw)|^2 in x = w^2; with `bound`, the same sums taken over absolute values, which
@@ -50,9 +41,7 @@ Polynomial magnitude_squared_impl(const Polynomial& p, bool bound) {
 
 Polynomial magnitude_squared(const Polynomial& p) { return magnitude_squared_impl(p, false); }
 
-FrequencyMetrics frequency_metrics(const TransferFunction& tf,
-                                   const std::vector<std::complex<double>>& poles,
-                                   const FrequencyMetricsOptions& options) {
+FrequencyMetrics frequency_metrics(const TransferFunction& tf, const FrequencyMetricsOptions& options) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   FrequencyMetrics m;
   const Polynomial& den = tf.denominator();
@@ -75,49 +64,56 @@ FrequencyMetrics frequency_metrics(const TransferFunction& tf,
     return std::abs(s) <= 1e-12 * noise ? 0.0 : s;
   };
 
-  double lo_w = std::numeric_limits<double>::infinity(), hi_w = 0.0;
-  for (const auto& p : poles) {
-    lo_w = std::min(lo_w, std::abs(p) / scale);
-    hi_w = std::max(hi_w, std::abs(p) / scale);
+  const Polynomial slope_numerator = num_dx * den_x - num_x * den_dx;
+  const std::vector<double> critical =
+      slope_numerator.trimmed().degree() >= 1
+          ? real_roots_in(slope_numerator, 0.0, root_magnitude_bound(slope_numerator))
+          : std::vector<double>{};
+  // One test point inside each interval between consecutive critical points (the slope
+  // numerator keeps its sign there) and one beyond the last.
+  std::vector<double> tests;
+  tests.reserve(critical.size() + 1);
+  if (critical.empty()) {
+    tests.push_back(1.0);
+  } else {
+    tests.push_back(0.5 * critical.front());
+    for (std::size_t i = 0; i + 1 < critical.size(); ++i) tests.push_back(std::sqrt(critical[i] * critical[i + 1]));
+    tests.push_back(2.0 * critical.back());
   }
-  if (!(lo_w > 0.0) || !std::isfinite(lo_w)) lo_w = 1.0;
-  if (!(hi_w > 0.0)) hi_w = 1.0;
-  const double x_lo = std::pow(lo_w * std::pow(10.0, -options.decades_beyond_poles), 2.0);
-  const double x_hi = std::pow(hi_w * std::pow(10.0, options.decades_beyond_poles), 2.0);
-  const int points = std::max(
-      16, static_cast<int>(std::ceil(options.points_per_decade * std::log10(x_hi / x_lo) / 2.0)));
-  std::vector<double> grid(points + 1);
-  for (int i = 0; i <= points; ++i) grid[i] = x_lo * std::pow(x_hi / x_lo, static_cast<double>(i) / points);
+  std::vector<double> signs(tests.size());
+  for (std::size_t i = 0; i < tests.size(); ++i) {
+    signs[i] = slope_sign(tests[i]);
+    m.monotone_magnitude &= !(signs[i] > 0.0);
+  }
 
   const double g0 = gain2(0.0);
-  // Monotone: no grid point with a positive slope.
-  for (double x : grid) m.monotone_magnitude &= !(slope_sign(x) > 0.0);
-
   if (!(g0 > 0.0) || !std::isfinite(g0)) {
     m.bandwidth = m.resonant_peak_db = m.resonant_frequency = kNaN;
     return m;
   }
   // Resonant peak: the best interior maximum (slope + -> -) against w = 0.
   double best_x = 0.0, best_gain = g0;
-  for (int i = 0; i < points; ++i) {
-    if (slope_sign(grid[i]) > 0.0 && slope_sign(grid[i + 1]) <= 0.0) {
-      const double x = bisect_log([&](double v) { return -slope_sign(v); }, grid[i], grid[i + 1]);
-      if (gain2(x) > best_gain) {
-        best_gain = gain2(x);
-        best_x = x;
-      }
+  for (std::size_t i = 0; i < critical.size(); ++i) {
+    if (signs[i] > 0.0 && !(signs[i + 1] > 0.0) && gain2(critical[i]) > best_gain) {
+      best_gain = gain2(critical[i]);
+      best_x = critical[i];
     }
   }
   m.resonant_peak_db = 10.0 * std::log10(best_gain / g0);
   m.resonant_frequency = std::sqrt(best_x) * scale;
-  // Bandwidth: first drop below half power.
-  const auto below_half = [&](double x) { return gain2(x) - 0.5 * g0; };
+  // Bandwidth: the first root of N - level g0 D where the gain drops below the level
+  // (B(0) = (1 - level) N(0) > 0; a root without a sign change is a touch, not a drop).
+  const Polynomial drop = num_x - den_x * (options.bandwidth_level * g0);
   m.bandwidth = std::numeric_limits<double>::infinity();
-  for (int i = 0; i <= points; ++i) {
-    if (below_half(grid[i]) < 0.0) {
-      const double lo = i == 0 ? x_lo * 1e-6 : grid[i - 1];
-      m.bandwidth = std::sqrt(bisect_log(below_half, lo, grid[i])) * scale;
-      break;
+  if (drop.trimmed().degree() >= 1) {
+    const std::vector<double> crossings = real_roots_in(drop, 0.0, root_magnitude_bound(drop));
+    for (std::size_t i = 0; i < crossings.size(); ++i) {
+      const double after = i + 1 < crossings.size() ? std::sqrt(crossings[i] * crossings[i + 1])
+                                                    : 2.0 * crossings[i];
+      if (drop(after) < 0.0) {
+        m.bandwidth = std::sqrt(crossings[i]) * scale;
+        break;
+      }
     }
   }
   return m;

@@ -5,9 +5,13 @@
 //   resonant_peak_db     20 log10(max_w |G(jw)| / |G(0)|) (0 when the maximum is at w = 0)
 //   resonant_frequency   where that maximum occurs
 //   monotone_magnitude   d|G(jw)|/dw <= 0 for all w > 0
-// Sign changes of the derivative numerator N'D - ND' and of N - |G(0)|^2 D / 2 are
-// bracketed on a logarithmic grid spanning the pole magnitudes by three decades each
-// side, then solved by bisection, after normalising frequency by (a_0/a_n)^(1/n).
+// All three are exact: the bandwidth is the smallest positive root of N(x) - level
+// |G(0)|^2 D(x), the peak is at a root of the slope numerator N'D - ND' where the slope
+// changes from + to -, and monotonicity is the sign of that numerator between its
+// positive roots (real_roots_in: no frequency grid, nothing between two samples can be
+// missed). Frequency is normalised by (a_0/a_n)^(1/n) first. The slope's sign counts as
+// zero inside a dead zone scaled by the rounding of the cancelled coefficients, so an
+// exactly maximally flat response stays monotone.
 
 #include <complex>
 #include <vector>
@@ -24,16 +28,14 @@ struct FrequencyMetrics {
 };
 
 struct FrequencyMetricsOptions {
-  int points_per_decade = 40;
-  double decades_beyond_poles = 3.0;
+  // |G(j bandwidth)|^2 = level |G(0)|^2: 0.5 is the half-power point (-3.0103 dB).
+  double bandwidth_level = 0.5;
 };
 
 // |p(jw)|^2 as a polynomial in x = w^2.
 Polynomial magnitude_squared(const Polynomial& p);
 
 // Requires a stable, proper tf with nonzero DC gain for bandwidth and peak (NaN otherwise).
-FrequencyMetrics frequency_metrics(const TransferFunction& tf,
-                                   const std::vector<std::complex<double>>& poles,
-                                   const FrequencyMetricsOptions& options = {});
+FrequencyMetrics frequency_metrics(const TransferFunction& tf, const FrequencyMetricsOptions& options = {});
 
 }  // namespace ctrlsweep

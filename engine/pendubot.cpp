@@ -13,6 +13,7 @@
 #include "signal_track.hpp"
 #include "state_space.hpp"
 #include "step_response.hpp"
+#include "step_response_signal.hpp"
 
 namespace ctrlsweep {
 namespace {
@@ -116,10 +117,12 @@ PendubotResult design_pendubot(PendubotLinearization linearization, PendubotDesi
   const StepResponse response = StepResponse::simulate(loop, result.placement.poles);
 
   result.theta1 = step_metrics(response, 0);
-  const SignalTrack theta2(response, response.output_signal(1));
+  const StepResponseSignal theta2_signal(response, response.output_signal(1));
+  const SignalTrack theta2(theta2_signal);
   result.theta2_peak = std::max(std::abs(theta2.maximum().value), std::abs(theta2.minimum().value));
   result.theta2_final = response.final_value(1);
-  const SignalTrack u(response, response.output_signal(2));
+  const StepResponseSignal u_signal(response, response.output_signal(2));
+  const SignalTrack u(u_signal);
   const Extremum u_max = u.maximum(), u_min = u.minimum();
   const Extremum& u_peak = std::abs(u_max.value) >= std::abs(u_min.value) ? u_max : u_min;
   result.peak_u = std::abs(u_peak.value);

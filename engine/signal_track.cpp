@@ -1,5 +1,6 @@
 #include "signal_track.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -61,72 +62,64 @@ double solve_bracketed(Evaluate evaluate, double lo, double hi, double g_lo, dou
 
 }  // namespace
 
-SignalTrack::SignalTrack(const StepResponse& response, LinearSignal signal)
-    : response_(response),
-      signal_(std::move(signal)),
-      slope_signal_(response.derivative(signal_)),
-      curvature_signal_(response.derivative(slope_signal_)),
-      values_(response.sampled(signal_)),
-      slopes_(response.sampled(slope_signal_)) {}
+SignalTrack::SignalTrack(const SampledSignal& signal)
+    : signal_(signal), times_(signal.times()), values_(signal.values()), slopes_(signal.slopes()) {}
 
 double SignalTrack::crossing_in_interval(int k, double level, double lo, double hi) const {
-  const double h = response_.step();
-  const HermiteCubic cubic(values_(k), values_(k + 1), h * slopes_(k), h * slopes_(k + 1));
-  const double t_k = response_.time(k);
+  const double h = step(k);
+  const HermiteCubic cubic(values_[k], values_[k + 1], h * slopes_[k], h * slopes_[k + 1]);
+  const double t_k = times_[k];
   const double theta_lo = (lo - t_k) / h, theta_hi = (hi - t_k) / h;
-  const double g_lo =
-      (lo == t_k ? values_(k) : response_.value_at(signal_, lo)) - level;
+  const double g_lo = (lo == t_k ? values_[k] : signal_.at(lo).value) - level;
   // A Hermite estimate outside the exact bracket (sign disagreement) is clamped there.
   const double guess = t_k + h * cubic.root(level, theta_lo, theta_hi);
   auto evaluate = [&](double t) {
-    const Eigen::VectorXd x = response_.state_at(t);
-    return std::pair{signal_.row.dot(x) + signal_.offset - level,
-                     slope_signal_.row.dot(x) + slope_signal_.offset};
+    const SignalJet j = signal_.at(t);
+    return std::pair{j.value - level, j.slope};
   };
   return solve_bracketed(evaluate, lo, hi, g_lo, guess, 1e-13 * h + 1e-300, 1e-6 * h);
 }
 
 double SignalTrack::first_crossing(double level, int direction) const {
   const auto reached = [&](double v) { return direction * (v - level) >= 0.0; };
-  if (reached(values_(0))) return 0.0;
-  for (int k = 1; k < values_.size(); ++k) {
-    if (reached(values_(k))) {
-      return crossing_in_interval(k - 1, level, response_.time(k - 1), response_.time(k));
-    }
+  if (reached(values_[0])) return 0.0;
+  const int n = static_cast<int>(values_.size());
+  for (int k = 1; k < n; ++k) {
+    if (reached(values_[k])) return crossing_in_interval(k - 1, level, times_[k - 1], times_[k]);
     // A brief excursion past the level between two samples that both fall short: an
     // extremum in the direction of travel inside the interval, solved exactly.
-    if (direction * slopes_(k - 1) > 0.0 && direction * slopes_(k) < 0.0) {
+    if (direction * slopes_[k - 1] > 0.0 && direction * slopes_[k] < 0.0) {
       const double estimate = hermite_extreme_estimate(k - 1, direction);
-      const double gap = std::abs(level - std::max(direction * values_(k - 1), direction * values_(k)) * direction);
+      const double gap =
+          std::abs(level - std::max(direction * values_[k - 1], direction * values_[k]) * direction);
       if (direction * (estimate - level) < -0.2 * gap) continue;
       const Extremum peak = extremum_in_interval(k - 1);
-      if (reached(peak.value)) return crossing_in_interval(k - 1, level, response_.time(k - 1), peak.time);
+      if (reached(peak.value)) return crossing_in_interval(k - 1, level, times_[k - 1], peak.time);
     }
   }
   return kNaN;
 }
 
 Extremum SignalTrack::extremum_in_interval(int k) const {
-  const double h = response_.step();
-  const double c0 = response_.value(curvature_signal_, k);
-  const double c1 = response_.value(curvature_signal_, k + 1);
-  const HermiteCubic slope_cubic(slopes_(k), slopes_(k + 1), h * c0, h * c1);
-  const double t_k = response_.time(k);
+  const double h = step(k);
+  const double t_k = times_[k];
+  const double c0 = signal_.at(t_k).curvature;
+  const double c1 = signal_.at(times_[k + 1]).curvature;
+  const HermiteCubic slope_cubic(slopes_[k], slopes_[k + 1], h * c0, h * c1);
   const double guess = t_k + h * slope_cubic.root(0.0, 0.0, 1.0);
   auto evaluate = [&](double t) {
-    const Eigen::VectorXd x = response_.state_at(t);
-    return std::pair{slope_signal_.row.dot(x) + slope_signal_.offset,
-                     curvature_signal_.row.dot(x) + curvature_signal_.offset};
+    const SignalJet j = signal_.at(t);
+    return std::pair{j.slope, j.curvature};
   };
   const double t =
-      solve_bracketed(evaluate, t_k, t_k + h, slopes_(k), guess, 1e-13 * h + 1e-300, 1e-6 * h);
-  return Extremum{t, response_.value_at(signal_, t)};
+      solve_bracketed(evaluate, t_k, t_k + h, slopes_[k], guess, 1e-13 * h + 1e-300, 1e-6 * h);
+  return Extremum{t, signal_.at(t).value};
 }
 
 double SignalTrack::hermite_extreme_estimate(int k, int sense) const {
-  const double h = response_.step();
-  const HermiteCubic cubic(values_(k), values_(k + 1), h * slopes_(k), h * slopes_(k + 1));
-  double best = sense * std::max(sense * values_(k), sense * values_(k + 1));
+  const double h = step(k);
+  const HermiteCubic cubic(values_[k], values_[k + 1], h * slopes_[k], h * slopes_[k + 1]);
+  double best = sense * std::max(sense * values_[k], sense * values_[k + 1]);
   // Stationary points of the cubic: roots of 3a x^2 + 2b x + c.
   const double qa = 3.0 * cubic.a, qb = 2.0 * cubic.b, qc = cubic.c;
   double roots[2];
@@ -149,18 +142,20 @@ double SignalTrack::hermite_extreme_estimate(int k, int sense) const {
 
 Extremum SignalTrack::extreme(double t_from, int sense) const {
   const int last = static_cast<int>(values_.size()) - 1;
-  const double h = response_.step();
-  Extremum best{t_from, response_.value_at(signal_, t_from)};
-  const int first_full = std::min(last, static_cast<int>(std::ceil(t_from / h - 1e-12)));
+  Extremum best{t_from, t_from == 0.0 ? values_[0] : signal_.at(t_from).value};
+  // First sample at or after t_from (up to rounding of the grid times).
+  const double t_key = t_from - 1e-12 * std::max(std::abs(t_from), times_[std::min(1, last)]);
+  const int first_full = std::min(
+      last, static_cast<int>(std::lower_bound(times_.begin(), times_.end(), t_key) - times_.begin()));
   // Sample candidates.
   for (int k = first_full; k <= last; ++k) {
-    if (sense * values_(k) > sense * best.value) best = Extremum{response_.time(k), values_(k)};
+    if (sense * values_[k] > sense * best.value) best = Extremum{times_[k], values_[k]};
   }
   // Interior candidates: slope changes from +sense to -sense inside an interval.
   int best_interval = -1;
   double best_estimate = sense * best.value;
   for (int k = std::max(0, first_full - 1); k < last; ++k) {
-    if (sense * slopes_(k) > 0.0 && sense * slopes_(k + 1) < 0.0) {
+    if (sense * slopes_[k] > 0.0 && sense * slopes_[k + 1] < 0.0) {
       const double estimate = sense * hermite_extreme_estimate(k, sense);
       if (estimate >= best_estimate) {
         best_estimate = estimate;
@@ -183,7 +178,7 @@ double SignalTrack::last_exit(double center, double band) const {
   const auto outside = [&](double v) { return std::abs(v - center) > band; };
   int last_out = -1;
   for (int k = last; k >= 0; --k) {
-    if (outside(values_(k))) {
+    if (outside(values_[k])) {
       last_out = k;
       break;
     }
@@ -191,19 +186,18 @@ double SignalTrack::last_exit(double center, double band) const {
   if (last_out == last) return kNaN;
   // An excursion between two in-band samples, later than the last out-of-band sample.
   for (int k = last - 1; k > last_out; --k) {
-    if (slopes_(k) * slopes_(k + 1) >= 0.0) continue;
-    const int sense = slopes_(k) > 0.0 ? +1 : -1;
+    if (slopes_[k] * slopes_[k + 1] >= 0.0) continue;
+    const int sense = slopes_[k] > 0.0 ? +1 : -1;
     const double estimate = hermite_extreme_estimate(k, sense);
     if (std::abs(estimate - center) < 0.8 * band) continue;
     const Extremum peak = extremum_in_interval(k);
     if (!outside(peak.value)) continue;
     const double level = center + (peak.value > center ? band : -band);
-    return crossing_in_interval(k, level, peak.time, response_.time(k + 1));
+    return crossing_in_interval(k, level, peak.time, times_[k + 1]);
   }
   if (last_out < 0) return 0.0;
-  const double level = center + (values_(last_out) > center ? band : -band);
-  return crossing_in_interval(last_out, level, response_.time(last_out),
-                              response_.time(last_out + 1));
+  const double level = center + (values_[last_out] > center ? band : -band);
+  return crossing_in_interval(last_out, level, times_[last_out], times_[last_out + 1]);
 }
 
 }  // namespace ctrlsweep

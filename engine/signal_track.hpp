@@ -1,17 +1,16 @@
 #pragma once
-// SignalTrack: one linear signal of a StepResponse, with its samples and the exact
-// location of events between samples (level crossings, extrema, last exit from a band).
+// SignalTrack: exact location of events of a SampledSignal between its samples (level
+// crossings, extrema, last exit from a band).
 //
 // Events are bracketed from the samples, started from the cubic Hermite interpolant of
 // the sampled values and derivatives (both exact), and solved by safeguarded Newton on
-// the exact evaluation StepResponse::value_at, so their accuracy does not depend on the
-// sampling density. A SignalTrack borrows the StepResponse: it must not outlive it.
+// the exact evaluation SampledSignal::at, so their accuracy does not depend on the
+// sampling density. The grid may be non-uniform. A SignalTrack borrows the signal: it
+// must not outlive it.
 
-#include <vector>
+#include <span>
 
-#include <Eigen/Core>
-
-#include "step_response.hpp"
+#include "sampled_signal.hpp"
 
 namespace ctrlsweep {
 
@@ -22,10 +21,7 @@ struct Extremum {
 
 class SignalTrack {
  public:
-  SignalTrack(const StepResponse& response, LinearSignal signal);
-
-  const Eigen::VectorXd& values() const { return values_; }
-  const Eigen::VectorXd& slopes() const { return slopes_; }
+  explicit SignalTrack(const SampledSignal& signal);
 
   // First time t >= 0 at which the signal reaches `level` moving in `direction`
   // (+1 upward, -1 downward); 0 if it starts there; NaN if it never does.
@@ -40,6 +36,7 @@ class SignalTrack {
   double last_exit(double center, double band) const;
 
  private:
+  double step(int k) const { return times_[k + 1] - times_[k]; }
   double crossing_in_interval(int k, double level, double lo, double hi) const;
   // Exact extremum inside sample interval k (where the slope changes sign).
   Extremum extremum_in_interval(int k) const;
@@ -48,9 +45,8 @@ class SignalTrack {
   double hermite_extreme_estimate(int k, int sense) const;
   Extremum extreme(double t_from, int sense) const;
 
-  const StepResponse& response_;
-  LinearSignal signal_, slope_signal_, curvature_signal_;
-  Eigen::VectorXd values_, slopes_;
+  const SampledSignal& signal_;
+  std::span<const double> times_, values_, slopes_;
 };
 
 }  // namespace ctrlsweep

@@ -4,21 +4,27 @@
 #include <limits>
 
 #include "signal_track.hpp"
+#include "step_response_signal.hpp"
 
 namespace ctrlsweep {
 namespace {
 
-// Relative excess over yfinal below which a maximum is rounding noise, not overshoot.
+// Relative excess over yfinal (or below 0) under which an extremum is rounding noise,
+// not overshoot (undershoot).
 constexpr double kOvershootNoiseFloor = 1e-9;
 
 }  // namespace
 
 StepMetrics step_metrics(const StepResponse& response, int output,
                          const StepMetricsOptions& options) {
+  return step_metrics(StepResponseSignal(response, response.output_signal(output)),
+                      response.final_value(output), options);
+}
+
+StepMetrics step_metrics(const SampledSignal& y, double y_final, const StepMetricsOptions& options) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  const SignalTrack track(response, response.output_signal(output));
+  const SignalTrack track(y);
   StepMetrics m;
-  const double y_final = response.final_value(output);
   m.final_value = y_final;
 
   const Extremum highest = track.maximum();
@@ -49,7 +55,8 @@ StepMetrics step_metrics(const StepResponse& response, int output,
     m.overshoot_pct = 0.0;
     toward = Extremum{std::numeric_limits<double>::infinity(), y_final};
   }
-  m.undershoot_pct = std::max(0.0, -100.0 * against.value / y_final);
+  // The same floor for undershoot: a start at exactly 0 may round to -1e-16.
+  m.undershoot_pct = -against.value / y_final > kOvershootNoiseFloor ? -100.0 * against.value / y_final : 0.0;
   set_peak(toward, against);
 
   const double t_low = track.first_crossing(options.rise_low * y_final, direction);

@@ -11,6 +11,7 @@
 //   settling_min/max min and max of y once the response has risen (t >= t_90)
 // When yfinal = 0 the relative metrics are NaN (undefined), as in MATLAB.
 
+#include "sampled_signal.hpp"
 #include "step_response.hpp"
 
 namespace ctrlsweep {
@@ -34,6 +35,9 @@ struct StepMetrics {
   double peak_time = 0.0;
 };
 
+// Metrics of a step response `y` that settles to `y_final` (the DC gain).
+StepMetrics step_metrics(const SampledSignal& y, double y_final, const StepMetricsOptions& options = {});
+// The same for output `output` of an exact zero-order-hold response.
 StepMetrics step_metrics(const StepResponse& response, int output = 0,
                          const StepMetricsOptions& options = {});
 

@@ -11,9 +11,7 @@
 #include "input_error.hpp"
 
 namespace ctrlsweep {
-namespace {
-
-void require_stable(const std::vector<std::complex<double>>& poles) {
+void require_stable_poles(const std::vector<std::complex<double>>& poles) {
   for (const auto& p : poles) {
     if (!(p.real() < 0.0) || !std::isfinite(p.real()) || !std::isfinite(p.imag())) {
       throw InputError(fmt::format("system is not asymptotically stable: pole {:.6g}{:+.6g}j has "
@@ -22,6 +20,8 @@ void require_stable(const std::vector<std::complex<double>>& poles) {
     }
   }
 }
+
+namespace {
 
 // next = Phi x + Gamma (column-major Phi, n x n). A plain loop: for the state sizes of this
 // engine (n <= ~20) Eigen's general GEMV dispatch costs several times the arithmetic.
@@ -53,7 +53,7 @@ StepResponse StepResponse::simulate(const StateSpace& system,
   if (options.primary_output < 0 || options.primary_output >= system.outputs()) {
     throw InputError(fmt::format("primary output {} out of range", options.primary_output));
   }
-  require_stable(poles);
+  require_stable_poles(poles);
 
   StepResponse r;
   r.poles_ = poles;

@@ -51,6 +51,9 @@ struct LinearSignal {
   double offset = 0.0;
 };
 
+// Throws InputError naming the first pole with a non-negative (or non-finite) real part.
+void require_stable_poles(const std::vector<std::complex<double>>& poles);
+
 class StepResponse {
  public:
   static constexpr int kLadderDepth = 8;

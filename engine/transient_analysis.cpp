@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "modal_step_response.hpp"
 #include "state_space.hpp"
 
 namespace ctrlsweep {
@@ -29,13 +30,24 @@ TransientAnalysis analyze_transient(const TransferFunction& tf,
 TransientAnalysis analyze_transient(const TransferFunction& tf, std::vector<std::complex<double>> poles,
                                     const TransientAnalysisOptions& options) {
   TransientAnalysis analysis;
-  const StateSpace system = StateSpace::from_transfer_function(tf);
   analysis.poles = std::move(poles);
   analysis.pole = pole_metrics(analysis.poles);
-  const StepResponse response =
-      StepResponse::simulate(system, analysis.poles, with_zeros(tf, options.step));
-  analysis.step = step_metrics(response, 0, options.metrics);
-  if (options.frequency) analysis.frequency = frequency_metrics(tf, analysis.poles);
+  if (options.method != StepMethod::kZeroOrderHold) {
+    const std::optional<ModalStepResponse> modal =
+        ModalStepResponse::simulate(tf, analysis.poles, options.step);
+    if (modal) {
+      analysis.step = step_metrics(*modal, modal->final_value(), options.metrics);
+      analysis.modal = true;
+      analysis.samples = modal->samples();
+    }
+  }
+  if (!analysis.modal) {
+    const StepResponse response = StepResponse::simulate(StateSpace::from_transfer_function(tf),
+                                                         analysis.poles, with_zeros(tf, options.step));
+    analysis.step = step_metrics(response, 0, options.metrics);
+    analysis.samples = response.samples();
+  }
+  if (options.frequency) analysis.frequency = frequency_metrics(tf, options.frequency_options);
   return analysis;
 }
 

@@ -2,6 +2,12 @@
 // TransientAnalysis: everything the transient family reports about one closed-loop
 // transfer function: poles, exact step-response metrics, frequency and pole metrics.
 // This is the unit of work of a transient sweep point and of `ctrlsweep analyze step`.
+//
+// The step response is evaluated by partial fractions on a mode-adaptive grid
+// (ModalStepResponse) when the poles are distinct enough for that to be accurate, and
+// by the exact zero-order-hold propagation (StepResponse) otherwise: repeated or
+// clustered poles, G(0) = 0. Both are exact; the tests hold each against independent
+// references and against each other.
 
 #include <complex>
 #include <vector>
@@ -14,10 +20,17 @@
 
 namespace ctrlsweep {
 
+enum class StepMethod {
+  kAutomatic,      // partial fractions where well conditioned, else zero-order hold
+  kZeroOrderHold,  // always the zero-order-hold propagation (the reference path)
+};
+
 struct TransientAnalysisOptions {
   StepResponseOptions step;
   StepMetricsOptions metrics;
-  bool frequency = true;  // frequency metrics cost about as much as the step metrics
+  FrequencyMetricsOptions frequency_options;
+  StepMethod method = StepMethod::kAutomatic;
+  bool frequency = true;
 };
 
 struct TransientAnalysis {
@@ -25,6 +38,8 @@ struct TransientAnalysis {
   PoleMetrics pole;
   StepMetrics step;
   FrequencyMetrics frequency;
+  bool modal = false;  // which evaluation produced `step`
+  int samples = 0;     // size of the sample grid the events were bracketed on
 };
 
 // Step response of a proper transfer function by exact ZOH (controllable canonical

@@ -9,6 +9,8 @@ set(engine_tests
   pole_placement
   step_response
   step_metrics
+  modal_step_response
+  real_roots
   frequency_metrics
   pendubot
   pole_metrics

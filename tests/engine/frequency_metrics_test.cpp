@@ -1,14 +1,18 @@
 #include "engine/frequency_metrics.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <gtest/gtest.h>
 
+#include "engine/k_scaling.hpp"
+#include "engine/transient_scenario.hpp"
+
 namespace ctrlsweep {
 namespace {
 
-FrequencyMetrics metrics_of(const TransferFunction& tf) { return frequency_metrics(tf, tf.poles()); }
+FrequencyMetrics metrics_of(const TransferFunction& tf) { return frequency_metrics(tf); }
 
 TEST(FrequencyMetrics, MagnitudeSquaredPolynomial) {
   // |s^2 + 2 s + 5|^2 at s = jw: (5 - w^2)^2 + 4 w^2 = w^4 - 6 w^2 + 25.
@@ -69,6 +73,61 @@ TEST(FrequencyMetrics, RoundedButterworthHasATinyBumpFoundByADenseScan) {
   EXPECT_NEAR(m.resonant_peak_db, 20 * std::log10(peak), 1e-3 * 20 * std::log10(peak));
   EXPECT_NEAR(m.resonant_frequency, where, 1e-3);
   EXPECT_NEAR(m.bandwidth, 1.0, 1e-4);
+}
+
+// Independent of the polynomial algebra: a dense logarithmic scan of |G(jw)| itself, then
+// bisection on the first drop below half power.
+struct ScannedResponse {
+  double bandwidth = 0.0, peak_gain = 0.0, peak_frequency = 0.0;
+};
+ScannedResponse scan(const TransferFunction& tf, double w_lo, double w_hi) {
+  const double g0 = std::abs(tf.frequency_response(0.0));
+  ScannedResponse s{std::numeric_limits<double>::infinity(), g0, 0.0};
+  const int points = 400000;
+  double previous = w_lo;
+  for (int i = 0; i <= points; ++i) {
+    const double w = w_lo * std::pow(w_hi / w_lo, static_cast<double>(i) / points);
+    const double g = std::abs(tf.frequency_response(w));
+    if (g > s.peak_gain) {
+      s.peak_gain = g;
+      s.peak_frequency = w;
+    }
+    if (std::isinf(s.bandwidth) && g * g < 0.5 * g0 * g0) {
+      double lo = previous, hi = w;
+      for (int j = 0; j < 100; ++j) {
+        const double mid = std::sqrt(lo * hi);
+        (std::pow(std::abs(tf.frequency_response(mid)), 2) < 0.5 * g0 * g0 ? hi : lo) = mid;
+      }
+      s.bandwidth = std::sqrt(lo * hi);
+    }
+    previous = w;
+  }
+  return s;
+}
+
+TEST(FrequencyMetrics, RatioScaledButterworthWithPolesOverThreeDecades) {
+  const Polynomial base = transient_base_polynomial("butterworth6");
+  for (double k : {1.5, 2.0, 3.0}) {
+    SCOPED_TRACE(::testing::Message() << "k = " << k);
+    const TransferFunction tf = TransferFunction::all_pole(scale_ratios(base, k));
+    const ScannedResponse s = scan(tf, 1e-4, 1e4);
+    const FrequencyMetrics m = metrics_of(tf);
+    EXPECT_NEAR(m.bandwidth, s.bandwidth, 1e-9 * s.bandwidth);
+    EXPECT_TRUE(m.monotone_magnitude);  // real poles only
+    EXPECT_EQ(m.resonant_peak_db, 0.0);
+  }
+}
+
+TEST(FrequencyMetrics, HighestOfTwoResonancesIsThePeak) {
+  // Two lightly damped pairs at 1 and 20 rad/s; the second is sharper.
+  const Polynomial den = Polynomial{1.0, 2 * 0.2 * 1.0, 1.0} * Polynomial{400.0, 2 * 0.02 * 20.0, 1.0};
+  const TransferFunction tf(Polynomial{400.0}, den);
+  const ScannedResponse s = scan(tf, 1e-3, 1e3);
+  const FrequencyMetrics m = metrics_of(tf);
+  EXPECT_FALSE(m.monotone_magnitude);
+  EXPECT_NEAR(m.resonant_frequency, s.peak_frequency, 1e-4 * s.peak_frequency);
+  EXPECT_NEAR(m.resonant_peak_db, 20 * std::log10(s.peak_gain), 1e-6);
+  EXPECT_NEAR(m.bandwidth, s.bandwidth, 1e-9 * s.bandwidth);
 }
 
 }  // namespace

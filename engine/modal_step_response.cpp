@@ -1,0 +1,298 @@
+#include "modal_step_response.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "input_error.hpp"
+
+namespace ctrlsweep {
+namespace {
+
+using Complex = std::complex<double>;
+
+// Mode amplitude below which a mode no longer limits the sampling step, relative to
+// |G(0)|: far below every metric tolerance and the 1e-9 overshoot noise floor.
+constexpr double kInactiveAmplitude = 1e-10;
+// Largest sum |r_i| / |G(0)| accepted: rounding in the cancelling sum stays ~1e-10.
+constexpr double kMaxCancellation = 1e6;
+constexpr double kIdentityTolerance = 1e-9;
+// Geometric samples inside the first step (see sample()).
+constexpr int kStartLadder = 10;
+// Largest accepted bound on |y - exact| from the poles' own uncertainty, relative to
+// |G(0)| (see simulate()).
+constexpr double kMaxPoleError = 1e-10;
+
+// Horner in complex arithmetic, written out (std::complex's operator* checks for NaN
+// and infinities in a library call, several times the cost of the arithmetic).
+struct Cx {
+  double re, im;
+};
+inline Cx mul(Cx a, Cx b) { return {a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re}; }
+
+Complex horner(const std::vector<double>& lowest_first, int degree, Complex s) {
+  Cx acc{lowest_first[degree], 0.0};
+  const Cx z{s.real(), s.imag()};
+  for (int i = degree - 1; i >= 0; --i) {
+    acc = mul(acc, z);
+    acc.re += lowest_first[i];
+  }
+  return {acc.re, acc.im};
+}
+
+// Value and derivative of p at s in one Horner pass.
+std::pair<Complex, Complex> horner_with_derivative(const std::vector<double>& c, int degree, Complex s) {
+  Cx value{c[degree], 0.0}, slope{0.0, 0.0};
+  const Cx z{s.real(), s.imag()};
+  for (int i = degree - 1; i >= 0; --i) {
+    slope = mul(slope, z);
+    slope.re += value.re;
+    slope.im += value.im;
+    value = mul(value, z);
+    value.re += c[i];
+  }
+  return {{value.re, value.im}, {slope.re, slope.im}};
+}
+
+// One or two Newton steps on the denominator, kept only while they reduce |D(p)|: the
+// modal sum uses the poles as the dynamics, so they should be as exact as D allows.
+Complex polish(const std::vector<double>& den, int degree, Complex p) {
+  auto [value, slope] = horner_with_derivative(den, degree, p);
+  for (int iteration = 0; iteration < 2 && value != 0.0 && slope != 0.0; ++iteration) {
+    const Complex next = p - value / slope;
+    const auto [next_value, next_slope] = horner_with_derivative(den, degree, next);
+    if (!(std::abs(next_value) < std::abs(value))) break;
+    p = next;
+    value = next_value;
+    slope = next_slope;
+  }
+  return p;
+}
+
+}  // namespace
+
+std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunction& tf,
+                                                             std::span<const Complex> poles,
+                                                             const StepResponseOptions& options) {
+  const Polynomial& num = tf.numerator();
+  const Polynomial& den = tf.denominator();
+  const int n = den.degree();
+  const int m = num.is_zero() ? 0 : num.degree();
+  if (m > n) throw InputError("step response needs a proper transfer function");
+  if (n < 1 || static_cast<int>(poles.size()) != n) return std::nullopt;
+  require_stable_poles(std::vector<Complex>(poles.begin(), poles.end()));
+
+  const std::vector<double>& d = den.coefficients();
+  const std::vector<double>& b = num.coefficients();
+  const double y_final = b[0] / d[0];
+  if (!(y_final != 0.0) || !std::isfinite(y_final)) return std::nullopt;
+
+  // Representatives: real poles and the upper member of each conjugate pair.
+  std::vector<Complex> representatives;
+  representatives.reserve(n);
+  int lower = 0, upper = 0;
+  for (const Complex& p : poles) {
+    if (p.imag() > 0.0) ++upper, representatives.push_back(p);
+    else if (p.imag() < 0.0) ++lower;
+    else representatives.push_back(p);
+  }
+  if (lower != upper) return std::nullopt;
+  std::vector<Complex> all(poles.begin(), poles.end());
+  for (Complex& p : all) p = polish(d, n, p);
+  for (Complex& p : representatives) p = polish(d, n, p);
+
+  ModalStepResponse r;
+  r.final_value_ = y_final;
+  r.modes_.reserve(representatives.size());
+  const double lead = d[n];
+  double amplitude_sum = 0.0, y0 = y_final, pole_error = 0.0;
+  for (const Complex& p : representatives) {
+    // D'(p) = a_n prod_{j != i} (p - p_j), from the (polished) roots: accurate where the
+    // coefficients span many decades.
+    Complex product = lead;
+    bool self_skipped = false;
+    for (const Complex& q : all) {
+      if (!self_skipped && std::abs(q - p) <= 1e-12 * std::abs(p)) {
+        self_skipped = true;
+        continue;
+      }
+      product *= (p - q);
+    }
+    if (!self_skipped) return std::nullopt;
+    const Complex residue = horner(b, m, p) / (p * product);
+    const double weight = p.imag() > 0.0 ? 2.0 : 1.0;
+    const Complex value = weight * residue;
+    if (!std::isfinite(value.real()) || !std::isfinite(value.imag())) return std::nullopt;
+    amplitude_sum += std::abs(value);
+    // A computed pole is uncertain by ~ max(|D(p)|, rounding of D near p) / |D'(p)|, and
+    // moving a pole by dp changes its term w r e^{pt} by at most |w r| |dp| t e^{Re(p) t}
+    // <= |w r| |dp| / (e |Re p|). Near-repeated poles make both |r| and dp large.
+    double rounding = 0.0, power = 1.0;
+    for (int i = 0; i <= n; ++i, power *= std::abs(p)) rounding += std::abs(d[i]) * power;
+    rounding *= 4.0 * n * std::numeric_limits<double>::epsilon();
+    const double pole_uncertainty = std::max(std::abs(horner(d, n, p)), rounding) / std::abs(product);
+    pole_error += std::abs(value) * pole_uncertainty / (std::exp(1.0) * -p.real());
+    y0 += value.real();
+    r.modes_.push_back(Mode{p, value, value * p, value * p * p});
+  }
+  const double scale = std::abs(y_final);
+  if (amplitude_sum > kMaxCancellation * scale || !(pole_error <= kMaxPoleError * scale)) {
+    return std::nullopt;
+  }
+  const double feedthrough = m == n ? b[n] / lead : 0.0;
+  if (std::abs(y0 - feedthrough) > kIdentityTolerance * std::max(scale, std::abs(feedthrough))) {
+    return std::nullopt;
+  }
+
+  double horizon = options.horizon;
+  if (!(horizon > 0.0)) {
+    // sum_i A_i e^{sigma_i T} <= settled_fraction |G(0)| when each of the M terms is below
+    // its share.
+    const double share = options.settled_fraction * scale / static_cast<double>(r.modes_.size());
+    horizon = 0.0;
+    for (const Mode& mode : r.modes_) {
+      horizon = std::max(horizon, std::log(std::abs(mode.value) / share) / -mode.pole.real());
+    }
+    if (!(horizon > 0.0)) {  // every mode is negligible from the start
+      double slowest = std::numeric_limits<double>::infinity();
+      for (const Mode& mode : r.modes_) slowest = std::min(slowest, -mode.pole.real());
+      horizon = options.horizon_factor / slowest;
+    }
+  }
+  r.sample(options, horizon);
+  return r;
+}
+
+void ModalStepResponse::sample(const StepResponseOptions& options, double horizon) {
+  const int count = static_cast<int>(modes_.size());
+  const double scale = std::abs(final_value_);
+  const double step_cap = horizon / options.min_samples;
+  // Each mode limits the step until its amplitude falls below the inactive level.
+  std::vector<double> active_until(count);
+  for (int i = 0; i < count; ++i) {
+    const double ratio = std::abs(modes_[i].value) / (kInactiveAmplitude * scale);
+    active_until[i] = ratio > 1.0 ? std::log(ratio) / -modes_[i].pole.real() : 0.0;
+  }
+  double next_change = 0.0;
+  const auto allowed_step = [&](double t) {
+    double fastest = 0.0;
+    next_change = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < count; ++i) {
+      if (t < active_until[i]) {
+        fastest = std::max(fastest, std::abs(modes_[i].pole));
+        next_change = std::min(next_change, active_until[i]);
+      }
+    }
+    return fastest > 0.0 ? std::min(step_cap, options.resolution / fastest) : step_cap;
+  };
+
+  // Structure of arrays for the recurrence z_i <- z_i f_i, f_i = e^{p_i h}.
+  std::vector<double> buffer(8 * count);
+  double* zr = buffer.data();
+  double* zi = zr + count;
+  double* fr = zi + count;
+  double* fi = fr + count;
+  double* vr = fi + count;
+  double* vi = vr + count;
+  double* sr = vi + count;
+  double* si = sr + count;
+  double h = allowed_step(0.0);
+  for (int i = 0; i < count; ++i) {
+    const Mode& mode = modes_[i];
+    zr[i] = 1.0;
+    zi[i] = 0.0;
+    const Complex f = std::exp(mode.pole * h);
+    fr[i] = f.real();
+    fi[i] = f.imag();
+    vr[i] = mode.value.real();
+    vi[i] = mode.value.imag();
+    sr[i] = mode.slope.real();
+    si[i] = mode.slope.imag();
+  }
+  const std::size_t estimate = static_cast<std::size_t>(std::min<double>(
+      options.max_samples, 2.0 + horizon / step_cap + 64.0 * count));
+  times_.clear();
+  values_.clear();
+  slopes_.clear();
+  times_.reserve(estimate);
+  values_.reserve(estimate);
+  slopes_.reserve(estimate);
+  const auto push_current = [&](double t) {
+    double value = final_value_, slope = 0.0;
+    for (int i = 0; i < count; ++i) {
+      value += vr[i] * zr[i] - vi[i] * zi[i];
+      slope += sr[i] * zr[i] - si[i] * zi[i];
+    }
+    times_.push_back(t);
+    values_.push_back(value);
+    slopes_.push_back(slope);
+  };
+
+  double t = 0.0;
+  push_current(t);
+  // Geometric samples h/2^J .. h/2 before the first step: with relative degree >= 2 the
+  // response leaves y(0) with zero slope, and a fast zero can make it dip (or pass a
+  // level) and turn back inside the first step, where no sample slope would show it.
+  for (int j = kStartLadder; j >= 1; --j) {
+    const double t_j = std::ldexp(h, -j);
+    if (t_j >= horizon) continue;
+    const SignalJet jet = at(t_j);
+    times_.push_back(t_j);
+    values_.push_back(jet.value);
+    slopes_.push_back(jet.slope);
+  }
+  for (;;) {
+    if (t >= next_change) {
+      const double allowed = allowed_step(t);
+      while (2.0 * h <= allowed) {
+        h *= 2.0;
+        for (int i = 0; i < count; ++i) {  // e^{p 2h} = (e^{p h})^2
+          const double re = fr[i] * fr[i] - fi[i] * fi[i];
+          fi[i] = 2.0 * fr[i] * fi[i];
+          fr[i] = re;
+        }
+      }
+    }
+    if (t + h >= horizon * (1.0 - 1e-12)) {  // land exactly on the horizon
+      if (times_.back() >= horizon) break;
+      const SignalJet end = at(horizon);
+      times_.push_back(horizon);
+      values_.push_back(end.value);
+      slopes_.push_back(end.slope);
+      break;
+    }
+    for (int i = 0; i < count; ++i) {
+      const double re = zr[i] * fr[i] - zi[i] * fi[i];
+      zi[i] = zr[i] * fi[i] + zi[i] * fr[i];
+      zr[i] = re;
+    }
+    t += h;
+    push_current(t);
+    if (samples() >= options.max_samples) {
+      throw std::runtime_error(fmt::format(
+          "step response needs more than {} samples (horizon {:.6g} s)", options.max_samples, horizon));
+    }
+  }
+}
+
+SignalJet ModalStepResponse::at(double t) const {
+  SignalJet jet{final_value_, 0.0, 0.0};
+  for (const Mode& mode : modes_) {
+    const double decay = std::exp(mode.pole.real() * t);
+    double re = decay, im = 0.0;
+    if (mode.pole.imag() != 0.0) {
+      const double angle = mode.pole.imag() * t;
+      re = decay * std::cos(angle);
+      im = decay * std::sin(angle);
+    }
+    jet.value += mode.value.real() * re - mode.value.imag() * im;
+    jet.slope += mode.slope.real() * re - mode.slope.imag() * im;
+    jet.curvature += mode.curvature.real() * re - mode.curvature.imag() * im;
+  }
+  return jet;
+}
+
+}  // namespace ctrlsweep

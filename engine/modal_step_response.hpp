@@ -1,0 +1,74 @@
+#pragma once
+// ModalStepResponse: the unit-step response of a stable, proper SISO transfer function
+// G = N/D with distinct poles, by partial fractions:
+//
+//   y(t) = G(0) + sum_i r_i e^{p_i t},   r_i = N(p_i) / (p_i D'(p_i)),
+//
+// exact at any t (one complex exponential per mode; a conjugate pair is one mode), and
+// sampled on a grid that adapts to the modes. The step is resolution / |p| of the fastest
+// mode whose amplitude |r_i| e^{Re(p_i) t} is still above 1e-10 of |G(0)| (capped at
+// horizon / min_samples), and it doubles as fast modes die out: the sample count grows
+// with the number of modes, not with the spread max|p| / min|Re p| that a uniform grid
+// pays for. Samples advance by the exact recurrence z_i <- z_i e^{p_i h}; ten geometric
+// samples h/1024 .. h/2 inside the first step catch a start that dips or turns back
+// there (zero slope at t = 0 with relative degree >= 2, fast zeros).
+//
+// The horizon is the first time at which the sum of the mode amplitudes falls below
+// settled_fraction |G(0)|: a bound on |y - G(0)| for all later times, not a tail check.
+//
+// Partial fractions lose accuracy when residues are large and cancel (repeated or
+// clustered poles): simulate() returns std::nullopt when the sum of |r_i| exceeds 1e6
+// |G(0)|, when the error bound from the poles' own uncertainty (|r_i| dp_i / (e |Re p_i|),
+// dp_i = max(|D(p_i)|, rounding of D) / |D'(p_i)|) exceeds 1e-10 |G(0)|, when
+// y(0) = G(0) + sum r_i does not reproduce the direct feedthrough to 1e-9, when the
+// poles are not conjugate-symmetric, or when G(0) = 0; the caller then uses the exact
+// zero-order-hold StepResponse, which handles every case.
+//
+// Value type (copyable, movable); simulate() is a pure function.
+
+#include <complex>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "sampled_signal.hpp"
+#include "step_response.hpp"
+#include "transfer_function.hpp"
+
+namespace ctrlsweep {
+
+class ModalStepResponse final : public SampledSignal {
+ public:
+  // `poles`: the roots of tf's denominator (polished here by Newton steps). Uses
+  // options.horizon (> 0: exactly this long), resolution, min_samples, max_samples and
+  // settled_fraction. Throws InputError for an improper tf or an unstable pole,
+  // std::runtime_error beyond max_samples.
+  static std::optional<ModalStepResponse> simulate(const TransferFunction& tf,
+                                                   std::span<const std::complex<double>> poles,
+                                                   const StepResponseOptions& options = {});
+
+  double final_value() const { return final_value_; }
+  int modes() const { return static_cast<int>(modes_.size()); }
+
+  std::span<const double> times() const override { return times_; }
+  std::span<const double> values() const override { return values_; }
+  std::span<const double> slopes() const override { return slopes_; }
+  SignalJet at(double t) const override;
+
+ private:
+  struct Mode {
+    std::complex<double> pole;
+    std::complex<double> value;      // w r   (w = 2 for a conjugate pair, else 1)
+    std::complex<double> slope;      // w r p
+    std::complex<double> curvature;  // w r p^2
+  };
+
+  ModalStepResponse() = default;
+  void sample(const StepResponseOptions& options, double horizon);
+
+  double final_value_ = 0.0;
+  std::vector<Mode> modes_;
+  std::vector<double> times_, values_, slopes_;
+};
+
+}  // namespace ctrlsweep

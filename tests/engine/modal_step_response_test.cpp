@@ -1,0 +1,194 @@
+#include "engine/modal_step_response.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "engine/input_error.hpp"
+#include "engine/k_scaling.hpp"
+#include "engine/transient_analysis.hpp"
+#include "engine/transient_scenario.hpp"
+#include "reference_step.hpp"
+
+namespace ctrlsweep {
+namespace {
+
+using testing::Cplx;
+
+TransferFunction tf_of(const std::vector<double>& num, const std::vector<double>& den) {
+  return TransferFunction(Polynomial::from_highest_first(num), Polynomial::from_highest_first(den));
+}
+
+std::optional<ModalStepResponse> modal_of(const TransferFunction& tf) {
+  return ModalStepResponse::simulate(tf, tf.poles());
+}
+
+TEST(ModalStepResponse, SamplesAndDerivativesAreTheAnalyticSecondOrderResponse) {
+  const double zeta = 0.3, wn = 2.0;
+  const auto r = modal_of(tf_of({wn * wn}, {1.0, 2 * zeta * wn, wn * wn}));
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->modes(), 1);  // one conjugate pair
+  const double wd = wn * std::sqrt(1 - zeta * zeta), phi = std::acos(zeta);
+  const auto y = [&](double t) {
+    return 1 - std::exp(-zeta * wn * t) * std::sin(wd * t + phi) / std::sqrt(1 - zeta * zeta);
+  };
+  const auto dy = [&](double t) {  // impulse response wn/sqrt(1-z^2) e^{-z wn t} sin(wd t)
+    return wn / std::sqrt(1 - zeta * zeta) * std::exp(-zeta * wn * t) * std::sin(wd * t);
+  };
+  for (int k = 0; k < r->samples(); ++k) {
+    const double t = r->times()[k];
+    ASSERT_NEAR(r->values()[k], y(t), 1e-12) << "t = " << t;
+    ASSERT_NEAR(r->slopes()[k], dy(t), 1e-12) << "t = " << t;
+  }
+  for (double t : {0.0, 0.123, 1.7, 5.5}) {
+    const SignalJet j = r->at(t);
+    EXPECT_NEAR(j.value, y(t), 1e-12);
+    EXPECT_NEAR(j.slope, dy(t), 1e-12);
+    const double sigma = zeta * wn;  // d/dt of the impulse response
+    const double d2y = wn / std::sqrt(1 - zeta * zeta) * std::exp(-sigma * t) *
+                       (wd * std::cos(wd * t) - sigma * std::sin(wd * t));
+    EXPECT_NEAR(j.curvature, d2y, 1e-12);
+  }
+  EXPECT_NEAR(r->at(r->horizon()).value, 1.0, 2e-5);  // settled within settled_fraction
+}
+
+TEST(ModalStepResponse, RepeatedAndClusteredPolesAreLeftToTheExactHoldPath) {
+  EXPECT_FALSE(modal_of(TransferFunction::all_pole(Polynomial::from_roots({-1.0, -1.0, -1.0}))).has_value());
+  // Poles 1e-6 apart: residues ~1e6 that cancel.
+  EXPECT_FALSE(modal_of(TransferFunction::all_pole(Polynomial::from_roots({-1.0, -1.0 - 1e-6, -3.0}))).has_value());
+  EXPECT_FALSE(modal_of(tf_of({1.0, 0.0}, {1.0, 3.0, 2.0})).has_value());  // G(0) = 0
+  EXPECT_TRUE(modal_of(TransferFunction::all_pole(Polynomial::from_roots({-1.0, -2.0, -3.0}))).has_value());
+}
+
+TEST(ModalStepResponse, RejectsUnstableAndImproperSystems) {
+  EXPECT_THROW(modal_of(tf_of({1.0}, {1.0, -1.0, 2.0})), InputError);
+  EXPECT_THROW(ModalStepResponse::simulate(tf_of({1.0, 0.0, 0.0}, {1.0, 1.0}), std::vector<Cplx>{-1.0}),
+               InputError);
+}
+
+TEST(ModalStepResponse, FixedHorizonIsHonoured) {
+  StepResponseOptions options;
+  options.horizon = 3.25;
+  const auto r = ModalStepResponse::simulate(tf_of({1.0}, {1.0, 1.0}), std::vector<Cplx>{-1.0}, options);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->horizon(), 3.25);
+  EXPECT_NEAR(r->values().back(), 1.0 - std::exp(-3.25), 1e-14);
+}
+
+// The issue behind this path: k-scaling by ratios spreads the poles of Butterworth-6 from
+// one decade (k = 1) to 752 / 0.32 rad/s (k = 3). The grid must not grow with the spread.
+TEST(ModalStepResponse, SampleCountDoesNotGrowWithPoleSpread) {
+  const Polynomial base = transient_base_polynomial("butterworth6");
+  const auto samples_at = [&](double k) {
+    const auto r = modal_of(TransferFunction::all_pole(scale_ratios(base, k)));
+    EXPECT_TRUE(r.has_value()) << "k = " << k;
+    return r ? r->samples() : 0;
+  };
+  const int at_one = samples_at(1.0);
+  for (double k : {1.5, 2.0, 2.5, 3.0}) EXPECT_LT(samples_at(k), 4 * at_one) << "k = " << k;
+  EXPECT_LT(at_one, 400);
+}
+
+// Metrics of the modal path against the exact zero-order-hold path (a different
+// computation: balanced state space, matrix exponential) and the dense reference.
+void expect_same_metrics(const StepMetrics& a, const StepMetrics& b, double time_tolerance) {
+  EXPECT_NEAR(a.overshoot_pct, b.overshoot_pct, 1e-6);
+  EXPECT_NEAR(a.undershoot_pct, b.undershoot_pct, 1e-6);
+  EXPECT_NEAR(a.rise_time, b.rise_time, time_tolerance * b.rise_time);
+  EXPECT_NEAR(a.settling_time, b.settling_time, time_tolerance * b.settling_time);
+  EXPECT_NEAR(a.transient_time, b.transient_time, time_tolerance * b.transient_time);
+  EXPECT_EQ(std::isinf(a.peak_time), std::isinf(b.peak_time));
+  if (!std::isinf(b.peak_time)) {
+    EXPECT_NEAR(a.peak_time, b.peak_time, time_tolerance * b.peak_time);
+  }
+  EXPECT_NEAR(a.peak, b.peak, 1e-9 * b.peak);
+}
+
+TEST(ModalStepResponse, RatioScaledButterworthMatchesTheHoldPathAndTheDenseReference) {
+  const Polynomial base = transient_base_polynomial("butterworth6");
+  for (double k : {1.0, 1.2, 1.2421121056, 1.25, 1.5, 2.0, 2.5, 3.0}) {
+    SCOPED_TRACE(::testing::Message() << "k = " << k);
+    const TransferFunction tf = TransferFunction::all_pole(scale_ratios(base, k));
+    TransientAnalysisOptions hold;
+    hold.method = StepMethod::kZeroOrderHold;
+    const TransientAnalysis fast = analyze_transient(tf);
+    const TransientAnalysis exact = analyze_transient(tf, hold);
+    EXPECT_FALSE(exact.modal);
+    expect_same_metrics(fast.step, exact.step, 1e-9);
+
+    std::vector<double> num{tf.numerator().coefficient(0) / tf.denominator().leading_coefficient()};
+    const testing::ReferenceStep reference(num, tf.poles());
+    const testing::ReferenceInfo r = testing::reference_stepinfo(reference, reference.dc, 60.0, 2000000);
+    EXPECT_NEAR(fast.step.overshoot_pct, r.overshoot_pct, 0.01);
+    EXPECT_NEAR(fast.step.rise_time, r.rise_time, 1e-3 * r.rise_time);
+    EXPECT_NEAR(fast.step.settling_time, r.settling_time, 1e-3 * r.settling_time);
+  }
+}
+
+TEST(ModalStepResponse, RandomSystemsMatchTheDenseReference) {
+  // Poles over three decades, some lightly damped; a third with a left-half-plane zero, a
+  // third with a right-half-plane zero (undershoot, dips before the first regular step).
+  std::mt19937 rng(20261214);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int modal = 0;
+  for (int i = 0; i < 60; ++i) {
+    const int order = 1 + i % 10;
+    std::vector<Cplx> poles;
+    while (static_cast<int>(poles.size()) < order) {
+      const double magnitude = std::pow(10.0, 3.0 * unit(rng) - 1.0);
+      if (order - static_cast<int>(poles.size()) >= 2 && unit(rng) < 0.5) {
+        const double zeta = 0.05 + 0.9 * unit(rng);
+        poles.emplace_back(-zeta * magnitude, magnitude * std::sqrt(1 - zeta * zeta));
+        poles.push_back(std::conj(poles.back()));
+      } else {
+        poles.emplace_back(-magnitude, 0.0);
+      }
+    }
+    const Polynomial den = Polynomial::from_roots(poles);
+    const double z = std::pow(10.0, 2.0 * unit(rng) - 0.5);
+    const double a0 = den.coefficient(0);
+    std::vector<double> num{a0};                      // highest first, den monic
+    if (i % 3 == 1) num = {a0 / z, a0};
+    if (i % 3 == 2) num = {-a0 / z, a0};
+    SCOPED_TRACE(::testing::Message() << "case " << i << ", order " << order << ", zero " << z);
+    const TransferFunction tf(Polynomial::from_highest_first(num), den);
+    const auto response = ModalStepResponse::simulate(tf, tf.poles());
+    if (!response) continue;
+    ++modal;
+    const StepMetrics m = step_metrics(*response, response->final_value());
+    const testing::ReferenceStep reference(num, poles);
+    const testing::ReferenceInfo r =
+        testing::reference_stepinfo(reference, reference.dc, response->horizon(), 1000000);
+    EXPECT_NEAR(m.overshoot_pct, r.overshoot_pct, 0.01);
+    EXPECT_NEAR(m.undershoot_pct, r.undershoot_pct, 0.01);
+    EXPECT_NEAR(m.rise_time, r.rise_time, 1e-3 * r.rise_time);
+    EXPECT_NEAR(m.settling_time, r.settling_time, 1e-3 * r.settling_time);
+    EXPECT_NEAR(m.transient_time, r.transient_time, 1e-3 * r.transient_time);
+    if (r.overshoot_pct > 1e-3) {
+      EXPECT_NEAR(m.peak, r.peak, 1e-6 * r.peak);
+      EXPECT_NEAR(m.peak_time, r.peak_time, 1e-3 * r.peak_time);
+    }
+    EXPECT_NEAR(m.settling_min, r.settling_min, 1e-6 * std::abs(reference.dc));
+    EXPECT_NEAR(m.settling_max, r.settling_max, 1e-6 * std::abs(reference.dc));
+  }
+  EXPECT_GT(modal, 50);  // distinct random poles: the fast path serves nearly all
+}
+
+TEST(ModalStepResponse, TheoremOneIsAnExactTimeScaling) {
+  // P(s) -> k^n P(s/k): every time metric divides by k, amplitudes are unchanged.
+  const Polynomial base = transient_base_polynomial("chebyshev7");
+  const TransientAnalysis one = analyze_transient(TransferFunction::all_pole(base));
+  for (double k : {0.1, 3.0, 40.0}) {
+    const TransientAnalysis scaled = analyze_transient(TransferFunction::all_pole(scale_pulsatances(base, k)));
+    ASSERT_TRUE(scaled.modal);
+    EXPECT_NEAR(scaled.step.overshoot_pct, one.step.overshoot_pct, 1e-8);
+    EXPECT_NEAR(scaled.step.rise_time * k, one.step.rise_time, 1e-9 * one.step.rise_time);
+    EXPECT_NEAR(scaled.step.settling_time * k, one.step.settling_time, 1e-9 * one.step.settling_time);
+    EXPECT_NEAR(scaled.step.peak_time * k, one.step.peak_time, 1e-9 * one.step.peak_time);
+  }
+}
+
+}  // namespace
+}  // namespace ctrlsweep
