@@ -100,9 +100,13 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
     else representatives.push_back(p);
   }
   if (lower != upper) return std::nullopt;
-  std::vector<Complex> all(poles.begin(), poles.end());
-  for (Complex& p : all) p = polish(d, n, p);
   for (Complex& p : representatives) p = polish(d, n, p);
+  std::vector<Complex> all;
+  all.reserve(n);
+  for (const Complex& p : representatives) {
+    all.push_back(p);
+    if (p.imag() > 0.0) all.push_back(std::conj(p));
+  }
 
   ModalStepResponse r;
   r.final_value_ = y_final;
@@ -162,11 +166,11 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
       horizon = options.horizon_factor / slowest;
     }
   }
-  r.sample(options, horizon);
+  r.sample(options, horizon, /*start_ladder=*/m >= 1);
   return r;
 }
 
-void ModalStepResponse::sample(const StepResponseOptions& options, double horizon) {
+void ModalStepResponse::sample(const StepResponseOptions& options, double horizon, bool start_ladder) {
   const int count = static_cast<int>(modes_.size());
   const double scale = std::abs(final_value_);
   const double step_cap = horizon / options.min_samples;
@@ -214,21 +218,31 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
   }
   const std::size_t estimate = static_cast<std::size_t>(std::min<double>(
       options.max_samples, 2.0 + horizon / step_cap + 64.0 * count));
-  times_.clear();
-  values_.clear();
-  slopes_.clear();
-  times_.reserve(estimate);
-  values_.reserve(estimate);
-  slopes_.reserve(estimate);
+  // Written through a cursor into arrays grown geometrically (push_back's per-element
+  // bookkeeping is a visible share of a ~300-sample loop).
+  std::size_t size = 0;
+  const auto ensure = [&](std::size_t needed) {
+    if (needed <= times_.size()) return;
+    const std::size_t grown = std::max(needed, 2 * times_.size());
+    times_.resize(grown);
+    values_.resize(grown);
+    slopes_.resize(grown);
+  };
+  ensure(estimate);
+  const auto push = [&](double t, double value, double slope) {
+    ensure(size + 1);
+    times_[size] = t;
+    values_[size] = value;
+    slopes_[size] = slope;
+    ++size;
+  };
   const auto push_current = [&](double t) {
     double value = final_value_, slope = 0.0;
     for (int i = 0; i < count; ++i) {
       value += vr[i] * zr[i] - vi[i] * zi[i];
       slope += sr[i] * zr[i] - si[i] * zi[i];
     }
-    times_.push_back(t);
-    values_.push_back(value);
-    slopes_.push_back(slope);
+    push(t, value, slope);
   };
 
   double t = 0.0;
@@ -236,13 +250,13 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
   // Geometric samples h/2^J .. h/2 before the first step: with relative degree >= 2 the
   // response leaves y(0) with zero slope, and a fast zero can make it dip (or pass a
   // level) and turn back inside the first step, where no sample slope would show it.
-  for (int j = kStartLadder; j >= 1; --j) {
+  // (An all-pole G starts like t^n toward G(0) and cannot turn back within a step of
+  // resolution / max|p|: no ladder needed.)
+  for (int j = start_ladder ? kStartLadder : 0; j >= 1; --j) {
     const double t_j = std::ldexp(h, -j);
     if (t_j >= horizon) continue;
     const SignalJet jet = at(t_j);
-    times_.push_back(t_j);
-    values_.push_back(jet.value);
-    slopes_.push_back(jet.slope);
+    push(t_j, jet.value, jet.slope);
   }
   for (;;) {
     if (t >= next_change) {
@@ -257,11 +271,9 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
       }
     }
     if (t + h >= horizon * (1.0 - 1e-12)) {  // land exactly on the horizon
-      if (times_.back() >= horizon) break;
+      if (times_[size - 1] >= horizon) break;
       const SignalJet end = at(horizon);
-      times_.push_back(horizon);
-      values_.push_back(end.value);
-      slopes_.push_back(end.slope);
+      push(horizon, end.value, end.slope);
       break;
     }
     for (int i = 0; i < count; ++i) {
@@ -271,11 +283,14 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
     }
     t += h;
     push_current(t);
-    if (samples() >= options.max_samples) {
+    if (static_cast<int>(size) >= options.max_samples) {
       throw std::runtime_error(fmt::format(
           "step response needs more than {} samples (horizon {:.6g} s)", options.max_samples, horizon));
     }
   }
+  times_.resize(size);
+  values_.resize(size);
+  slopes_.resize(size);
 }
 
 SignalJet ModalStepResponse::at(double t) const {

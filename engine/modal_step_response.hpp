@@ -9,9 +9,9 @@
 // mode whose amplitude |r_i| e^{Re(p_i) t} is still above 1e-10 of |G(0)| (capped at
 // horizon / min_samples), and it doubles as fast modes die out: the sample count grows
 // with the number of modes, not with the spread max|p| / min|Re p| that a uniform grid
-// pays for. Samples advance by the exact recurrence z_i <- z_i e^{p_i h}; ten geometric
-// samples h/1024 .. h/2 inside the first step catch a start that dips or turns back
-// there (zero slope at t = 0 with relative degree >= 2, fast zeros).
+// pays for. Samples advance by the exact recurrence z_i <- z_i e^{p_i h}; where G has
+// zeros, ten geometric samples h/1024 .. h/2 inside the first step catch a start that
+// dips or turns back there (zero slope at t = 0 with relative degree >= 2, fast zeros).
 //
 // The horizon is the first time at which the sum of the mode amplitudes falls below
 // settled_fraction |G(0)|: a bound on |y - G(0)| for all later times, not a tail check.
@@ -64,7 +64,7 @@ class ModalStepResponse final : public SampledSignal {
   };
 
   ModalStepResponse() = default;
-  void sample(const StepResponseOptions& options, double horizon);
+  void sample(const StepResponseOptions& options, double horizon, bool start_ladder);
 
   double final_value_ = 0.0;
   std::vector<Mode> modes_;

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Peer comparison: SciPy's signal.step plus stepinfo-style metrics vs ctrlsweep.
 
-For each order-6 problem of bench_step_response (CRA, CDM, Butterworth), the number of
+For each order-6 problem of bench_step_response (CRA, CDM, Butterworth: ctrlsweep's
+zero-order-hold path, BM_StepResponseAndMetrics) and the Butterworth-6 ratio k-scaling
+at k = 1, 1.5, 2, 3 (a whole transient sweep point, BM_TransientPoint), the number of
 SciPy samples is doubled until its metrics (linear interpolation, as MATLAB's stepinfo
 does on data) match ctrlsweep's exact ones within the SPEC 3.4 tolerances (0.01
 percentage points of overshoot, 0.1 % relative in time) -- "equal accuracy" -- and that
@@ -45,6 +47,16 @@ def butterworth(n):
     return list(np.real(np.poly(poles)))
 
 
+BUTTERWORTH6_PAPER = [1, 3.8637, 7.4641, 9.1416, 7.4641, 3.8637, 1]  # highest first
+
+
+def ratio_scaled(den_highest_first, k):
+    """Theorem 2 k-scaling: a'_i = k^(n(n-1)/2 - i(i-1)/2) a_i on the monic form."""
+    a = [c / den_highest_first[0] for c in reversed(den_highest_first)]  # lowest first
+    n = len(a) - 1
+    return list(reversed([a[i] * k ** (n * (n - 1) // 2 - i * (i - 1) // 2) for i in range(n + 1)]))
+
+
 def scipy_metrics(den, horizon, samples):
     num = [den[-1]]
     t = np.linspace(0.0, horizon, samples)
@@ -77,14 +89,28 @@ def main():
          "--benchmark_format=json", "--benchmark_repetitions=5",
          "--benchmark_report_aggregates_only=true"],
         capture_output=True, text=True, check=True)
+    unit = {"us": 1e-6, "ns": 1e-9, "ms": 1e-3}
     ours = {}
     for b in json.loads(bench.stdout)["benchmarks"]:
         if b.get("aggregate_name") == "median":
             family = int(b["run_name"].split("/")[1])
-            ours[family] = b["real_time"] * {"us": 1e-6, "ns": 1e-9, "ms": 1e-3}[b["time_unit"]]
-    problems = [("cra", cra(6)), ("cdm", cdm(6)), ("butterworth", butterworth(6))]
-    print(f"{'problem':<12} {'scipy samples':>13} {'scipy time':>11} {'ctrlsweep':>10} {'speed-up':>9}")
-    for family, (name, den) in enumerate(problems):
+            ours[family] = b["real_time"] * unit[b["time_unit"]]
+    # The transient sweep point of the Butterworth-6 ratio k-scaling (design, poles, step
+    # and frequency metrics, the row: more work than the SciPy side does).
+    points = subprocess.run(
+        [f"{build}/bench/bench_step_response", "--benchmark_filter=BM_TransientPoint",
+         "--benchmark_format=json", "--benchmark_repetitions=5",
+         "--benchmark_report_aggregates_only=true"],
+        capture_output=True, text=True, check=True)
+    ks = {}
+    for b in json.loads(points.stdout)["benchmarks"]:
+        if b.get("aggregate_name") == "median":
+            ks[int(b["run_name"].split("/")[1])] = b["real_time"] * unit[b["time_unit"]]
+    problems = [("cra", cra(6), ours[0]), ("cdm", cdm(6), ours[1]), ("butterworth", butterworth(6), ours[2])]
+    for k100 in sorted(ks):
+        problems.append((f"bw6 ratio k={k100 / 100:g}", ratio_scaled(BUTTERWORTH6_PAPER, k100 / 100), ks[k100]))
+    print(f"{'problem':<18} {'scipy samples':>13} {'scipy time':>11} {'ctrlsweep':>10} {'speed-up':>9}")
+    for name, den, our_time in problems:
         exact = json.loads(subprocess.run(
             [f"{build}/ctrlsweep", "analyze", "step", "--den", ",".join(map(repr, den)), "--json"],
             capture_output=True, text=True, check=True).stdout)
@@ -94,8 +120,8 @@ def main():
             samples *= 2
         runs = 20
         seconds = timeit.timeit(lambda: scipy_metrics(den, horizon, samples), number=runs) / runs
-        print(f"{name:<12} {samples:>13} {seconds * 1e3:>9.3f}ms {ours[family] * 1e6:>8.2f}us "
-              f"{seconds / ours[family]:>8.0f}x")
+        print(f"{name:<18} {samples:>13} {seconds * 1e3:>9.3f}ms {our_time * 1e6:>8.2f}us "
+              f"{seconds / our_time:>8.0f}x")
 
 
 if __name__ == "__main__":
