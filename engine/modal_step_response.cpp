@@ -20,6 +20,12 @@ constexpr double kInactiveAmplitude = 1e-10;
 // Largest sum |r_i| / |G(0)| accepted: rounding in the cancelling sum stays ~1e-10.
 constexpr double kMaxCancellation = 1e6;
 constexpr double kIdentityTolerance = 1e-9;
+// A mode factor below this is set to exactly 0: its term is then below 1e-200 of |G(0)|
+// (residues are bounded by 1e6 |G(0)|), far under rounding, and the recurrence never
+// enters the subnormal range, whose arithmetic is ~100x slower (a mode at 752 rad/s
+// passes 1e-308 within a second).
+constexpr double kFlushToZero = 1e-200;
+constexpr double kFlushExponent = -460.51701859880914;  // ln(kFlushToZero)
 // Geometric samples inside the first step (see sample()).
 constexpr int kStartLadder = 10;
 // Largest accepted bound on |y - exact| from the poles' own uncertainty, relative to
@@ -170,6 +176,49 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
   return r;
 }
 
+namespace {
+
+// The modes of one kind as structure-of-arrays for the recurrence z_i <- z_i f_i,
+// f_i = e^{p_i h}, with value and slope coefficients v_i = w r_i, s_i = w r_i p_i. Real
+// modes need a third of the arithmetic of complex ones. A mode whose z (or f) falls
+// below kFlushToZero is removed (swap with the last live one): its term is under
+// rounding from then on, and the loop stays out of subnormal arithmetic.
+struct RealModes {
+  std::vector<double> z, f, v, s;
+  int live = 0;
+  void add(double factor, double value, double slope) {
+    z.push_back(1.0);
+    f.push_back(std::abs(factor) < kFlushToZero ? 0.0 : factor);
+    v.push_back(value);
+    s.push_back(slope);
+    ++live;
+  }
+  void remove(int i) {
+    --live;
+    z[i] = z[live], f[i] = f[live], v[i] = v[live], s[i] = s[live];
+  }
+};
+
+struct ComplexModes {
+  std::vector<double> zr, zi, fr, fi, vr, vi, sr, si;
+  int live = 0;
+  void add(Complex factor, Complex value, Complex slope) {
+    const bool negligible = std::abs(factor.real()) + std::abs(factor.imag()) < kFlushToZero;
+    zr.push_back(1.0), zi.push_back(0.0);
+    fr.push_back(negligible ? 0.0 : factor.real()), fi.push_back(negligible ? 0.0 : factor.imag());
+    vr.push_back(value.real()), vi.push_back(value.imag());
+    sr.push_back(slope.real()), si.push_back(slope.imag());
+    ++live;
+  }
+  void remove(int i) {
+    --live;
+    zr[i] = zr[live], zi[i] = zi[live], fr[i] = fr[live], fi[i] = fi[live];
+    vr[i] = vr[live], vi[i] = vi[live], sr[i] = sr[live], si[i] = si[live];
+  }
+};
+
+}  // namespace
+
 void ModalStepResponse::sample(const StepResponseOptions& options, double horizon, bool start_ladder) {
   const int count = static_cast<int>(modes_.size());
   const double scale = std::abs(final_value_);
@@ -193,28 +242,15 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
     return fastest > 0.0 ? std::min(step_cap, options.resolution / fastest) : step_cap;
   };
 
-  // Structure of arrays for the recurrence z_i <- z_i f_i, f_i = e^{p_i h}.
-  std::vector<double> buffer(8 * count);
-  double* zr = buffer.data();
-  double* zi = zr + count;
-  double* fr = zi + count;
-  double* fi = fr + count;
-  double* vr = fi + count;
-  double* vi = vr + count;
-  double* sr = vi + count;
-  double* si = sr + count;
   double h = allowed_step(0.0);
-  for (int i = 0; i < count; ++i) {
-    const Mode& mode = modes_[i];
-    zr[i] = 1.0;
-    zi[i] = 0.0;
-    const Complex f = std::exp(mode.pole * h);
-    fr[i] = f.real();
-    fi[i] = f.imag();
-    vr[i] = mode.value.real();
-    vi[i] = mode.value.imag();
-    sr[i] = mode.slope.real();
-    si[i] = mode.slope.imag();
+  RealModes real;
+  ComplexModes pairs;
+  for (const Mode& mode : modes_) {
+    if (mode.pole.imag() == 0.0) {
+      real.add(std::exp(mode.pole.real() * h), mode.value.real(), mode.slope.real());
+    } else {
+      pairs.add(std::exp(mode.pole * h), mode.value, mode.slope);
+    }
   }
   const std::size_t estimate = static_cast<std::size_t>(std::min<double>(
       options.max_samples, 2.0 + horizon / step_cap + 64.0 * count));
@@ -236,17 +272,38 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
     slopes_[size] = slope;
     ++size;
   };
-  const auto push_current = [&](double t) {
+  // Advance every live mode by one step and store the sample at the new time. The order
+  // of the additions is fixed by the mode order, so results depend only on the inputs.
+  const auto advance_and_push = [&](double t) {
     double value = final_value_, slope = 0.0;
-    for (int i = 0; i < count; ++i) {
-      value += vr[i] * zr[i] - vi[i] * zi[i];
-      slope += sr[i] * zr[i] - si[i] * zi[i];
+    for (int i = 0; i < real.live; ++i) {
+      real.z[i] *= real.f[i];
+      value += real.v[i] * real.z[i];
+      slope += real.s[i] * real.z[i];
+    }
+    for (int i = 0; i < pairs.live; ++i) {
+      const double re = pairs.zr[i] * pairs.fr[i] - pairs.zi[i] * pairs.fi[i];
+      pairs.zi[i] = pairs.zr[i] * pairs.fi[i] + pairs.zi[i] * pairs.fr[i];
+      pairs.zr[i] = re;
+      value += pairs.vr[i] * pairs.zr[i] - pairs.vi[i] * pairs.zi[i];
+      slope += pairs.sr[i] * pairs.zr[i] - pairs.si[i] * pairs.zi[i];
     }
     push(t, value, slope);
   };
+  const auto flush = [&] {
+    for (int i = real.live - 1; i >= 0; --i) {
+      if (std::abs(real.z[i]) < kFlushToZero || real.f[i] == 0.0) real.remove(i);
+    }
+    for (int i = pairs.live - 1; i >= 0; --i) {
+      if (std::abs(pairs.zr[i]) + std::abs(pairs.zi[i]) < kFlushToZero ||
+          (pairs.fr[i] == 0.0 && pairs.fi[i] == 0.0)) {
+        pairs.remove(i);
+      }
+    }
+  };
 
   double t = 0.0;
-  push_current(t);
+  push(t, at(0.0).value, at(0.0).slope);
   // Geometric samples h/2^J .. h/2 before the first step: with relative degree >= 2 the
   // response leaves y(0) with zero slope, and a fast zero can make it dip (or pass a
   // level) and turn back inside the first step, where no sample slope would show it.
@@ -258,15 +315,20 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
     const SignalJet jet = at(t_j);
     push(t_j, jet.value, jet.slope);
   }
-  for (;;) {
+  for (int step = 0;; ++step) {
     if (t >= next_change) {
       const double allowed = allowed_step(t);
       while (2.0 * h <= allowed) {
         h *= 2.0;
-        for (int i = 0; i < count; ++i) {  // e^{p 2h} = (e^{p h})^2
-          const double re = fr[i] * fr[i] - fi[i] * fi[i];
-          fi[i] = 2.0 * fr[i] * fi[i];
-          fr[i] = re;
+        for (int i = 0; i < real.live; ++i) {  // e^{p 2h} = (e^{p h})^2
+          real.f[i] *= real.f[i];
+          if (std::abs(real.f[i]) < kFlushToZero) real.f[i] = 0.0;
+        }
+        for (int i = 0; i < pairs.live; ++i) {
+          const double re = pairs.fr[i] * pairs.fr[i] - pairs.fi[i] * pairs.fi[i];
+          pairs.fi[i] = 2.0 * pairs.fr[i] * pairs.fi[i];
+          pairs.fr[i] = re;
+          if (std::abs(pairs.fr[i]) + std::abs(pairs.fi[i]) < kFlushToZero) pairs.fr[i] = pairs.fi[i] = 0.0;
         }
       }
     }
@@ -276,13 +338,9 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
       push(horizon, end.value, end.slope);
       break;
     }
-    for (int i = 0; i < count; ++i) {
-      const double re = zr[i] * fr[i] - zi[i] * fi[i];
-      zi[i] = zr[i] * fi[i] + zi[i] * fr[i];
-      zr[i] = re;
-    }
     t += h;
-    push_current(t);
+    advance_and_push(t);
+    if ((step & 7) == 7) flush();  // a mode below 1e-200 stays there: checking now and then suffices
     if (static_cast<int>(size) >= options.max_samples) {
       throw std::runtime_error(fmt::format(
           "step response needs more than {} samples (horizon {:.6g} s)", options.max_samples, horizon));
@@ -296,7 +354,9 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
 SignalJet ModalStepResponse::at(double t) const {
   SignalJet jet{final_value_, 0.0, 0.0};
   for (const Mode& mode : modes_) {
-    const double decay = std::exp(mode.pole.real() * t);
+    const double exponent = mode.pole.real() * t;
+    if (exponent < kFlushExponent) continue;  // below 1e-200: under rounding, see above
+    const double decay = std::exp(exponent);
     double re = decay, im = 0.0;
     if (mode.pole.imag() != 0.0) {
       const double angle = mode.pole.imag() * t;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/Polynomials>
 
 #include "input_error.hpp"
@@ -22,6 +23,55 @@ T from_complex(const std::complex<double>& value) {
   } else {
     return value;
   }
+}
+
+// Eigenvalues of the balanced companion matrix of a real polynomial (lowest power first,
+// nonzero constant and leading coefficients), without eigenvectors and, up to degree
+// kStackDegree, without heap allocation. Eigen's PolynomialSolver computes the
+// eigenvectors too (Schur vectors accumulated, back-substitution), which costs about as
+// much again as the eigenvalues for the degrees of this engine.
+constexpr int kStackDegree = 24;
+
+template <typename Matrix>
+void companion_roots(const std::vector<double>& c, std::vector<std::complex<double>>& roots) {
+  const int n = static_cast<int>(c.size()) - 1;
+  Matrix a = Matrix::Zero(n, n);
+  for (int i = 1; i < n; ++i) a(i, i - 1) = 1.0;
+  for (int i = 0; i < n; ++i) a(i, n - 1) = -c[i] / c[n];
+  // Parlett-Reinsch balancing by powers of two (exact scalings): the companion matrix of
+  // a polynomial whose coefficients span many decades is otherwise badly scaled.
+  constexpr double kRadix = 2.0;
+  for (bool converged = false; !converged;) {
+    converged = true;
+    for (int i = 0; i < n; ++i) {
+      double column = 0.0, row = 0.0;
+      for (int j = 0; j < n; ++j) {
+        if (j == i) continue;
+        column += std::abs(a(j, i));
+        row += std::abs(a(i, j));
+      }
+      if (column == 0.0 || row == 0.0) continue;
+      const double sum = column + row;
+      double f = 1.0, g = row / kRadix;
+      while (column < g) {
+        f *= kRadix;
+        column *= kRadix * kRadix;
+      }
+      g = row * kRadix;
+      while (column > g) {
+        f /= kRadix;
+        column /= kRadix * kRadix;
+      }
+      if ((column + row) / f < 0.95 * sum) {
+        converged = false;
+        a.row(i) /= f;
+        a.col(i) *= f;
+      }
+    }
+  }
+  const Eigen::EigenSolver<Matrix> solver(a, /*computeEigenvectors=*/false);
+  if (solver.info() != Eigen::Success) throw InputError("polynomial roots: the QR iteration did not converge");
+  for (int i = 0; i < n; ++i) roots.emplace_back(solver.eigenvalues()(i));
 }
 
 }  // namespace
@@ -153,7 +203,18 @@ std::vector<std::complex<double>> BasicPolynomial<T>::roots() const {
   while (zeros_at_origin < d && is_zero_value(coefficients_[zeros_at_origin])) ++zeros_at_origin;
   std::vector<Complex> result(zeros_at_origin, Complex(0.0));
   const int reduced_degree = d - zeros_at_origin;
-  if (reduced_degree > 0) {
+  if constexpr (std::is_same_v<T, double>) {
+    if (reduced_degree > 0 && reduced_degree <= kStackDegree) {
+      const std::vector<double> reduced(coefficients_.begin() + zeros_at_origin,
+                                        coefficients_.begin() + d + 1);
+      using Stack = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kStackDegree, kStackDegree>;
+      companion_roots<Stack>(reduced, result);
+    } else if (reduced_degree > 0) {
+      const std::vector<double> reduced(coefficients_.begin() + zeros_at_origin,
+                                        coefficients_.begin() + d + 1);
+      companion_roots<Eigen::MatrixXd>(reduced, result);
+    }
+  } else if (reduced_degree > 0) {
     Eigen::Matrix<T, Eigen::Dynamic, 1> reduced(reduced_degree + 1);
     for (int i = 0; i <= reduced_degree; ++i) reduced[i] = coefficients_[zeros_at_origin + i];
     Eigen::PolynomialSolver<T, Eigen::Dynamic> solver(reduced);

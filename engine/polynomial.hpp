@@ -57,8 +57,9 @@ class BasicPolynomial {
   BasicPolynomial operator*(const T& factor) const;
 
   // Roots of the trimmed polynomial by the eigenvalues of its balanced companion matrix
-  // (Eigen's PolynomialSolver). Throws InputError for the zero polynomial; a nonzero
-  // constant has no roots.
+  // (Francis QR; real coefficients: eigenvalues only, on the stack up to degree 24;
+  // complex coefficients: Eigen's PolynomialSolver). Throws InputError for the zero
+  // polynomial; a nonzero constant has no roots.
   std::vector<Complex> roots() const;
 
  private:
