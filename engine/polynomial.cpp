@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/Polynomials>
 
+#include "balancing.hpp"
 #include "input_error.hpp"
 
 namespace ctrlsweep {
@@ -38,37 +39,9 @@ void companion_roots(const std::vector<double>& c, std::vector<std::complex<doub
   Matrix a = Matrix::Zero(n, n);
   for (int i = 1; i < n; ++i) a(i, i - 1) = 1.0;
   for (int i = 0; i < n; ++i) a(i, n - 1) = -c[i] / c[n];
-  // Parlett-Reinsch balancing by powers of two (exact scalings): the companion matrix of
-  // a polynomial whose coefficients span many decades is otherwise badly scaled.
-  constexpr double kRadix = 2.0;
-  for (bool converged = false; !converged;) {
-    converged = true;
-    for (int i = 0; i < n; ++i) {
-      double column = 0.0, row = 0.0;
-      for (int j = 0; j < n; ++j) {
-        if (j == i) continue;
-        column += std::abs(a(j, i));
-        row += std::abs(a(i, j));
-      }
-      if (column == 0.0 || row == 0.0) continue;
-      const double sum = column + row;
-      double f = 1.0, g = row / kRadix;
-      while (column < g) {
-        f *= kRadix;
-        column *= kRadix * kRadix;
-      }
-      g = row * kRadix;
-      while (column > g) {
-        f /= kRadix;
-        column /= kRadix * kRadix;
-      }
-      if ((column + row) / f < 0.95 * sum) {
-        converged = false;
-        a.row(i) /= f;
-        a.col(i) *= f;
-      }
-    }
-  }
+  // Balanced first: the companion matrix of a polynomial whose coefficients span many
+  // decades is otherwise badly scaled.
+  balance_by_powers_of_two(a, static_cast<Eigen::VectorXd*>(nullptr));
   const Eigen::EigenSolver<Matrix> solver(a, /*computeEigenvectors=*/false);
   if (solver.info() != Eigen::Success) throw InputError("polynomial roots: the QR iteration did not converge");
   for (int i = 0; i < n; ++i) roots.emplace_back(solver.eigenvalues()(i));

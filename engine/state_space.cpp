@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 
+#include "balancing.hpp"
 #include "input_error.hpp"
 
 namespace ctrlsweep {
@@ -50,38 +51,7 @@ StateSpace StateSpace::balanced() const {
   const int n = states();
   Eigen::VectorXd scale = Eigen::VectorXd::Ones(n);
   Eigen::MatrixXd a = a_;
-  constexpr double radix = 2.0;
-  bool converged = false;
-  for (int sweep = 0; sweep < 100 && !converged; ++sweep) {
-    converged = true;
-    for (int i = 0; i < n; ++i) {
-      double column_norm = 0.0, row_norm = 0.0;
-      for (int j = 0; j < n; ++j) {
-        if (j == i) continue;
-        column_norm += std::abs(a(j, i));
-        row_norm += std::abs(a(i, j));
-      }
-      if (column_norm == 0.0 || row_norm == 0.0) continue;
-      double factor = 1.0;
-      const double total = column_norm + row_norm;
-      while (column_norm < row_norm / radix) {
-        column_norm *= radix;
-        row_norm /= radix;
-        factor *= radix;
-      }
-      while (column_norm >= row_norm * radix) {
-        column_norm /= radix;
-        row_norm *= radix;
-        factor /= radix;
-      }
-      if ((column_norm + row_norm) < 0.95 * total) {
-        converged = false;
-        scale[i] *= factor;
-        a.row(i) /= factor;
-        a.col(i) *= factor;
-      }
-    }
-  }
+  balance_by_powers_of_two(a, &scale);
   // x = T z with T = diag(scale): A_z = T^{-1} A T, B_z = T^{-1} B, C_z = C T.
   Eigen::MatrixXd b = scale.cwiseInverse().asDiagonal() * b_;
   Eigen::MatrixXd c = c_ * scale.asDiagonal();
