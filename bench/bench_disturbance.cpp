@@ -1,7 +1,8 @@
 // Disturbance-cancellation runs (SPEC 9): one didf_ex1 run per iteration, reusing the
 // per-thread SolverWorkspace as a sweep does. Integrator 0 = CVODE Adams, 1 = CVODE BDF,
 // 2 = ARKODE ERK (Dormand-Prince 5(4); measured faster here than Verner 8(5)6 and
-// Fehlberg 7(8)), 3 = exact (LTI loops only). rtol 1e-6, 1 s horizon.
+// Fehlberg 7(8)), 3 = exact (LTI loops only), 4 = dopri5 (the engine's own
+// Dormand-Prince 5(4), the default for these loops). rtol 1e-6, 1 s horizon.
 #include <benchmark/benchmark.h>
 
 #include "engine/disturbance/scenarios.hpp"
@@ -9,7 +10,7 @@
 namespace ctrlsweep::disturbance {
 namespace {
 
-const char* kIntegrators[] = {"adams", "bdf", "erk", "exact"};
+const char* kIntegrators[] = {"adams", "bdf", "erk", "exact", "dopri5"};
 
 void run_scenario(benchmark::State& state, std::vector<std::pair<std::string, std::string>> sets) {
   sets.emplace_back("integrator", kIntegrators[state.range(0)]);
@@ -36,10 +37,10 @@ void BM_DidfAveraged(benchmark::State& state) { run_scenario(state, {{"method", 
 void BM_AdaptivePll(benchmark::State& state) { run_scenario(state, {{"method", "adaptive_pll"}}); }
 void BM_AdaptiveIndirect(benchmark::State& state) { run_scenario(state, {{"method", "adaptive_indirect"}}); }
 
-BENCHMARK(BM_DidfDithered)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DidfDithered)->DenseRange(0, 2)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DidfAveraged)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_AdaptivePll)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_AdaptiveIndirect)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AdaptivePll)->DenseRange(0, 2)->Arg(4)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AdaptiveIndirect)->DenseRange(0, 2)->Arg(4)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace ctrlsweep::disturbance

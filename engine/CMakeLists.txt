@@ -25,6 +25,7 @@ add_library(ctrlsweep_engine
   disturbance/didf_design.cpp
   disturbance/cancellation_method.cpp
   disturbance/closed_loop_model.cpp
+  disturbance/dormand_prince.cpp
   disturbance/simulation.cpp
   disturbance/exact_linear_run.cpp
   disturbance/scenarios.cpp

@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
 """Peer comparison: one dithered didf_ex1 run (1 s, rtol 1e-6) in SciPy vs ctrlsweep.
 
-SciPy's solve_ivp (LSODA, the issue's reference, and DOP853) integrates the same
-loop -- G = 100/(s+100), K = 1, all-pass shifter, dither l sin(10 pi w0 t), designed
-kp, kq = -2, -1, injection subtract -- with int e^2 as a state; the residual amplitude
-is compared with a DOP853 run at rtol 1e-11 ("accuracy"), and the time per run with the
-Google Benchmark median of bench_disturbance (BM_DidfDithered, ERK and Adams) measured
-in the same invocation on the same machine.
+SciPy's solve_ivp (LSODA, the usual reference, and DOP853) integrates the same loop --
+G = 100/(s+100), K = 1, all-pass shifter, dither l sin(10 pi w0 t), designed kp, kq =
+-2, -1, injection subtract -- with int e^2 as a state, at w_d = 50, 100 and 150 rad/s.
+Accuracy: the residual amplitude against a DOP853 run at rtol 1e-11. Time: SciPy per
+run against the Google Benchmark median of bench_disturbance (BM_DidfDithered: dopri5,
+the default, and ARKODE's ERK) at w_d = 100, measured in the same invocation; the
+ctrlsweep residuals at 50 and 150 come from `ctrlsweep simulate` with the defaults.
 
 Usage: bench/peer/scipy_didf.py BUILD_DIR   (e.g. build/release)
 """
@@ -22,47 +23,54 @@ W0, L, KP, KQ, HORIZON = 100.0, 1.0, -2.0, -1.0, 1.0
 W2 = 10 * np.pi * W0
 
 
-def rhs(t, s):
-    x, z, _ = s
-    e = -x
-    v = e
-    h = v - 2 * W0 * z
-    c = 2 * (L * np.sin(W2 * t)) ** 2 * (KP * v + KQ * h)
-    u = v + np.cos(W0 * t) - c
-    return [-100 * x + 100 * u, -W0 * z + v, e * e]
+def make_rhs(w_d):
+    def rhs(t, s):
+        x, z, _ = s
+        e = -x
+        v = e
+        h = v - 2 * W0 * z
+        c = 2 * (L * np.sin(W2 * t)) ** 2 * (KP * v + KQ * h)
+        u = v + np.cos(w_d * t) - c
+        return [-100 * x + 100 * u, -W0 * z + v, e * e]
+    return rhs
 
 
-def residual(method, rtol, atol):
-    period = 2 * np.pi / W0
+def residual(w_d, method, rtol, atol):
+    period = 2 * np.pi / w_d
     window_start = HORIZON - np.floor(0.3 * HORIZON / period + 1e-9) * period
-    sol = solve_ivp(rhs, (0, HORIZON), [0, 0, 0], method=method, rtol=rtol, atol=atol,
+    sol = solve_ivp(make_rhs(w_d), (0, HORIZON), [0, 0, 0], method=method, rtol=rtol, atol=atol,
                     t_eval=[window_start, HORIZON])
     return np.sqrt(2 * (sol.y[2][1] - sol.y[2][0]) / (HORIZON - window_start)), sol.nfev
 
 
+def ctrlsweep_residual(build, w_d):
+    out = subprocess.run([f"{build}/ctrlsweep", "simulate", "didf_ex1", "--set", "method=didf",
+                          "--set", f"w_d={w_d}", "--json"], capture_output=True, text=True, check=True)
+    return json.loads(out.stdout)["residual_amplitude"]
+
+
 def main():
     build = sys.argv[1] if len(sys.argv) > 1 else "build/release"
-    reference, _ = residual("DOP853", 1e-11, 1e-13)
     bench = json.loads(subprocess.run(
-        [f"{build}/bench/bench_disturbance", "--benchmark_filter=BM_DidfDithered/[02]$",
+        [f"{build}/bench/bench_disturbance", "--benchmark_filter=BM_DidfDithered/[24]$",
          "--benchmark_format=json", "--benchmark_repetitions=3",
          "--benchmark_report_aggregates_only=true"], capture_output=True, text=True, check=True).stdout)
-    print(f"reference residual (DOP853, rtol 1e-11): {reference:.8f}")
-    print(f"{'run':<22} {'time':>10} {'residual':>12} {'rel. error':>11}")
+    ours = {}
     for b in bench["benchmarks"]:
-        if b.get("aggregate_name") != "median":
-            continue
-        seconds = b["real_time"] * {"ms": 1e-3, "us": 1e-6, "ns": 1e-9}[b["time_unit"]]
-        print(f"{'ctrlsweep ' + b['label']:<22} {seconds * 1e3:>8.2f}ms {b['residual']:>12.8f} "
-              f"{b['residual'] / reference - 1:>+11.2e}")
-        if b["label"] == "erk":
-            ours = seconds
-    for method in ("LSODA", "DOP853"):
+        if b.get("aggregate_name") == "median":
+            ours[b["label"]] = b["real_time"] * {"ms": 1e-3, "us": 1e-6, "ns": 1e-9}[b["time_unit"]]
+    print(f"ctrlsweep per run at w_d = 100 (bench_disturbance median): dopri5 {ours['dopri5'] * 1e3:.2f} ms, "
+          f"ARKODE erk {ours['erk'] * 1e3:.2f} ms")
+    print(f"{'w_d':>5} {'reference':>12} {'ctrlsweep':>12} {'rel.err':>9} {'LSODA':>12} {'rel.err':>9} "
+          f"{'LSODA time':>11} {'speed-up':>9}")
+    for w_d in (50.0, 100.0, 150.0):
+        reference, _ = residual(w_d, "DOP853", 1e-11, 1e-13)
+        mine = ctrlsweep_residual(build, w_d)
         start = time.perf_counter()
-        value, nfev = residual(method, 1e-6, 1e-9)
+        lsoda, _ = residual(w_d, "LSODA", 1e-6, 1e-9)
         seconds = time.perf_counter() - start
-        print(f"{'scipy ' + method:<22} {seconds * 1e3:>8.1f}ms {value:>12.8f} "
-              f"{value / reference - 1:>+11.2e}   ({nfev} rhs, {seconds / ours:.0f}x ctrlsweep erk)")
+        print(f"{w_d:>5.0f} {reference:>12.8f} {mine:>12.8f} {mine / reference - 1:>+9.1e} {lsoda:>12.8f} "
+              f"{lsoda / reference - 1:>+9.1e} {seconds * 1e3:>9.1f}ms {seconds / ours['dopri5']:>8.0f}x")
 
 
 if __name__ == "__main__":

@@ -80,8 +80,9 @@ std::vector<ParameterSpec> common_parameters(double w, double amplitude, double 
       bounded(real("window_fraction", 0.3, "", 0.0, true, "metrics window: last fraction of the horizon"), 1.0),
       real("rtol", 1e-6, "", 0.0, true, "relative tolerance"),
       real("atol", 1e-9, "", 0.0, true, "absolute tolerance"),
-      choice("integrator", {"auto", "exact", "adams", "bdf", "erk"},
-             "auto: exact for LTI loops, erk for didf, else adams; bdf; erk = ARKODE Dormand-Prince 5(4)"),
+      choice("integrator", {"auto", "exact", "adams", "bdf", "erk", "dopri5"},
+             "auto: exact for LTI loops, else dopri5 (own Dormand-Prince 5(4)); adams, bdf = CVODE; "
+             "erk = ARKODE Dormand-Prince 5(4)"),
       bounded(real("max_steps", 1e6, "", 1.0, false, "solver step limit for the whole run"), kInf,
               Kind::kInteger),
   };

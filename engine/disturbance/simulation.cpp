@@ -15,6 +15,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "../input_error.hpp"
+#include "dormand_prince.hpp"
 #include "run_recorder.hpp"
 
 namespace ctrlsweep::disturbance {
@@ -41,7 +42,9 @@ Integrator parse_integrator(std::string_view name) {
   if (name == "adams") return Integrator::kAdams;
   if (name == "bdf") return Integrator::kBdf;
   if (name == "erk") return Integrator::kErk;
-  throw InputError(fmt::format("unknown integrator '{}' (expected auto, exact, adams, bdf or erk)", name));
+  if (name == "dopri5") return Integrator::kDopri5;
+  throw InputError(
+      fmt::format("unknown integrator '{}' (expected auto, exact, adams, bdf, erk or dopri5)", name));
 }
 
 std::string_view to_string(Integrator integrator) {
@@ -51,6 +54,7 @@ std::string_view to_string(Integrator integrator) {
     case Integrator::kAdams: return "adams";
     case Integrator::kBdf: return "bdf";
     case Integrator::kErk: return "erk";
+    case Integrator::kDopri5: return "dopri5";
   }
   return "auto";
 }
@@ -68,6 +72,8 @@ std::string_view to_string(RunStatus status) {
 }
 
 struct SolverWorkspace::Impl {
+  DormandPrince54 dopri;
+  std::vector<double> dopri_state;
   SUNContext context = nullptr;
   N_Vector state = nullptr, tolerances = nullptr;
   void* memory = nullptr;  // CVODE or ERKStep memory
@@ -337,22 +343,54 @@ SimulationResult SolverWorkspace::run(const ClosedLoopModel& model, const Simula
     return detail::run_exact(model, options);
   }
   SimulationOptions solver_options = options;
-  if (solver_options.integrator == Integrator::kAuto) {
-    // The dithered DIDF is non-stiff with a fast periodic forcing: explicit RK needs about a
-    // quarter of Adams' steps at a fraction of its per-step cost (bench_disturbance).
-    solver_options.integrator =
-        model.settings().method == Method::kDidf ? Integrator::kErk : Integrator::kAdams;
-  }
+  // The loops that reach here are non-stiff with fast periodic forcing (the dither, the
+  // adaptive regressors): explicit Runge-Kutta with dense output suits them.
+  if (solver_options.integrator == Integrator::kAuto) solver_options.integrator = Integrator::kDopri5;
 
   const auto start = std::chrono::steady_clock::now();
   Impl& solver = *impl_;
-  solver.prepare(model, solver_options);
+  const bool own = solver_options.integrator == Integrator::kDopri5;
   const int integrals = model.integrals_offset();
+  double* state = nullptr;
+  if (own) {
+    DormandPrinceOptions dp;
+    dp.rtol = options.rtol;
+    dp.atol.assign(model.size(), std::numeric_limits<double>::infinity());
+    std::fill(dp.atol.begin(), dp.atol.begin() + integrals, options.atol);
+    dp.end_time = options.horizon;
+    dp.max_steps = options.max_steps;
+    const OdeFunction f{[](const void* context, double t, const double* x, double* dx) {
+                          static_cast<const ClosedLoopModel*>(context)->rhs(t, x, dx);
+                        },
+                        &model};
+    solver.dopri.reset(f, 0.0, model.initial_state(), dp);
+    solver.dopri_state.assign(model.size(), 0.0);
+    state = solver.dopri_state.data();
+    std::copy_n(model.initial_state().begin(), model.size(), state);
+  } else {
+    solver.prepare(model, solver_options);
+    state = N_VGetArrayPointer(solver.state);
+  }
+  const auto steps_taken = [&] { return own ? solver.dopri.steps() : solver.statistics().steps; };
   detail::MetricsRecorder recorder(model, options, plan, result);
   LoopSignals last{};
   double iae = 0.0, previous_t = 0.0;
   bool failed = false;
   const auto advance = [&](double t) {
+    if (own) {
+      const DormandPrince54::Status status = solver.dopri.evaluate(t, state);
+      if (status != DormandPrince54::Status::kOk) {
+        result.status = RunStatus::kSolverError;
+        result.message = fmt::format(
+            "dopri5 at t = {:.6g}: {}", solver.dopri.time(),
+            status == DormandPrince54::Status::kStepLimit
+                ? fmt::format("step limit max_steps = {} reached", options.max_steps)
+                : status == DormandPrince54::Status::kNonfinite ? std::string("non-finite state")
+                                                                 : std::string("step size too small"));
+        failed = true;
+      }
+      return !failed;
+    }
     double reached = 0.0;
     const int flag = solver.advance(t, &reached);
     if (flag < 0) {
@@ -372,28 +410,33 @@ SimulationResult SolverWorkspace::run(const ClosedLoopModel& model, const Simula
       double abs_e = 0.0;
       for (int i = 0; i < 3 && !failed; ++i) {
         const double node = previous_t + detail::kGaussNodes[i] * h;
-        if (advance(node)) abs_e += detail::kGaussWeights[i] * std::abs(model.signals(node, N_VGetArrayPointer(solver.state)).e);
+        if (advance(node)) abs_e += detail::kGaussWeights[i] * std::abs(model.signals(node, state).e);
       }
       if (failed || !advance(t)) break;
       iae += abs_e * h;
       // max_steps bounds the whole run (SUNDIALS' own limit is per output interval).
-      const long steps = solver.statistics().steps;
+      const long steps = steps_taken();
       if (steps > options.max_steps) {
         result.status = RunStatus::kSolverError;
         result.message = fmt::format("{} at t = {:.6g}: step limit max_steps = {} reached",
-                                     to_string(solver.kind), t, options.max_steps);
+                                     to_string(solver_options.integrator), t, options.max_steps);
         break;
       }
     }
     previous_t = t;
-    const double* x = N_VGetArrayPointer(solver.state);
+    const double* x = state;
     last = model.signals(t, x);
     if (!recorder.record(t, last, std::isfinite(x[integrals]))) break;
     if (j == plan.window_index) recorder.mark_window(x[integrals + 0], x[integrals + 1]);
   }
-  result.stats = solver.statistics();
+  if (own) {
+    result.stats.steps = solver.dopri.steps();
+    result.stats.rhs_evaluations = solver.dopri.rhs_evaluations();
+  } else {
+    result.stats = solver.statistics();
+  }
   result.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double* x = N_VGetArrayPointer(solver.state);
+  const double* x = state;
   recorder.finish(x[integrals + 0], iae, x[integrals + 1], last);
   return result;
 }

@@ -1,6 +1,7 @@
 #pragma once
-// Simulation of a ClosedLoopModel with SUNDIALS (CVODE Adams or BDF, or ARKODE explicit
-// Runge-Kutta, Dormand-Prince 5(4)) or, for linear time-invariant loops, exactly and the disturbance metrics of SPEC 4.5, computed on the fly:
+// Simulation of a ClosedLoopModel with the engine's Dormand-Prince 5(4) (dopri5), with
+// SUNDIALS (CVODE Adams or BDF, or ARKODE explicit Runge-Kutta) or, for linear
+// time-invariant loops, exactly, and the disturbance metrics, computed on the fly:
 //   residual_amplitude  sqrt(2) RMS(e) over the window: the largest whole number of
 //                       periods at the mean w_d that fits in the last window_fraction of
 //                       the horizon (a pure sinusoid gives exactly its amplitude)
@@ -14,8 +15,8 @@
 // mean period (aligned to end at the horizon) for the peak, envelope and trace. No dense
 // trajectory is kept unless a trace is requested.
 //
-// SolverWorkspace holds the SUNDIALS context, vectors and integrator memory of one
-// thread and reuses them between runs (CVodeReInit / ERKStepReInit; stop time set every
+// SolverWorkspace holds the SUNDIALS context, vectors and integrator memory (and the
+// dopri5 buffers) of one thread and reuses them between runs (CVodeReInit / ERKStepReInit; stop time set every
 // run). Not copyable (owns C resources), movable; one workspace per thread.
 
 #include <atomic>
@@ -30,10 +31,12 @@ namespace ctrlsweep::disturbance {
 
 // auto: exact for linear time-invariant loops (method none or didf_averaged at a constant
 // disturbance frequency: exact zero-order-hold discretisation with the disturbance as an
-// oscillator state), ARKODE ERK for the dithered didf (measured ~4x faster than Adams),
-// CVODE Adams otherwise. exact: insist on the exact path.
-enum class Integrator { kAuto, kExact, kAdams, kBdf, kErk };
-Integrator parse_integrator(std::string_view name);  // auto | exact | adams | bdf | erk
+// oscillator state), dopri5 otherwise (the engine's own Dormand-Prince 5(4) with dense
+// output: measured 3-5x faster per run than ARKODE's ERK with the same table and than
+// CVODE Adams on these non-stiff loops, bench_disturbance). exact: insist on the exact
+// path. adams, bdf (CVODE) and erk (ARKODE) stay available as the SUNDIALS references.
+enum class Integrator { kAuto, kExact, kAdams, kBdf, kErk, kDopri5 };
+Integrator parse_integrator(std::string_view name);  // auto | exact | adams | bdf | erk | dopri5
 std::string_view to_string(Integrator integrator);
 
 enum class RunStatus { kOk, kDiverged, kSolverError, kNonfinite, kUnstableNominal, kInterrupted };

@@ -114,20 +114,20 @@ TEST(DisturbanceSimulation, PrintedExampleTwoGainIsUnstableNominal) {
 
 TEST(DisturbanceSimulation, EveryIntegratorAgreesWithTheExactPath) {
   // auto picks the exact matrix-exponential path for these LTI loops; the SUNDIALS
-  // integrators solve the same loops as ODEs. kp = -100 and the derivative shifter (a pole
+  // integrators and dopri5 solve the same loops as ODEs. kp = -100 and the derivative shifter (a pole
   // at 10 w0 with gain 10) make the loop stiff; Dormand-Prince still gets through.
   struct Case {
     std::vector<std::pair<std::string, std::string>> sets;
     std::vector<const char*> integrators;
   };
   const std::vector<Case> cases = {
-      {{{"method", "didf_averaged"}}, {"adams", "bdf", "erk"}},
-      {{{"method", "none"}, {"r", "0.5"}}, {"adams", "bdf", "erk"}},
-      {{{"method", "didf_averaged"}, {"design", "manual"}, {"kp", "-100"}, {"kq", "-3"}}, {"adams", "bdf", "erk"}},
+      {{{"method", "didf_averaged"}}, {"adams", "bdf", "erk", "dopri5"}},
+      {{{"method", "none"}, {"r", "0.5"}}, {"adams", "bdf", "erk", "dopri5"}},
+      {{{"method", "didf_averaged"}, {"design", "manual"}, {"kp", "-100"}, {"kq", "-3"}}, {"adams", "bdf", "erk", "dopri5"}},
       // Stiff and a long step (dt = 3.9 ms at w_d = 50): the exact integrals' hard case.
       {{{"method", "didf_averaged"}, {"design", "manual"}, {"kp", "-100"}, {"kq", "-3"}, {"w_d", "50"}},
-       {"adams", "bdf", "erk"}},
-      {{{"method", "didf_averaged"}, {"shifter", "derivative"}, {"w_d", "60"}, {"phi_d", "1"}}, {"adams", "bdf", "erk"}},
+       {"adams", "bdf", "erk", "dopri5"}},
+      {{{"method", "didf_averaged"}, {"shifter", "derivative"}, {"w_d", "60"}, {"phi_d", "1"}}, {"adams", "bdf", "erk", "dopri5"}},
   };
   for (const Case& c : cases) {
     auto with = [&](const char* integrator) {
@@ -153,6 +153,48 @@ TEST(DisturbanceSimulation, EveryIntegratorAgreesWithTheExactPath) {
   }
 }
 
+// The nonlinear loops have no exact path: the reference is CVODE at rtol 1e-10 (a
+// different method, multistep, four decades tighter). dopri5 at the default rtol 1e-6
+// must reproduce the dithered DIDF residual within 2e-5 relative; for the adaptive
+// methods, whose residual is ~1e-3 of the baseline, within 1e-5 of the baseline (the
+// SUNDIALS integrators at rtol 1e-6 are off by the same order there).
+TEST(DisturbanceSimulation, Dopri5MatchesATightReferenceOnTheNonlinearLoops) {
+  struct Case {
+    std::vector<std::pair<std::string, std::string>> sets;
+    bool relative;
+  };
+  const std::vector<Case> cases = {
+      {{{"method", "didf"}, {"w_d", "50"}}, true},
+      {{{"method", "didf"}, {"w_d", "150"}}, true},
+      {{{"method", "didf"}, {"design", "manual"}, {"kp", "-100"}, {"kq", "-3"}}, true},
+      {{{"method", "adaptive_pll"}, {"w_d", "120"}}, false},
+      {{{"method", "adaptive_indirect"}, {"w_d", "80"}}, false},
+      {{{"method", "afc_known"}, {"profile", "drift"}, {"drift_rate", "20"}}, false},
+  };
+  for (const Case& c : cases) {
+    auto with = [&](std::vector<std::pair<std::string, std::string>> extra) {
+      auto s = c.sets;
+      s.insert(s.end(), extra.begin(), extra.end());
+      return simulate("didf_ex1", s);
+    };
+    const SimulationResult reference = with({{"integrator", "adams"}, {"rtol", "1e-10"}, {"atol", "1e-13"}});
+    const SimulationResult fast = with({{"integrator", "dopri5"}});
+    const SimulationResult automatic = with({});
+    ASSERT_EQ(reference.status, RunStatus::kOk) << reference.message;
+    ASSERT_EQ(fast.status, RunStatus::kOk) << fast.message;
+    SCOPED_TRACE(c.sets.front().second + " " + c.sets.back().second);
+    const DisturbanceMetrics& r = reference.metrics;
+    const double tolerance = c.relative ? 2e-5 * r.residual_amplitude : 1e-5 * r.baseline_amplitude;
+    EXPECT_NEAR(fast.metrics.residual_amplitude, r.residual_amplitude, tolerance);
+    EXPECT_NEAR(fast.metrics.ise, r.ise, 1e-4 * r.ise);
+    EXPECT_NEAR(fast.metrics.iae, r.iae, 1e-4 * r.iae);
+    EXPECT_NEAR(fast.metrics.peak_error, r.peak_error, 1e-4 * r.peak_error);
+    EXPECT_EQ(automatic.metrics.residual_amplitude, fast.metrics.residual_amplitude);  // auto = dopri5
+    EXPECT_GT(fast.stats.steps, 0);
+    EXPECT_EQ(fast.stats.rhs_evaluations % 6, 2);  // FSAL: 6 per attempt, f(0), the start probe
+  }
+}
+
 TEST(DisturbanceSimulation, ExactIntegralsMatchADenseQuadratureOfTheExactSolution) {
   // e(t) of the none loop from the matrix exponential at 200k points, trapezoid rule.
   const SimulationResult r = simulate("didf_ex1", {{"method", "none"}, {"integrator", "exact"}});
@@ -174,7 +216,7 @@ TEST(DisturbanceSimulation, ExactIntegralsMatchADenseQuadratureOfTheExactSolutio
 }
 
 TEST(DisturbanceSimulation, StepLimitEndsTheRunAsASolverError) {
-  for (const char* integrator : {"adams", "erk"}) {
+  for (const char* integrator : {"adams", "erk", "dopri5"}) {
     const SimulationResult r =
         simulate("didf_ex1", {{"method", "didf"}, {"integrator", integrator}, {"max_steps", "50"}});
     EXPECT_EQ(r.status, RunStatus::kSolverError) << integrator;
