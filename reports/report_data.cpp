@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "storage/schema.hpp"
 #include "storage/sweep_store.hpp"
 
 namespace ctrlsweep::reports {
@@ -47,10 +48,9 @@ std::vector<PointRow> load_points(const storage::Database& db, const SweepInfo& 
   std::string columns;
   for (const auto& m : metrics) columns += fmt::format(", r.\"{}\"", m);
   storage::Statement s = db.prepare(fmt::format(
-      "SELECT p.point_index, p.method, r.status, p.params{} FROM points AS p JOIN results_{} AS r "
-      "ON r.sweep_id = p.sweep_id AND r.point_index = p.point_index WHERE p.sweep_id = ? ORDER BY p.point_index",
-      columns, sweep.family));
-  s.bind(1, sweep.id);
+      "SELECT r.point_index, r.point_method, r.status, r.params{} FROM {} AS r "
+      "WHERE {} ORDER BY r.row_id",
+      columns, storage::results_table(parse_family(sweep.family)), storage::sweep_rows(sweep.id, "r")));
   std::vector<PointRow> rows;
   while (s.step()) {
     PointRow row;

@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include "storage/schema.hpp"
+
 namespace ctrlsweep::reports {
 namespace {
 
@@ -174,9 +176,11 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
     std::vector<std::vector<double>> rows;
   };
   std::map<std::string, std::map<std::int64_t, Curve>> by_signal;  // signal -> point -> curve
-  storage::Statement s = db.prepare("SELECT t.point_index, t.signal, t.t, t.value, p.params FROM traces AS t JOIN points AS p "
-                                    "ON p.sweep_id = t.sweep_id AND p.point_index = t.point_index WHERE t.sweep_id = ? "
-                                    "ORDER BY t.signal, t.point_index, t.sample");
+  storage::Statement s = db.prepare(fmt::format(
+      "SELECT t.point_index, t.signal, t.t, t.value, p.params FROM traces AS t JOIN {} AS p "
+      "ON p.row_id = t.sweep_id * 4294967296 + t.point_index WHERE t.sweep_id = ? "
+      "ORDER BY t.signal, t.point_index, t.sample",
+      storage::results_table(parse_family(sweep.family))));
   s.bind(1, sweep.id);
   const std::vector<std::string> group_keys = sweep.text_axes();
   std::vector<std::string> label_keys = {std::string(sweep.grid["method_parameter"])};

@@ -81,37 +81,46 @@ MergeSummary merge_databases(Database& out, const std::vector<std::string>& shar
       const std::string results = results_table(
           parse_family(out.scalar_text(fmt::format("SELECT family FROM shard.sweeps WHERE id = {}", shard_id)).value_or("")));
       out.execute("DROP TABLE IF EXISTS temp.new_points");
-      Statement fresh = out.prepare(
-          "CREATE TEMP TABLE new_points AS SELECT point_index FROM shard.points AS s WHERE s.sweep_id = ?2 "
-          "AND NOT EXISTS (SELECT 1 FROM main.points AS m WHERE m.sweep_id = ?1 AND m.point_index = s.point_index)");
-      fresh.bind(1, id).bind(2, shard_id);
+      Statement fresh = out.prepare(fmt::format(
+          "CREATE TEMP TABLE new_points AS SELECT point_index FROM shard.{0} AS s WHERE {1} "
+          "AND NOT EXISTS (SELECT 1 FROM main.{0} AS m WHERE m.row_id = ?1 * {2} + s.point_index)",
+          results, sweep_rows(shard_id, "s"), kPointsPerSweep));
+      fresh.bind(1, id);
       fresh.run();
       const long long added = out.scalar_int("SELECT count(*) FROM temp.new_points");
-      const long long offered = out.scalar_int(fmt::format("SELECT count(*) FROM shard.points WHERE sweep_id = {}", shard_id));
+      const long long offered =
+          out.scalar_int(fmt::format("SELECT count(*) FROM shard.{} WHERE {}", results, sweep_rows(shard_id)));
       // Every column of the family's results table but sweep_id, in table order.
       std::string columns;
       Statement info = out.prepare(fmt::format("PRAGMA main.table_info({})", results));
       while (info.step()) {
         const std::string column = info.column_text(1);
-        if (column != "sweep_id") columns += fmt::format(", \"{}\"", column);
+        if (column != "sweep_id" && column != "row_id") columns += fmt::format(", \"{}\"", column);
       }
       const std::string selection = "point_index IN (SELECT point_index FROM temp.new_points)";
-      const auto copy_rows = [&](const std::string& table, const std::string& column_list) {
+      {  // results rows get their rowid in the output's sweep id
         Statement insert = out.prepare(fmt::format(
-            "INSERT INTO main.{0} (sweep_id{1}) SELECT ?1{1} FROM shard.{0} WHERE sweep_id = ?2 AND {2}", table,
-            column_list, selection));
+            "INSERT INTO main.{0} (row_id, sweep_id{1}) SELECT ?1 * {2} + point_index, ?1{1} FROM shard.{0} "
+            "WHERE {3} AND {4}",
+            results, columns, kPointsPerSweep, sweep_rows(shard_id), selection));
+        insert.bind(1, id);
+        insert.run();
+      }
+      {
+        Statement insert = out.prepare(fmt::format(
+            "INSERT INTO main.traces (sweep_id, point_index, signal, sample, t, value) SELECT ?1, point_index, "
+            "signal, sample, t, value FROM shard.traces WHERE sweep_id = ?2 AND {}",
+            selection));
         insert.bind(1, id).bind(2, shard_id);
         insert.run();
-      };
-      copy_rows("points", ", point_index, point_key, method, params");
-      copy_rows(results, columns);
-      copy_rows("traces", ", point_index, signal, sample, t, value");
+      }
       out.execute("DROP TABLE temp.new_points");
-      Statement status = out.prepare(
+      Statement status = out.prepare(fmt::format(
           "UPDATE main.sweeps SET elapsed_seconds = elapsed_seconds + CASE WHEN ?4 > 0 THEN (SELECT "
-          "elapsed_seconds FROM shard.sweeps WHERE id = ?2) ELSE 0 END, updated_at = ?3, status = CASE WHEN (SELECT count(*) FROM main.points WHERE sweep_id = ?1) "
-          ">= total_points THEN 'finished' ELSE 'incomplete' END, finished_at = CASE WHEN (SELECT count(*) FROM "
-          "main.points WHERE sweep_id = ?1) >= total_points THEN ?3 ELSE NULL END WHERE id = ?1");
+          "elapsed_seconds FROM shard.sweeps WHERE id = ?2) ELSE 0 END, updated_at = ?3, status = CASE WHEN {0} "
+          ">= total_points THEN 'finished' ELSE 'incomplete' END, finished_at = CASE WHEN {0} >= total_points "
+          "THEN ?3 ELSE NULL END WHERE id = ?1",
+          stored_point_count(id, "main")));
       status.bind(1, id).bind(2, shard_id).bind(3, utc_now()).bind(4, static_cast<std::int64_t>(added));
       status.run();
       summary.points_added += added;

@@ -28,14 +28,19 @@ double thread_cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+// One row per point: its identity and its results. A point already stored (a resumed
+// run racing a merge, a shard written twice) is left as it is.
 std::string result_insert_sql(Family family, const std::vector<ResultColumn>& columns) {
-  std::string names = "sweep_id, point_index, status, message, steps, rhs_evaluations, wall_seconds";
-  std::string values = "?,?,?,?,?,?,?";
+  std::string names =
+      "row_id, sweep_id, point_index, point_key, point_method, params, status, message, steps, "
+      "rhs_evaluations, wall_seconds";
+  std::string values = "?,?,?,?,?,?,?,?,?,?,?";
   for (const ResultColumn& c : columns) {
     names += fmt::format(", \"{}\"", c.name);
     values += ",?";
   }
-  return fmt::format("INSERT INTO {} ({}) VALUES ({})", results_table(family), names, values);
+  return fmt::format("INSERT INTO {} ({}) VALUES ({}) ON CONFLICT DO NOTHING", results_table(family), names,
+                     values);
 }
 
 }  // namespace
@@ -46,8 +51,6 @@ ResultWriter::ResultWriter(Database db, std::int64_t sweep_id, Family family,
       sweep_id_(sweep_id),
       column_count_(columns.size()),
       options_(std::move(options)),
-      insert_point_(db_.prepare("INSERT INTO points (sweep_id, point_index, point_key, method, params) "
-                                "VALUES (?,?,?,?,?) ON CONFLICT DO NOTHING")),
       insert_result_(db_.prepare(result_insert_sql(family, columns))),
       insert_trace_(db_.prepare("INSERT INTO traces (sweep_id, point_index, signal, sample, t, value) "
                                 "VALUES (?,?,?,?,?,?)")),
@@ -95,25 +98,23 @@ ResultWriterSummary ResultWriter::close() {
 }
 
 void ResultWriter::insert(const StoredPoint& p) {
-  // The point outlives both statements' execution: bind its text in place.
-  insert_point_.bind(1, sweep_id_).bind(2, p.index).bind_static(3, p.key).bind_static(4, p.method);
-  insert_point_.bind_static(5, p.params_json);
-  insert_point_.run();
-  if (db_.changes() == 0) {
-    ++summary_.already_stored;
-    return;
-  }
   const PointOutcome& o = p.outcome;
   if (o.cells.size() != column_count_) {
     throw std::logic_error(fmt::format("point {}: {} result cells for {} columns", p.index, o.cells.size(),
                                        column_count_));
   }
-  insert_result_.bind(1, sweep_id_).bind(2, p.index).bind_static(3, o.status);
-  if (o.message.empty()) insert_result_.bind_null(4);
-  else insert_result_.bind_static(4, o.message);
-  insert_result_.bind(5, static_cast<std::int64_t>(o.steps)).bind(6, static_cast<std::int64_t>(o.rhs_evaluations));
-  insert_result_.bind(7, p.wall_seconds);
-  int index = 8;
+  // The point outlives the statement's execution: bind its text in place.
+  if (p.index < 0 || p.index >= kPointsPerSweep) {
+    throw std::logic_error(fmt::format("point index {} outside [0, 2^32)", p.index));
+  }
+  insert_result_.bind(1, point_row_id(sweep_id_, p.index)).bind(2, sweep_id_).bind(3, p.index);
+  insert_result_.bind_static(4, p.key).bind_static(5, p.method).bind_static(6, p.params_json);
+  insert_result_.bind_static(7, o.status);
+  if (o.message.empty()) insert_result_.bind_null(8);
+  else insert_result_.bind_static(8, o.message);
+  insert_result_.bind(9, static_cast<std::int64_t>(o.steps)).bind(10, static_cast<std::int64_t>(o.rhs_evaluations));
+  insert_result_.bind(11, p.wall_seconds);
+  int index = 12;
   for (const Cell& cell : o.cells) {
     std::visit(
         [&](const auto& v) {
@@ -127,6 +128,10 @@ void ResultWriter::insert(const StoredPoint& p) {
     ++index;
   }
   insert_result_.run();
+  if (db_.changes() == 0) {
+    ++summary_.already_stored;
+    return;
+  }
   for (std::size_t s = 0; s < o.trace.signals.size(); ++s) {
     for (std::size_t k = 0; k < o.trace.samples.size(); ++k) {
       const std::vector<double>& row = o.trace.samples[k];

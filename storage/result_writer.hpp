@@ -84,7 +84,7 @@ class ResultWriter {
     int producer = 0;
     std::vector<StoredPoint> points;
   };
-  Statement insert_point_, insert_result_, insert_trace_, update_sweep_;
+  Statement insert_result_, insert_trace_, update_sweep_;
   std::chrono::steady_clock::time_point started_;
 
   std::mutex mutex_;

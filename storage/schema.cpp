@@ -27,6 +27,7 @@ std::string sql_type(ColumnType type) {
   return "ANY";
 }
 
+// Version 1: the tables as first released (points and results in separate tables).
 std::string create_tables() {
   std::string sql = R"sql(
 CREATE TABLE sweeps (
@@ -89,6 +90,34 @@ CREATE TABLE traces (
   return sql;
 }
 
+// The result columns of a family: (name, SQL type) pairs, in table order.
+std::string result_column_definitions(Family family) {
+  std::string sql;
+  for (const ResultColumn& c : representative(family).result_columns()) {
+    sql += fmt::format("  \"{}\" {},\n", c.name, sql_type(c.type));
+  }
+  return sql;
+}
+
+std::string result_column_list(Family family, std::string_view prefix) {
+  std::string columns;
+  for (const ResultColumn& c : representative(family).result_columns()) {
+    columns += fmt::format("{}\"{}\", ", prefix, c.name);
+  }
+  return columns;
+}
+
+// v_points over `points` (a table in versions 1-2, a view from version 3 on).
+std::string points_view_sql() {
+  return R"sql(
+CREATE VIEW v_points AS
+SELECT s.name AS sweep, s.scenario, p.point_index, p.point_key, p.method,
+       json_patch(s.base_params, p.params) AS parameters, p.params AS grid_values
+FROM points AS p JOIN sweeps AS s ON s.id = p.sweep_id;
+)sql";
+}
+
+// Version 2: the public views over the version-1 tables.
 std::string create_views() {
   std::string sql;
   for (Family family : kFamilies) {
@@ -102,12 +131,7 @@ std::string create_views() {
         "FROM {} AS r JOIN points AS p USING (sweep_id, point_index) JOIN sweeps AS s ON s.id = r.sweep_id;\n",
         view_name(family), columns, results_table(family));
   }
-  sql += R"sql(
-CREATE VIEW v_points AS
-SELECT s.name AS sweep, s.scenario, p.point_index, p.point_key, p.method,
-       json_patch(s.base_params, p.params) AS parameters, p.params AS grid_values
-FROM points AS p JOIN sweeps AS s ON s.id = p.sweep_id;
-)sql";
+  sql += points_view_sql();
   return sql;
 }
 
@@ -116,8 +140,74 @@ struct Migration {
   std::string sql;
 };
 
+// Version 3: one row per stored point. Each family's results table holds the point's
+// identity (key, method, grid values) with its metrics in one row of one B-tree: a rowid
+// table whose rowid is sweep_id * 2^32 + point_index (measured cheaper to append than a
+// WITHOUT ROWID table for these ~500-byte rows), so there is no separate primary-key
+// index and no foreign-key lookup on the writer's own rows. The method column is
+// point_method there (a family's result columns may hold a "method" of their own). `points` becomes a view over the three
+// tables (same columns as the old table), traces lose the foreign key into it. The
+// public views keep their columns and order exactly.
+std::string one_row_per_point() {
+  std::string sql = "DROP VIEW v_points;\n";
+  for (Family family : kFamilies) sql += fmt::format("DROP VIEW {};\n", view_name(family));
+  for (Family family : kFamilies) {
+    const std::string table = results_table(family);
+    sql += fmt::format(
+        "CREATE TABLE {0}_v3 (\n  row_id INTEGER PRIMARY KEY,\n  sweep_id INTEGER NOT NULL,\n"
+        "  point_index INTEGER NOT NULL CHECK (point_index >= 0 AND point_index < 4294967296),\n"
+        "  point_key TEXT NOT NULL,\n  point_method TEXT NOT NULL,\n  params TEXT NOT NULL,\n"
+        "  status TEXT NOT NULL,\n  message TEXT,\n  steps INTEGER NOT NULL,\n"
+        "  rhs_evaluations INTEGER NOT NULL,\n  wall_seconds REAL NOT NULL,\n{1}"
+        "  CHECK (row_id = sweep_id * 4294967296 + point_index)\n) STRICT;\n",
+        table, result_column_definitions(family));
+    // Every stored point has its result row (both were written in one transaction).
+    const std::string columns = result_column_list(family, "");
+    const std::string from_r = result_column_list(family, "r.");
+    sql += fmt::format(
+        "INSERT INTO {0}_v3 (row_id, sweep_id, point_index, point_key, point_method, params, {1}status, message, "
+        "steps, rhs_evaluations, wall_seconds) SELECT r.sweep_id * 4294967296 + r.point_index, r.sweep_id, "
+        "r.point_index, p.point_key, p.method, p.params, "
+        "{2}r.status, r.message, r.steps, r.rhs_evaluations, r.wall_seconds FROM {0} AS r JOIN points AS p "
+        "USING (sweep_id, point_index) ORDER BY r.sweep_id, r.point_index;\n",
+        table, columns, from_r);
+  }
+  sql += R"sql(
+CREATE TABLE traces_v3 (
+  sweep_id    INTEGER NOT NULL,
+  point_index INTEGER NOT NULL,
+  signal      TEXT NOT NULL,
+  sample      INTEGER NOT NULL,
+  t           REAL NOT NULL,
+  value       REAL,
+  PRIMARY KEY (sweep_id, point_index, signal, sample)
+) STRICT, WITHOUT ROWID;
+INSERT INTO traces_v3 SELECT sweep_id, point_index, signal, sample, t, value FROM traces;
+DROP TABLE traces;
+)sql";
+  for (Family family : kFamilies) sql += fmt::format("DROP TABLE {};\n", results_table(family));
+  sql += "DROP TABLE points;\nALTER TABLE traces_v3 RENAME TO traces;\n";
+  std::string points_view = "CREATE VIEW points AS ";
+  for (std::size_t i = 0; i < std::size(kFamilies); ++i) {
+    const Family family = kFamilies[i];
+    sql += fmt::format("ALTER TABLE {0}_v3 RENAME TO {0};\n", results_table(family));
+    points_view += fmt::format("{}SELECT sweep_id, point_index, point_key, point_method AS method, params FROM {}",
+                               i == 0 ? "" : " UNION ALL ", results_table(family));
+  }
+  sql += points_view + ";\n";
+  for (Family family : kFamilies) {
+    sql += fmt::format(
+        "CREATE VIEW {} AS SELECT s.name AS sweep, r.point_key, s.scenario, {}r.status, r.message, "
+        "r.steps, r.rhs_evaluations, r.wall_seconds, r.point_index\n"
+        "FROM {} AS r JOIN sweeps AS s ON s.id = r.sweep_id;\n",
+        view_name(family), result_column_list(family, "r."), results_table(family));
+  }
+  sql += points_view_sql();
+  return sql;
+}
+
 std::vector<Migration> migrations() {
-  return {{1, create_tables()}, {2, create_views()}};
+  return {{1, create_tables()}, {2, create_views()}, {3, one_row_per_point()}};
 }
 
 int user_version(const Database& db) { return static_cast<int>(db.scalar_int("PRAGMA user_version")); }
@@ -138,6 +228,22 @@ void check_is_ours(const Database& db, int version) {
 }  // namespace
 
 std::string results_table(Family family) { return fmt::format("results_{}", to_string(family)); }
+
+std::string stored_point_count(std::int64_t sweep_id, std::string_view schema) {
+  std::string sql = "(";
+  for (std::size_t i = 0; i < std::size(kFamilies); ++i) {
+    sql += fmt::format("{}(SELECT count(*) FROM {}{} WHERE {})", i == 0 ? "" : " + ",
+                       schema.empty() ? "" : fmt::format("{}.", schema), results_table(kFamilies[i]),
+                       sweep_rows(sweep_id));
+  }
+  return sql + ")";
+}
+
+std::string sweep_rows(std::int64_t sweep_id, std::string_view alias) {
+  const std::int64_t first = point_row_id(sweep_id, 0);
+  return fmt::format("{0}row_id BETWEEN {1} AND {2}", alias.empty() ? "" : fmt::format("{}.", alias), first,
+                     first + (kPointsPerSweep - 1));
+}
 std::string view_name(Family family) { return fmt::format("v_{}", to_string(family)); }
 
 void migrate(Database& db, int target) {

@@ -1,23 +1,25 @@
 #pragma once
 // The results database (SPEC 6): schema, migrations and connection set-up.
 //
-// Tables (all STRICT):
+// Tables (all STRICT), schema version 3:
 //   sweeps               one row per sweep name: spec text and hash, the base parameter
 //                        set (JSON: every parameter at its fixed or default value; null =
 //                        derived), engine version, host, threads, timing, status
-//   points               one row per finished point (keyed by its index in the sweep's
-//                        grid, which the spec hash pins down): stable key, method, and the point's
-//                        grid values as JSON (overlay them on sweeps.base_params for the
-//                        full parameter set: see v_points)
-//   results_disturbance  typed result columns per family, plus status, message and
-//   results_transient    solver statistics (steps, rhs_evaluations, wall_seconds)
-//   results_pendubot
+//   results_disturbance  one row per stored point of the family, rowid = sweep_id * 2^32 +
+//   results_transient    point_index (the index in the sweep's grid, which the spec hash
+//   results_pendubot     pins down): stable key, point_method, the grid values
+//                        as JSON (overlay them on sweeps.base_params for the full
+//                        parameter set: see v_points), status, message, solver statistics
+//                        (steps, rhs_evaluations, wall_seconds) and the typed metrics
 //   traces               downsampled time series of selected points (long format)
+// View `points` (sweep_id, point_index, point_key, method, params) unites the three
+// results tables: it is what the separate points table of versions 1-2 held.
 // Views (public interface): v_disturbance, v_transient, v_pendubot, v_points.
 //
 // Schema version lives in PRAGMA user_version; migrations run in order, each in its own
 // transaction. A database from a newer ctrlsweep is refused, never altered.
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -26,7 +28,7 @@
 
 namespace ctrlsweep::storage {
 
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 
 // Read-write, created if missing; WAL, synchronous = NORMAL, foreign keys on, busy
 // timeout; migrated to kSchemaVersion. Throws InputError for a file that is not a
@@ -42,6 +44,18 @@ Database open_results_database_readonly(const std::string& path);
 void migrate(Database& db, int target = kSchemaVersion);
 
 std::string results_table(Family family);  // "results_transient", ...
+
+// A results row's rowid: sweep_id * 2^32 + point_index (a sweep holds < 2^32 points).
+inline constexpr std::int64_t kPointsPerSweep = std::int64_t{1} << 32;
+inline std::int64_t point_row_id(std::int64_t sweep_id, std::int64_t point_index) {
+  return sweep_id * kPointsPerSweep + point_index;
+}
+// "[alias.]row_id BETWEEN a AND b": the rows of one sweep, as a rowid range (a plain
+// sweep_id = ? would scan the table).
+std::string sweep_rows(std::int64_t sweep_id, std::string_view alias = "");
+// "(count + count + count)": the number of stored points of a sweep over every family's
+// table, by rowid ranges; `schema` ("main", "shard") qualifies the tables when given.
+std::string stored_point_count(std::int64_t sweep_id, std::string_view schema = "");
 std::string view_name(Family family);      // "v_transient", ...
 
 }  // namespace ctrlsweep::storage

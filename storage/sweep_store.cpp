@@ -64,8 +64,12 @@ std::int64_t register_sweep(Database& db, const SweepDefinition& d, const RunCon
 
 std::vector<bool> stored_points(const Database& db, std::int64_t sweep_id, std::int64_t total_points) {
   std::vector<bool> stored(static_cast<std::size_t>(total_points), false);
-  Statement s = db.prepare("SELECT point_index FROM points WHERE sweep_id = ?");
-  s.bind(1, sweep_id);
+  std::string sql;
+  for (Family family : kFamilies) {
+    sql += fmt::format("{}SELECT point_index FROM {} WHERE {}", sql.empty() ? "" : " UNION ALL ",
+                       results_table(family), sweep_rows(sweep_id));
+  }
+  Statement s = db.prepare(sql);
   while (s.step()) {
     const std::int64_t i = s.column_int(0);
     if (i >= 0 && i < total_points) stored[static_cast<std::size_t>(i)] = true;
@@ -82,12 +86,12 @@ double sweep_elapsed_seconds(const Database& db, std::int64_t sweep_id) {
 void end_sweep_run(Database& db, std::int64_t sweep_id, double elapsed_seconds,
                    const std::string& status_if_incomplete) {
   Transaction transaction(db);
-  Statement s = db.prepare(
+  const std::string stored = stored_point_count(sweep_id);
+  Statement s = db.prepare(fmt::format(
       "UPDATE sweeps SET elapsed_seconds = ?1, updated_at = ?2, "
-      "status = CASE WHEN (SELECT count(*) FROM points WHERE sweep_id = ?3) >= total_points "
-      "THEN 'finished' ELSE ?4 END, "
-      "finished_at = CASE WHEN (SELECT count(*) FROM points WHERE sweep_id = ?3) >= total_points "
-      "THEN ?2 ELSE finished_at END WHERE id = ?3");
+      "status = CASE WHEN {0} >= total_points THEN 'finished' ELSE ?4 END, "
+      "finished_at = CASE WHEN {0} >= total_points THEN ?2 ELSE finished_at END WHERE id = ?3",
+      stored));
   s.bind(1, elapsed_seconds).bind(2, utc_now()).bind(3, sweep_id).bind(4, status_if_incomplete);
   s.run();
   transaction.commit();

@@ -26,7 +26,9 @@ class CollectingSink final : public RowSink {
 class ReadOnlyQuery : public ::testing::Test {
  protected:
   void SetUp() override {
-    path_ = (std::filesystem::temp_directory_path() / "ctrlsweep_test_query.db").string();
+    // One file per test: ctest runs the tests of this file in parallel processes.
+    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    path_ = (std::filesystem::temp_directory_path() / ("ctrlsweep_test_query_" + test + ".db")).string();
     for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(path_ + ext);
     Database db = open_results_database(path_);
     db.execute("INSERT INTO sweeps (name, scenario, family, description, spec_path, spec_text, spec_hash, base_params, "
@@ -84,7 +86,8 @@ TEST_F(ReadOnlyQuery, WritesAreRefusedWithAClearMessage) {
       {"PRAGMA journal_mode = DELETE", "refusing PRAGMA journal_mode = DELETE (a pragma that writes)"},
       {"PRAGMA user_version = 7", "refusing PRAGMA user_version = 7"},
       {"CREATE TABLE t (x)", "refusing CREATE"},
-      {"SELECT 1; DELETE FROM points", "refusing DELETE (points)"},
+      {"SELECT 1; DELETE FROM results_transient", "refusing DELETE (results_transient)"},
+      {"DELETE FROM points", "cannot modify points because it is a view"},
       {"VACUUM", "query is read-only"},
       {"BEGIN IMMEDIATE", "refusing a transaction statement"},
   };

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "engine/input_error.hpp"
@@ -38,7 +39,14 @@ TEST(Schema, NewDatabaseIsWalStrictAndCurrent) {
     EXPECT_EQ(tables.column_int(1), 1) << tables.column_text(0) << " is not STRICT";
     ++count;
   }
-  EXPECT_EQ(count, 6);  // sweeps, points, traces, three results tables
+  EXPECT_EQ(count, 5);  // sweeps, traces, three results tables (points is a view)
+  // One B-tree per stored point: the results tables are rowid tables (rowid = sweep_id *
+  // 2^32 + point_index) with no index of any kind and no foreign key.
+  for (const char* table : {"results_disturbance", "results_transient", "results_pendubot"}) {
+    EXPECT_EQ(db.scalar_int(fmt::format("SELECT wr FROM pragma_table_list WHERE name = '{}'", table)), 0) << table;
+    EXPECT_EQ(db.scalar_int(fmt::format("SELECT count(*) FROM pragma_foreign_key_list('{}')", table)), 0) << table;
+    EXPECT_EQ(db.scalar_int(fmt::format("SELECT count(*) FROM pragma_index_list('{}')", table)), 0) << table;
+  }
   // STRICT: a text in a REAL column is refused, not silently stored.
   EXPECT_THROW(db.execute("INSERT INTO sweeps (name, scenario, family, description, spec_path, spec_text, spec_hash, "
                           "base_params, grid, engine_version, total_points, host, threads, created_at, status, "
@@ -82,7 +90,7 @@ TEST(Schema, OlderDatabaseIsMigratedAndNewerRefused) {
   {
     const Database db = open_results_database(path);
     EXPECT_EQ(db.scalar_int("PRAGMA user_version"), kSchemaVersion);
-    EXPECT_EQ(db.scalar_int("SELECT count(*) FROM sqlite_schema WHERE type = 'view'"), 4);
+    EXPECT_EQ(db.scalar_int("SELECT count(*) FROM sqlite_schema WHERE type = 'view'"), 5);
     EXPECT_EQ(db.scalar_text("SELECT name FROM sweeps").value_or(""), "kept");  // nothing lost
   }
   {
@@ -95,6 +103,65 @@ TEST(Schema, OlderDatabaseIsMigratedAndNewerRefused) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("newer"), std::string::npos) << e.what();
   }
+}
+
+TEST(Schema, VersionTwoFileKeepsEveryPointThroughTheOneRowMigration) {
+  // A file written by the two-table layout (points + results): every point, result and
+  // trace sample must read back the same through the public views after migrating.
+  const std::string path = temp_db("schema_v2_rows");
+  std::vector<std::vector<std::string>> before;
+  const std::string select =
+      "SELECT sweep, point_key, design, overshoot_pct, rise_time, status, message, steps, point_index "
+      "FROM v_transient ORDER BY point_index";
+  const auto rows_of = [&](const Database& db) {
+    std::vector<std::vector<std::string>> rows;
+    Statement q = db.prepare(select);
+    while (q.step()) {
+      std::vector<std::string> row;
+      for (int c = 0; c < 9; ++c) row.push_back(q.is_null(c) ? "NULL" : q.column_text(c));
+      rows.push_back(row);
+    }
+    return rows;
+  };
+  {
+    Database db(path, Database::Mode::kReadWriteCreate);
+    migrate(db, 2);
+    db.execute("INSERT INTO sweeps (id, name, scenario, family, description, spec_path, spec_text, spec_hash, "
+               "base_params, grid, engine_version, total_points, host, threads, created_at, status) VALUES (7, "
+               "'old', 'transient', 'transient', '', '', '', 'h', '{}', '{}', '1', 3, 'h', 1, 'now', 'incomplete')");
+    for (int i = 0; i < 2; ++i) {
+      db.execute(fmt::format("INSERT INTO points VALUES (7, {0}, 'key{0}', 'cra', '{{\"k\":{0}}}')", i));
+      db.execute(fmt::format("INSERT INTO results_transient (sweep_id, point_index, status, message, steps, "
+                             "rhs_evaluations, wall_seconds, design, overshoot_pct, rise_time) VALUES (7, {0}, "
+                             "'{1}', {2}, 0, 0, 0.5, 'cra', {3}, 1.25)",
+                             i, i == 0 ? "ok" : "unstable", i == 0 ? "NULL" : "'pole at 1'", 4.5 + i));
+    }
+    db.execute("INSERT INTO traces VALUES (7, 0, 'y', 0, 0.0, 0.0), (7, 0, 'y', 1, 0.1, 0.25)");
+    before = rows_of(db);
+    ASSERT_EQ(before.size(), 2u);
+  }
+  Database db = open_results_database(path);
+  EXPECT_EQ(db.scalar_int("PRAGMA user_version"), kSchemaVersion);
+  EXPECT_EQ(rows_of(db), before);
+  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM points WHERE sweep_id = 7"), 2);
+  EXPECT_EQ(db.scalar_text("SELECT parameters FROM v_points WHERE point_index = 1").value_or(""), "{\"k\":1}");
+  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM traces WHERE sweep_id = 7 AND point_index = 0"), 2);
+  // Resumable: a point already there is not written twice, a new one is.
+  EXPECT_EQ(db.scalar_int("SELECT row_id FROM results_transient WHERE point_index = 1"), point_row_id(7, 1));
+  const auto insert = [&](int index) {
+    db.execute(fmt::format("INSERT INTO results_transient (row_id, sweep_id, point_index, point_key, point_method, "
+                           "params, status, steps, rhs_evaluations, wall_seconds) VALUES ({}, 7, {}, 'k', 'cra', "
+                           "'{{}}', 'ok', 0, 0, 0)",
+                           point_row_id(7, index), index));
+  };
+  EXPECT_THROW(insert(0), StorageError);  // already stored
+  insert(2);
+  // A row whose rowid does not match its (sweep_id, point_index) is refused.
+  EXPECT_THROW(db.execute("INSERT INTO results_transient (row_id, sweep_id, point_index, point_key, point_method, "
+                          "params, status, steps, rhs_evaluations, wall_seconds) VALUES (5, 7, 3, 'k', 'cra', '{}', "
+                          "'ok', 0, 0, 0)"),
+               StorageError);
+  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM v_transient"), 3);
 }
 
 TEST(Schema, ForeignFilesAreRefused) {

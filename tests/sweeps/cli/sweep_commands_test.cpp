@@ -151,7 +151,7 @@ TEST_F(SweepCommands, QueryRefusesWritesAndFormatsResults) {
   const std::string spec = write("spec.toml", kSpec);
   const std::string db = path("r.db");
   ASSERT_EQ(shell(ctrlsweep("run " + spec + " --db " + db + " --quiet --shard 0/50")).code, 0);
-  for (const char* sql : {"DELETE FROM points", "DROP TABLE sweeps", "ATTACH DATABASE 'x.db' AS x",
+  for (const char* sql : {"DELETE FROM results_disturbance", "DROP TABLE sweeps", "ATTACH DATABASE 'x.db' AS x",
                           "PRAGMA journal_mode = DELETE"}) {
     const Output r = shell(ctrlsweep("query --db " + db + " \"" + sql + "\""));
     EXPECT_EQ(r.code, 2) << sql;
