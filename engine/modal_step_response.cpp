@@ -26,11 +26,17 @@ constexpr double kIdentityTolerance = 1e-9;
 // passes 1e-308 within a second).
 constexpr double kFlushToZero = 1e-200;
 constexpr double kFlushExponent = -460.51701859880914;  // ln(kFlushToZero)
+// The horizon ends where the sum of the mode amplitudes falls below this share of
+// |G(0)|: the 1e-9 under which step metrics count an excess as rounding noise.
+constexpr double kTailBound = 1e-9;
 // Geometric samples inside the first step (see sample()).
 constexpr int kStartLadder = 10;
 // Largest accepted bound on |y - exact| from the poles' own uncertainty, relative to
-// |G(0)| (see simulate()).
-constexpr double kMaxPoleError = 1e-10;
+// |G(0)| (see simulate()). The bound is pessimistic (rounding of D summed in absolute
+// value, worst-case time factor): 1e-8 keeps the true error orders of magnitude below
+// the 1e-4 relative that metric tolerances allow, and still resolves the 4e-7 overshoots
+// of the ratio-scaled Butterworth-6 near k ~ 1.242 (its double pole is at k ~ 1.204).
+constexpr double kMaxPoleError = 1e-8;
 
 // Horner in complex arithmetic, written out (std::complex's operator* checks for NaN
 // and infinities in a library call, several times the cost of the arithmetic).
@@ -159,9 +165,10 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
 
   double horizon = options.horizon;
   if (!(horizon > 0.0)) {
-    // sum_i A_i e^{sigma_i T} <= settled_fraction |G(0)| when each of the M terms is below
-    // its share.
-    const double share = options.settled_fraction * scale / static_cast<double>(r.modes_.size());
+    // sum_i A_i e^{sigma_i T} <= kTailBound |G(0)| when each of the M terms is below its
+    // share: past T no overshoot, undershoot or extremum above the metrics' noise floor
+    // can exist, so every metric is that of the infinite horizon.
+    const double share = kTailBound * scale / static_cast<double>(r.modes_.size());
     horizon = 0.0;
     for (const Mode& mode : r.modes_) {
       horizon = std::max(horizon, std::log(std::abs(mode.value) / share) / -mode.pole.real());

@@ -14,12 +14,14 @@
 // dips or turns back there (zero slope at t = 0 with relative degree >= 2, fast zeros).
 //
 // The horizon is the first time at which the sum of the mode amplitudes falls below
-// settled_fraction |G(0)|: a bound on |y - G(0)| for all later times, not a tail check.
+// 1e-9 |G(0)|: a bound on |y - G(0)| for all later times (not a tail check), at the level
+// under which the step metrics count an excess as rounding noise, so no overshoot,
+// undershoot or late extremum can lie beyond it.
 //
 // Partial fractions lose accuracy when residues are large and cancel (repeated or
 // clustered poles): simulate() returns std::nullopt when the sum of |r_i| exceeds 1e6
 // |G(0)|, when the error bound from the poles' own uncertainty (|r_i| dp_i / (e |Re p_i|),
-// dp_i = max(|D(p_i)|, rounding of D) / |D'(p_i)|) exceeds 1e-10 |G(0)|, when
+// dp_i = max(|D(p_i)|, rounding of D) / |D'(p_i)|) exceeds 1e-8 |G(0)|, when
 // y(0) = G(0) + sum r_i does not reproduce the direct feedthrough to 1e-9, when the
 // poles are not conjugate-symmetric, or when G(0) = 0; the caller then uses the exact
 // zero-order-hold StepResponse, which handles every case.
@@ -40,8 +42,9 @@ namespace ctrlsweep {
 class ModalStepResponse final : public SampledSignal {
  public:
   // `poles`: the roots of tf's denominator (polished here by Newton steps). Uses
-  // options.horizon (> 0: exactly this long), resolution, min_samples, max_samples and
-  // settled_fraction. Throws InputError for an improper tf or an unstable pole,
+  // options.horizon (> 0: exactly this long), resolution, min_samples and max_samples
+  // (settled_fraction is the zero-order-hold path's; horizon_factor serves only when every
+  // mode is negligible from the start). Throws InputError for an improper tf or an unstable pole,
   // std::runtime_error beyond max_samples.
   static std::optional<ModalStepResponse> simulate(const TransferFunction& tf,
                                                    std::span<const std::complex<double>> poles,
