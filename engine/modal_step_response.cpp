@@ -191,13 +191,17 @@ namespace {
 // below kFlushToZero is removed (swap with the last live one): its term is under
 // rounding from then on, and the loop stays out of subnormal arithmetic.
 struct RealModes {
-  std::vector<double> z, f, v, s;
+  std::vector<double> storage;  // z, f, v, s: four arrays of `capacity` in one allocation
+  double *z = nullptr, *f = nullptr, *v = nullptr, *s = nullptr;
   int live = 0;
+  explicit RealModes(int capacity) : storage(4 * static_cast<std::size_t>(capacity)) {
+    z = storage.data(), f = z + capacity, v = f + capacity, s = v + capacity;
+  }
   void add(double factor, double value, double slope) {
-    z.push_back(1.0);
-    f.push_back(std::abs(factor) < kFlushToZero ? 0.0 : factor);
-    v.push_back(value);
-    s.push_back(slope);
+    z[live] = 1.0;
+    f[live] = std::abs(factor) < kFlushToZero ? 0.0 : factor;
+    v[live] = value;
+    s[live] = slope;
     ++live;
   }
   void remove(int i) {
@@ -207,14 +211,20 @@ struct RealModes {
 };
 
 struct ComplexModes {
-  std::vector<double> zr, zi, fr, fi, vr, vi, sr, si;
+  std::vector<double> storage;  // eight arrays of `capacity` in one allocation
+  double *zr = nullptr, *zi = nullptr, *fr = nullptr, *fi = nullptr, *vr = nullptr, *vi = nullptr,
+         *sr = nullptr, *si = nullptr;
   int live = 0;
+  explicit ComplexModes(int capacity) : storage(8 * static_cast<std::size_t>(capacity)) {
+    zr = storage.data(), zi = zr + capacity, fr = zi + capacity, fi = fr + capacity;
+    vr = fi + capacity, vi = vr + capacity, sr = vi + capacity, si = sr + capacity;
+  }
   void add(Complex factor, Complex value, Complex slope) {
     const bool negligible = std::abs(factor.real()) + std::abs(factor.imag()) < kFlushToZero;
-    zr.push_back(1.0), zi.push_back(0.0);
-    fr.push_back(negligible ? 0.0 : factor.real()), fi.push_back(negligible ? 0.0 : factor.imag());
-    vr.push_back(value.real()), vi.push_back(value.imag());
-    sr.push_back(slope.real()), si.push_back(slope.imag());
+    zr[live] = 1.0, zi[live] = 0.0;
+    fr[live] = negligible ? 0.0 : factor.real(), fi[live] = negligible ? 0.0 : factor.imag();
+    vr[live] = value.real(), vi[live] = value.imag();
+    sr[live] = slope.real(), si[live] = slope.imag();
     ++live;
   }
   void remove(int i) {
@@ -250,8 +260,10 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
   };
 
   double h = allowed_step(0.0);
-  RealModes real;
-  ComplexModes pairs;
+  int real_count = 0;
+  for (const Mode& mode : modes_) real_count += mode.pole.imag() == 0.0 ? 1 : 0;
+  RealModes real(real_count);
+  ComplexModes pairs(count - real_count);
   for (const Mode& mode : modes_) {
     if (mode.pole.imag() == 0.0) {
       real.add(std::exp(mode.pole.real() * h), mode.value.real(), mode.slope.real());

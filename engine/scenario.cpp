@@ -54,9 +54,14 @@ Cell real_cell(double value) {
 }
 
 void CellRow::set(std::string_view name, Cell value) {
-  for (std::size_t i = 0; i < columns_->size(); ++i) {
+  // Scenarios set their cells mostly in column order: search from after the last one set
+  // (one comparison per call instead of half the row), wrapping around.
+  const std::size_t n = columns_->size();
+  for (std::size_t step = 0; step < n; ++step) {
+    const std::size_t i = (next_ + step) % n;
     if ((*columns_)[i].name == name) {
       cells_[i] = std::move(value);
+      next_ = i + 1;
       return;
     }
   }

@@ -110,6 +110,7 @@ class CellRow {
  private:
   const std::vector<ResultColumn>* columns_;
   std::vector<Cell> cells_;
+  std::size_t next_ = 0;  // where the next name is looked up first
 };
 
 }  // namespace ctrlsweep
