@@ -21,6 +21,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
 
 include(cmake/ctrlsweep_warnings.cmake)
+include(cmake/ctrlsweep_dependencies.cmake)
 
 add_subdirectory(engine)
 add_subdirectory(storage)

@@ -7,7 +7,7 @@
 #   bench_report         the report of the 100k-point cra_100k sweep
 set(bench_libs_step_response ctrlsweep_engine)
 set(bench_libs_disturbance ctrlsweep_engine)
-set(bench_libs_storage ctrlsweep_storage SQLite::SQLite3 fmt::fmt)
+set(bench_libs_storage ctrlsweep_storage ctrlsweep_fmt)
 set(bench_libs_sweep ctrlsweep_sweeps)
 set(bench_libs_report ctrlsweep_reports ctrlsweep_sweeps)
 foreach(name IN ITEMS step_response disturbance storage sweep report)

@@ -39,8 +39,6 @@ add_library(ctrlsweep_engine
 )
 target_include_directories(ctrlsweep_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ctrlsweep_engine PUBLIC Eigen3::Eigen
-  PRIVATE fmt::fmt SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
-          SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared
-          SUNDIALS::sunnonlinsolfixedpoint_shared)
+  PRIVATE ctrlsweep_fmt ${CTRLSWEEP_SUNDIALS_LIBS})
 target_compile_definitions(ctrlsweep_engine PUBLIC EIGEN_MPL2_ONLY)
 ctrlsweep_set_warnings(ctrlsweep_engine)

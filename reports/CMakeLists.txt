@@ -10,5 +10,5 @@ add_library(ctrlsweep_reports
   report_writer.cpp
 )
 target_include_directories(ctrlsweep_reports PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ctrlsweep_reports PUBLIC ctrlsweep_storage nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+target_link_libraries(ctrlsweep_reports PUBLIC ctrlsweep_storage nlohmann_json::nlohmann_json PRIVATE ctrlsweep_fmt)
 ctrlsweep_set_warnings(ctrlsweep_reports)

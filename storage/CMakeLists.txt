@@ -9,5 +9,5 @@ add_library(ctrlsweep_storage
   merge.cpp
 )
 target_include_directories(ctrlsweep_storage PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ctrlsweep_storage PUBLIC ctrlsweep_engine SQLite::SQLite3 Threads::Threads PRIVATE fmt::fmt)
+target_link_libraries(ctrlsweep_storage PUBLIC ctrlsweep_engine ctrlsweep_sqlite3 Threads::Threads PRIVATE ctrlsweep_fmt)
 ctrlsweep_set_warnings(ctrlsweep_storage)

@@ -10,7 +10,7 @@ add_library(ctrlsweep_sweeps
 )
 target_include_directories(ctrlsweep_sweeps PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ctrlsweep_sweeps PUBLIC ctrlsweep_engine ctrlsweep_storage
-  PRIVATE tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json fmt::fmt)
+  PRIVATE ctrlsweep_toml ctrlsweep_openmp nlohmann_json::nlohmann_json ctrlsweep_fmt)
 ctrlsweep_set_warnings(ctrlsweep_sweeps)
 
 # ctrlsweep_cli: argument parsing, formatting and the commands of the ctrlsweep CLI.
@@ -26,10 +26,14 @@ add_library(ctrlsweep_cli
   cli/report_command.cpp
 )
 target_include_directories(ctrlsweep_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(ctrlsweep_cli PUBLIC ctrlsweep_sweeps ctrlsweep_reports ctrlsweep_engine CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(ctrlsweep_cli PUBLIC ctrlsweep_sweeps ctrlsweep_reports ctrlsweep_engine CLI11::CLI11 nlohmann_json::nlohmann_json ctrlsweep_fmt)
 ctrlsweep_set_warnings(ctrlsweep_cli)
 
 add_executable(ctrlsweep cli/main.cpp)
 target_link_libraries(ctrlsweep PRIVATE ctrlsweep_cli)
+# Start-up: no shared C++ runtime to load and relocate (see cmake/ctrlsweep_dependencies.cmake).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_link_options(ctrlsweep PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 ctrlsweep_set_warnings(ctrlsweep)
 set_target_properties(ctrlsweep PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
