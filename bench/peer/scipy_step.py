@@ -5,7 +5,7 @@ For each order-6 problem of bench_step_response (CRA, CDM, Butterworth: ctrlswee
 zero-order-hold path, BM_StepResponseAndMetrics) and the Butterworth-6 ratio k-scaling
 at k = 1, 1.5, 2, 3 (a whole transient sweep point, BM_TransientPoint), the number of
 SciPy samples is doubled until its metrics (linear interpolation, as MATLAB's stepinfo
-does on data) match ctrlsweep's exact ones within the SPEC 3.4 tolerances (0.01
+does on data) match ctrlsweep's exact ones within the metric tolerances (0.01
 percentage points of overshoot, 0.1 % relative in time) -- "equal accuracy" -- and that
 configuration is then timed. The ctrlsweep time comes from the Google Benchmark binary
 run on the same machine in the same invocation.
