@@ -9,37 +9,38 @@
 namespace ctrlsweep {
 namespace {
 
-// p(w s) for a frequency normalisation w.
-Polynomial rescaled(const Polynomial& p, double w) {
+// Coefficients of p(w s) for a frequency normalisation w.
+std::vector<double> rescaled(const Polynomial& p, double w) {
   std::vector<double> c = p.coefficients();
   double factor = 1.0;
   for (double& ci : c) {
     ci *= factor;
     factor *= w;
   }
-  return Polynomial(c);
+  return c;
 }
 
 // |p(jw)|^2 in x = w^2; with `bound`, the same sums taken over absolute values, which
 // bounds the size of what cancelled in each coefficient (the scale of its rounding).
-Polynomial magnitude_squared_impl(const Polynomial& p, bool bound) {
-  // p(jw) = E(w) + j O(w) with real E, O; |p|^2 = E^2 + O^2 has only even powers of w.
-  const auto& c = p.coefficients();
-  std::vector<double> even(c.size(), 0.0), odd(c.size(), 0.0);
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    const double sign = bound ? 1.0 : (((i / 2) % 2 == 0) ? 1.0 : -1.0);  // j^i = +-1, +-j
-    (i % 2 == 0 ? even : odd)[i] = sign * (bound ? std::abs(c[i]) : c[i]);
+// p(jw) p(-jw) = sum_{i,j} c_i c_j j^i (-j)^j w^{i+j}: odd i + j cancel, and the
+// coefficient of x^k = w^{2k} is (-1)^k sum_{i + j = 2k} (-1)^j c_i c_j.
+Polynomial magnitude_squared_impl(const std::vector<double>& c, bool bound) {
+  const int n = static_cast<int>(c.size()) - 1;
+  std::vector<double> x(static_cast<std::size_t>(n) + 1, 0.0);
+  for (int k = 0; k <= n; ++k) {
+    double sum = 0.0;
+    for (int i = std::max(0, 2 * k - n); i <= std::min(2 * k, n); ++i) {
+      const double term = c[i] * c[2 * k - i];
+      sum += bound ? std::abs(term) : ((2 * k - i) % 2 == 0 ? term : -term);
+    }
+    x[k] = bound || k % 2 == 0 ? sum : -sum;
   }
-  const Polynomial e(even), o(odd);
-  const Polynomial w_poly = e * e + o * o;
-  std::vector<double> x((w_poly.coefficients().size() + 1) / 2, 0.0);
-  for (std::size_t i = 0; i < w_poly.coefficients().size(); i += 2) x[i / 2] = w_poly.coefficients()[i];
-  return Polynomial(x);
+  return Polynomial(std::move(x));
 }
 
 }  // namespace
 
-Polynomial magnitude_squared(const Polynomial& p) { return magnitude_squared_impl(p, false); }
+Polynomial magnitude_squared(const Polynomial& p) { return magnitude_squared_impl(p.coefficients(), false); }
 
 FrequencyMetrics frequency_metrics(const TransferFunction& tf, const FrequencyMetricsOptions& options) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -49,11 +50,13 @@ FrequencyMetrics frequency_metrics(const TransferFunction& tf, const FrequencyMe
   const double w_scale =
       n > 0 ? std::pow(std::abs(den.coefficient(0) / den.leading_coefficient()), 1.0 / n) : 1.0;
   const double scale = (w_scale > 0.0 && std::isfinite(w_scale)) ? w_scale : 1.0;
-  const Polynomial num_x = magnitude_squared(rescaled(tf.numerator(), scale));
-  const Polynomial den_x = magnitude_squared(rescaled(den, scale));
+  const std::vector<double> num_scaled = rescaled(tf.numerator(), scale);
+  const std::vector<double> den_scaled = rescaled(den, scale);
+  const Polynomial num_x = magnitude_squared_impl(num_scaled, false);
+  const Polynomial den_x = magnitude_squared_impl(den_scaled, false);
   const Polynomial num_dx = num_x.derivative(), den_dx = den_x.derivative();
-  const Polynomial num_bound = magnitude_squared_impl(rescaled(tf.numerator(), scale), true);
-  const Polynomial den_bound = magnitude_squared_impl(rescaled(den, scale), true);
+  const Polynomial num_bound = magnitude_squared_impl(num_scaled, true);
+  const Polynomial den_bound = magnitude_squared_impl(den_scaled, true);
   const Polynomial num_dbound = num_bound.derivative(), den_dbound = den_bound.derivative();
   const auto gain2 = [&](double x) { return num_x(x) / den_x(x); };
   // Sign of d|G|^2/dx = (N'D - ND')/D^2, zero inside a dead zone scaled by the rounding
