@@ -1,4 +1,4 @@
-// Disturbance-cancellation runs (SPEC 9): one didf_ex1 run per iteration, reusing the
+// Disturbance-cancellation runs: one didf_ex1 run per iteration, reusing the
 // per-thread SolverWorkspace as a sweep does. Integrator 0 = CVODE Adams, 1 = CVODE BDF,
 // 2 = ARKODE ERK (Dormand-Prince 5(4); measured faster here than Verner 8(5)6 and
 // Fehlberg 7(8)), 3 = exact (LTI loops only), 4 = dopri5 (the engine's own

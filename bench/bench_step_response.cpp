@@ -1,10 +1,10 @@
-// Exact-ZOH step response + full stepinfo metrics, per order (SPEC 9, issue: foundation).
+// Transient analysis per order and per k: step response + full stepinfo metrics.
 //
-// Each benchmark analyses a stable all-pole a0/P(s) end to end: roots of P, realisation,
+// BM_StepResponseAndMetrics analyses a stable all-pole a0/P(s) end to end: roots of P, realisation,
 // matrix-exponential ladder, sampled response with horizon extension, and the metric
 // events solved exactly between samples. The sampling density is the engine's default,
 // the one the accuracy tests (tests/engine/step_metrics_test.cpp) validate against the
-// SPEC 3.4 tolerances.
+// metric tolerances (0.01 percentage points of overshoot, 0.1 % in time).
 #include <benchmark/benchmark.h>
 
 #include "engine/cdm.hpp"

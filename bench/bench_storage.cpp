@@ -1,4 +1,4 @@
-// SQLite insert throughput of the ResultWriter (SPEC 9): points of the transient family
+// SQLite insert throughput of the ResultWriter: points of the transient family
 // (the widest rows a fast sweep produces), evaluated once and then written again and
 // again into a fresh database file per iteration, so the number is storage alone.
 // Reports points per second and the writer thread's CPU time per point, beside

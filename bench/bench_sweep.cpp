@@ -1,4 +1,4 @@
-// Sweep throughput against the thread count (SPEC 9): a whole `ctrlsweep run` — grid
+// Sweep throughput against the thread count: a whole `ctrlsweep run` — grid
 // expansion, evaluation on OpenMP threads, the single SQLite writer — into a fresh file
 // per iteration. Arguments: threads, store (1: into SQLite; 0: results discarded, the
 // same sweep without storage). Counters: points per second, the writer thread's CPU
