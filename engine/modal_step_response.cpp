@@ -38,22 +38,12 @@ constexpr int kStartLadder = 10;
 // of the ratio-scaled Butterworth-6 near k ~ 1.242 (its double pole is at k ~ 1.204).
 constexpr double kMaxPoleError = 1e-8;
 
-// Horner in complex arithmetic, written out (std::complex's operator* checks for NaN
-// and infinities in a library call, several times the cost of the arithmetic).
+// Complex products written out (std::complex's operator* checks for NaN and infinities
+// in a library call, several times the cost of the arithmetic).
 struct Cx {
   double re, im;
 };
 inline Cx mul(Cx a, Cx b) { return {a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re}; }
-
-Complex horner(const std::vector<double>& lowest_first, int degree, Complex s) {
-  Cx acc{lowest_first[degree], 0.0};
-  const Cx z{s.real(), s.imag()};
-  for (int i = degree - 1; i >= 0; --i) {
-    acc = mul(acc, z);
-    acc.re += lowest_first[i];
-  }
-  return {acc.re, acc.im};
-}
 
 // Value and derivative of p at s in one Horner pass.
 std::pair<Complex, Complex> horner_with_derivative(const std::vector<double>& c, int degree, Complex s) {
@@ -71,7 +61,12 @@ std::pair<Complex, Complex> horner_with_derivative(const std::vector<double>& c,
 
 // One or two Newton steps on the denominator, kept only while they reduce |D(p)|: the
 // modal sum uses the poles as the dynamics, so they should be as exact as D allows.
-Complex polish(const std::vector<double>& den, int degree, Complex p) {
+// Returns the polished pole and |D| there.
+struct PolishedPole {
+  Complex pole;
+  double residual;
+};
+PolishedPole polish(const std::vector<double>& den, int degree, Complex p) {
   auto [value, slope] = horner_with_derivative(den, degree, p);
   for (int iteration = 0; iteration < 2 && value != 0.0 && slope != 0.0; ++iteration) {
     const Complex next = p - value / slope;
@@ -81,7 +76,7 @@ Complex polish(const std::vector<double>& den, int degree, Complex p) {
     value = next_value;
     slope = next_slope;
   }
-  return p;
+  return {p, std::abs(value)};
 }
 
 }  // namespace
@@ -95,7 +90,7 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
   const int m = num.is_zero() ? 0 : num.degree();
   if (m > n) throw InputError("step response needs a proper transfer function");
   if (n < 1 || static_cast<int>(poles.size()) != n) return std::nullopt;
-  require_stable_poles(std::vector<Complex>(poles.begin(), poles.end()));
+  require_stable_poles(poles);
 
   const std::vector<double>& d = den.coefficients();
   const std::vector<double>& b = num.coefficients();
@@ -112,7 +107,13 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
     else representatives.push_back(p);
   }
   if (lower != upper) return std::nullopt;
-  for (Complex& p : representatives) p = polish(d, n, p);
+  std::vector<double> residuals;  // |D| at each polished representative
+  residuals.reserve(representatives.size());
+  for (Complex& p : representatives) {
+    const PolishedPole polished = polish(d, n, p);
+    p = polished.pole;
+    residuals.push_back(polished.residual);
+  }
   std::vector<Complex> all;
   all.reserve(n);
   for (const Complex& p : representatives) {
@@ -125,7 +126,8 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
   r.modes_.reserve(representatives.size());
   const double lead = d[n];
   double amplitude_sum = 0.0, y0 = y_final, pole_error = 0.0;
-  for (const Complex& p : representatives) {
+  for (std::size_t index = 0; index < representatives.size(); ++index) {
+    const Complex p = representatives[index];
     // D'(p) = a_n prod_{j != i} (p - p_j), from the (polished) roots: accurate where the
     // coefficients span many decades.
     Complex product = lead;
@@ -138,7 +140,7 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
       product *= (p - q);
     }
     if (!self_skipped) return std::nullopt;
-    const Complex residue = horner(b, m, p) / (p * product);
+    const Complex residue = num.evaluate(p) / (p * product);
     const double weight = p.imag() > 0.0 ? 2.0 : 1.0;
     const Complex value = weight * residue;
     if (!std::isfinite(value.real()) || !std::isfinite(value.imag())) return std::nullopt;
@@ -149,7 +151,7 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
     double rounding = 0.0, power = 1.0;
     for (int i = 0; i <= n; ++i, power *= std::abs(p)) rounding += std::abs(d[i]) * power;
     rounding *= 4.0 * n * std::numeric_limits<double>::epsilon();
-    const double pole_uncertainty = std::max(std::abs(horner(d, n, p)), rounding) / std::abs(product);
+    const double pole_uncertainty = std::max(residuals[index], rounding) / std::abs(product);
     pole_error += std::abs(value) * pole_uncertainty / (std::exp(1.0) * -p.real());
     y0 += value.real();
     r.modes_.push_back(Mode{p, value, value * p, value * p * p});
@@ -322,7 +324,10 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
   };
 
   double t = 0.0;
-  push(t, at(0.0).value, at(0.0).slope);
+  {
+    const SignalJet start = at(0.0);
+    push(t, start.value, start.slope);
+  }
   // Geometric samples h/2^J .. h/2 before the first step: with relative degree >= 2 the
   // response leaves y(0) with zero slope, and a fast zero can make it dip (or pass a
   // level) and turn back inside the first step, where no sample slope would show it.

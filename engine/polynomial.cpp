@@ -129,9 +129,16 @@ T BasicPolynomial<T>::operator()(const T& s) const {
 
 template <typename T>
 std::complex<double> BasicPolynomial<T>::evaluate(const Complex& s) const {
-  Complex value(0.0);
-  for (auto it = coefficients_.rbegin(); it != coefficients_.rend(); ++it) value = value * s + *it;
-  return value;
+  // The product written out: std::complex's operator* adds a NaN/infinity check with a
+  // library call, several times the arithmetic (same result for finite values).
+  double re = 0.0, im = 0.0;
+  for (auto it = coefficients_.rbegin(); it != coefficients_.rend(); ++it) {
+    const Complex c(*it);
+    const double next_re = re * s.real() - im * s.imag() + c.real();
+    im = re * s.imag() + im * s.real() + c.imag();
+    re = next_re;
+  }
+  return {re, im};
 }
 
 template <typename T>

@@ -11,7 +11,7 @@
 #include "input_error.hpp"
 
 namespace ctrlsweep {
-void require_stable_poles(const std::vector<std::complex<double>>& poles) {
+void require_stable_poles(std::span<const std::complex<double>> poles) {
   for (const auto& p : poles) {
     if (!(p.real() < 0.0) || !std::isfinite(p.real()) || !std::isfinite(p.imag())) {
       throw InputError(fmt::format("system is not asymptotically stable: pole {:.6g}{:+.6g}j has "

@@ -20,6 +20,7 @@
 
 #include <array>
 #include <complex>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -52,7 +53,7 @@ struct LinearSignal {
 };
 
 // Throws InputError naming the first pole with a non-negative (or non-finite) real part.
-void require_stable_poles(const std::vector<std::complex<double>>& poles);
+void require_stable_poles(std::span<const std::complex<double>> poles);
 
 class StepResponse {
  public:

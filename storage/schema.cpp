@@ -27,6 +27,41 @@ std::string sql_type(ColumnType type) {
   return "ANY";
 }
 
+// The result columns of a family: (name, SQL type) pairs, in table order.
+std::string result_column_definitions(Family family) {
+  std::string sql;
+  for (const ResultColumn& c : representative(family).result_columns()) {
+    sql += fmt::format("  \"{}\" {},\n", c.name, sql_type(c.type));
+  }
+  return sql;
+}
+
+std::string result_column_list(Family family, std::string_view prefix) {
+  std::string columns;
+  for (const ResultColumn& c : representative(family).result_columns()) {
+    columns += fmt::format("{}\"{}\", ", prefix, c.name);
+  }
+  return columns;
+}
+
+// A family's public view: the same columns in every schema version; `identity` is the
+// alias whose point_key and point_index it shows, `from` the join that provides r and s.
+std::string family_view_sql(Family family, std::string_view identity, std::string_view from) {
+  return fmt::format(
+      "CREATE VIEW {0} AS SELECT s.name AS sweep, {1}.point_key, s.scenario, {2}r.status, r.message, "
+      "r.steps, r.rhs_evaluations, r.wall_seconds, {1}.point_index\nFROM {3};\n",
+      view_name(family), identity, result_column_list(family, "r."), from);
+}
+
+// The traces table (long format); before version 3 with a foreign key into points.
+std::string traces_table_sql(std::string_view name, bool references_points) {
+  return fmt::format(
+      "CREATE TABLE {} (\n  sweep_id    INTEGER NOT NULL,\n  point_index INTEGER NOT NULL,\n"
+      "  signal      TEXT NOT NULL,\n  sample      INTEGER NOT NULL,\n  t           REAL NOT NULL,\n"
+      "  value       REAL,\n  PRIMARY KEY (sweep_id, point_index, signal, sample){}\n) STRICT, WITHOUT ROWID;\n",
+      name, references_points ? ",\n  FOREIGN KEY (sweep_id, point_index) REFERENCES points(sweep_id, point_index)" : "");
+}
+
 // Version 1: the tables as first released (points and results in separate tables).
 std::string create_tables() {
   std::string sql = R"sql(
@@ -62,49 +97,21 @@ CREATE TABLE points (
   PRIMARY KEY (sweep_id, point_index)
 ) STRICT, WITHOUT ROWID;
 
-CREATE TABLE traces (
-  sweep_id    INTEGER NOT NULL,
-  point_index INTEGER NOT NULL,
-  signal      TEXT NOT NULL,
-  sample      INTEGER NOT NULL,
-  t           REAL NOT NULL,
-  value       REAL,
-  PRIMARY KEY (sweep_id, point_index, signal, sample),
-  FOREIGN KEY (sweep_id, point_index) REFERENCES points(sweep_id, point_index)
-) STRICT, WITHOUT ROWID;
 )sql";
+  sql += traces_table_sql("traces", true);
   for (Family family : kFamilies) {
     sql += fmt::format(
         "\nCREATE TABLE {} (\n  sweep_id INTEGER NOT NULL,\n  point_index INTEGER NOT NULL,\n"
         "  status TEXT NOT NULL,\n  message TEXT,\n  steps INTEGER NOT NULL,\n"
         "  rhs_evaluations INTEGER NOT NULL,\n  wall_seconds REAL NOT NULL,\n",
         results_table(family));
-    for (const ResultColumn& c : representative(family).result_columns()) {
-      sql += fmt::format("  \"{}\" {},\n", c.name, sql_type(c.type));
-    }
+    sql += result_column_definitions(family);
     // A rowid table: result rows are wide (hundreds of bytes), where WITHOUT ROWID loses.
     sql += "  PRIMARY KEY (sweep_id, point_index),\n"
            "  FOREIGN KEY (sweep_id, point_index) REFERENCES points(sweep_id, point_index)\n"
            ") STRICT;\n";
   }
   return sql;
-}
-
-// The result columns of a family: (name, SQL type) pairs, in table order.
-std::string result_column_definitions(Family family) {
-  std::string sql;
-  for (const ResultColumn& c : representative(family).result_columns()) {
-    sql += fmt::format("  \"{}\" {},\n", c.name, sql_type(c.type));
-  }
-  return sql;
-}
-
-std::string result_column_list(Family family, std::string_view prefix) {
-  std::string columns;
-  for (const ResultColumn& c : representative(family).result_columns()) {
-    columns += fmt::format("{}\"{}\", ", prefix, c.name);
-  }
-  return columns;
 }
 
 // v_points over `points` (a table in versions 1-2, a view from version 3 on).
@@ -121,15 +128,10 @@ FROM points AS p JOIN sweeps AS s ON s.id = p.sweep_id;
 std::string create_views() {
   std::string sql;
   for (Family family : kFamilies) {
-    std::string columns;
-    for (const ResultColumn& c : representative(family).result_columns()) {
-      columns += fmt::format("r.\"{}\", ", c.name);
-    }
-    sql += fmt::format(
-        "CREATE VIEW {} AS SELECT s.name AS sweep, p.point_key, s.scenario, {}r.status, r.message, "
-        "r.steps, r.rhs_evaluations, r.wall_seconds, p.point_index\n"
-        "FROM {} AS r JOIN points AS p USING (sweep_id, point_index) JOIN sweeps AS s ON s.id = r.sweep_id;\n",
-        view_name(family), columns, results_table(family));
+    sql += family_view_sql(family, "p",
+                           fmt::format("{} AS r JOIN points AS p USING (sweep_id, point_index) JOIN sweeps AS s "
+                                       "ON s.id = r.sweep_id",
+                                       results_table(family)));
   }
   sql += points_view_sql();
   return sql;
@@ -172,17 +174,8 @@ std::string one_row_per_point() {
         "USING (sweep_id, point_index) ORDER BY r.sweep_id, r.point_index;\n",
         table, columns, from_r);
   }
-  sql += R"sql(
-CREATE TABLE traces_v3 (
-  sweep_id    INTEGER NOT NULL,
-  point_index INTEGER NOT NULL,
-  signal      TEXT NOT NULL,
-  sample      INTEGER NOT NULL,
-  t           REAL NOT NULL,
-  value       REAL,
-  PRIMARY KEY (sweep_id, point_index, signal, sample)
-) STRICT, WITHOUT ROWID;
-INSERT INTO traces_v3 SELECT sweep_id, point_index, signal, sample, t, value FROM traces;
+  sql += traces_table_sql("traces_v3", false);
+  sql += R"sql(INSERT INTO traces_v3 SELECT sweep_id, point_index, signal, sample, t, value FROM traces;
 DROP TABLE traces;
 )sql";
   for (Family family : kFamilies) sql += fmt::format("DROP TABLE {};\n", results_table(family));
@@ -196,11 +189,7 @@ DROP TABLE traces;
   }
   sql += points_view + ";\n";
   for (Family family : kFamilies) {
-    sql += fmt::format(
-        "CREATE VIEW {} AS SELECT s.name AS sweep, r.point_key, s.scenario, {}r.status, r.message, "
-        "r.steps, r.rhs_evaluations, r.wall_seconds, r.point_index\n"
-        "FROM {} AS r JOIN sweeps AS s ON s.id = r.sweep_id;\n",
-        view_name(family), result_column_list(family, "r."), results_table(family));
+    sql += family_view_sql(family, "r", fmt::format("{} AS r JOIN sweeps AS s ON s.id = r.sweep_id", results_table(family)));
   }
   sql += points_view_sql();
   return sql;
