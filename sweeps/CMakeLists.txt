@@ -19,6 +19,7 @@ add_library(ctrlsweep_cli
   cli/json_output.cpp
   cli/design_commands.cpp
   cli/analyze_commands.cpp
+  cli/commands.cpp
   cli/exit_codes.cpp
   cli/transient_report.cpp
   cli/disturbance_commands.cpp

@@ -12,15 +12,15 @@
 
 namespace ctrlsweep::cli {
 
-void add_analyze_commands(CLI::App& app, std::ostream& out) {
+void build_analyze_command(CLI::App& analyze, const CommandContext& context) {
+  std::ostream& out = context.out;
   struct Options {
     std::string den, num;
     bool json = false;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* analyze = app.add_subcommand("analyze", "analyze a closed-loop transfer function");
-  analyze->require_subcommand(1);
-  CLI::App* step = analyze->add_subcommand(
+  analyze.require_subcommand(1);
+  CLI::App* step = analyze.add_subcommand(
       "step", "step response metrics (MATLAB stepinfo definitions), frequency and pole metrics");
   step->add_option("--den", o->den, "denominator, highest power first")->required();
   step->add_option("--num", o->num,

@@ -232,16 +232,19 @@ void add_pendubot(CLI::App& design, std::ostream& out) {
   });
 }
 
-void add_compare(CLI::App& app, std::ostream& out) {
+
+}  // namespace
+
+void build_compare_command(CLI::App& compare, const CommandContext& context) {
+  std::ostream& out = context.out;
   struct Options {
     int min_order = 3, max_order = 10;
     double alpha = 2.45, tau = 1.0;
     bool json = false;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* compare = app.add_subcommand("compare", "side-by-side comparisons of design methods");
-  compare->require_subcommand(1);
-  CLI::App* cmd = compare->add_subcommand("cra-cdm", "CRA vs CDM standard form across orders");
+  compare.require_subcommand(1);
+  CLI::App* cmd = compare.add_subcommand("cra-cdm", "CRA vs CDM standard form across orders");
   cmd->add_option("--min-order", o->min_order, "lowest order")->capture_default_str();
   cmd->add_option("--max-order", o->max_order, "highest order")->capture_default_str();
   cmd->add_option("--alpha", o->alpha, "CRA alpha")->capture_default_str();
@@ -293,16 +296,13 @@ void add_compare(CLI::App& app, std::ostream& out) {
   });
 }
 
-}  // namespace
-
-void add_design_commands(CLI::App& app, std::ostream& out) {
-  CLI::App* design = app.add_subcommand("design", "design target polynomials and gains");
-  design->require_subcommand(1);
-  add_cra(*design, out);
-  add_cdm(*design, out);
-  add_scale(*design, out);
-  add_pendubot(*design, out);
-  add_compare(app, out);
+void build_design_command(CLI::App& design, const CommandContext& context) {
+  design.require_subcommand(1);
+  add_cra(design, context.out);
+  add_cdm(design, context.out);
+  add_scale(design, context.out);
+  add_pendubot(design, context.out);
+  add_design_didf(design, context.out);
 }
 
 }  // namespace ctrlsweep::cli

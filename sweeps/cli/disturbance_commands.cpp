@@ -27,9 +27,12 @@ std::string format_complex(std::complex<double> z) {
                      format_number(std::abs(z.imag())));
 }
 
-void add_scenarios(CLI::App& app, std::ostream& out) {
+}  // namespace
+
+void build_scenarios_command(CLI::App& scenarios, const CommandContext& context) {
+  std::ostream& out = context.out;
   auto json = std::make_shared<bool>(false);
-  CLI::App* cmd = app.add_subcommand("scenarios", "list the scenarios and their parameters");
+  CLI::App* cmd = &scenarios;
   cmd->add_flag("--json", *json, "print JSON");
   cmd->callback([json, &out] {
     Json all = Json::array();
@@ -86,7 +89,7 @@ void add_scenarios(CLI::App& app, std::ostream& out) {
   });
 }
 
-void add_design_didf(CLI::App& app, std::ostream& out) {
+void add_design_didf(CLI::App& design, std::ostream& out) {
   struct Options {
     std::string scenario = "didf_ex1", method = "math", injection = "subtract", shifter = "allpass";
     double w0 = std::numeric_limits<double>::quiet_NaN(), l = 1.0, kc = 5.0;
@@ -94,8 +97,7 @@ void add_design_didf(CLI::App& app, std::ostream& out) {
     bool json = false;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* design = app.get_subcommand("design");
-  CLI::App* cmd = design->add_subcommand("didf", "complex DIDF coefficients and the root locus in l");
+  CLI::App* cmd = design.add_subcommand("didf", "complex DIDF coefficients and the root locus in l");
   cmd->add_option("--scenario", o->scenario, "didf_ex1 | didf_ex2")->capture_default_str();
   cmd->add_option("--w0", o->w0, "design frequency (default: the scenario's)");
   cmd->add_option("--method", o->method, "math | nyquist")->capture_default_str();
@@ -193,6 +195,8 @@ void add_design_didf(CLI::App& app, std::ostream& out) {
   });
 }
 
+namespace {
+
 void write_trace(const std::string& path, const std::vector<TraceSample>& trace) {
   const std::string temporary = path + ".partial";
   {
@@ -209,14 +213,18 @@ void write_trace(const std::string& path, const std::vector<TraceSample>& trace)
   }
 }
 
-void add_simulate(CLI::App& app, std::ostream& out, int& exit_code) {
+}  // namespace
+
+void build_simulate_command(CLI::App& simulate, const CommandContext& context) {
+  std::ostream& out = context.out;
+  int& exit_code = context.exit_code;
   struct Options {
     std::string scenario, trace;
     std::vector<std::string> sets;
     bool json = false;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("simulate", "simulate one disturbance-cancellation run");
+  CLI::App* cmd = &simulate;
   cmd->add_option("scenario", o->scenario, "didf_ex1 | didf_ex2")->required();
   cmd->add_option("--set", o->sets, "parameter override key=value (see `ctrlsweep scenarios`)");
   cmd->add_option("--trace", o->trace, "write the sampled time series to this CSV file");
@@ -307,12 +315,5 @@ void add_simulate(CLI::App& app, std::ostream& out, int& exit_code) {
   });
 }
 
-}  // namespace
-
-void add_disturbance_commands(CLI::App& app, std::ostream& out, int& exit_code) {
-  add_scenarios(app, out);
-  add_design_didf(app, out);
-  add_simulate(app, out, exit_code);
-}
 
 }  // namespace ctrlsweep::cli

@@ -2,6 +2,7 @@
 
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -16,12 +17,21 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
                "ctrlsweep"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "ctrlsweep 0.1.0");
-  add_design_commands(app, out);
-  add_analyze_commands(app, out);
   int exit_code = kExitOk;
-  add_disturbance_commands(app, out, exit_code);
-  add_sweep_commands(app, out, err, exit_code);
-  add_report_command(app, out);
+  const CommandContext context{out, err, exit_code};
+  // The top level has only flags, so the first word that is not an option names the
+  // command; only that one gets its option tree.
+  std::string_view requested;
+  for (int i = 1; i < argc; ++i) {
+    if (argv[i][0] != '-') {
+      requested = argv[i];
+      break;
+    }
+  }
+  for (const TopLevelCommand& command : top_level_commands()) {
+    CLI::App* sub = app.add_subcommand(command.name, command.description);
+    if (requested == command.name) command.build(*sub, context);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

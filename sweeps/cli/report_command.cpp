@@ -9,9 +9,10 @@
 
 namespace ctrlsweep::cli {
 
-void add_report_command(CLI::App& app, std::ostream& out) {
+void build_report_command(CLI::App& report, const CommandContext& context) {
+  std::ostream& out = context.out;
   auto o = std::make_shared<reports::ReportOptions>();
-  CLI::App* cmd = app.add_subcommand("report", "write an HTML/Markdown/CSV report with figures and findings");
+  CLI::App* cmd = &report;
   cmd->add_option("--db", o->database, "SQLite results database")->required();
   cmd->add_option("--sweep", o->sweep, "only this sweep (default: all)");
   cmd->add_option("--out", o->directory, "output directory (created if missing)")->required();

@@ -54,7 +54,12 @@ std::string percent(double part, double whole) {
   return whole > 0 ? fmt::format("{:.1f} %", 100.0 * part / whole) : "-";
 }
 
-void add_run(CLI::App& app, std::ostream& out, std::ostream& err, int& exit_code) {
+}  // namespace
+
+void build_run_command(CLI::App& run, const CommandContext& context) {
+  std::ostream& out = context.out;
+  std::ostream& err = context.err;
+  int& exit_code = context.exit_code;
   struct Options {
     std::string spec, db, shard = "0/1";
     int threads = 0;
@@ -62,7 +67,7 @@ void add_run(CLI::App& app, std::ostream& out, std::ostream& err, int& exit_code
     bool quiet = false, json = false, check = false;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("run", "run (or resume) a sweep spec into a results database");
+  CLI::App* cmd = &run;
   cmd->add_option("spec", o->spec, "sweep spec (TOML)")->required();
   CLI::Option* db = cmd->add_option("--db", o->db, "SQLite results database (created if missing)");
   cmd->add_flag("--check", o->check, "validate the spec and print its size; run nothing, open no database");
@@ -132,13 +137,14 @@ void add_run(CLI::App& app, std::ostream& out, std::ostream& err, int& exit_code
   });
 }
 
-void add_status(CLI::App& app, std::ostream& out) {
+void build_status_command(CLI::App& status, const CommandContext& context) {
+  std::ostream& out = context.out;
   struct Options {
     std::string db;
     bool json = false;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("status", "progress of every sweep in a results database");
+  CLI::App* cmd = &status;
   cmd->add_option("--db", o->db, "SQLite results database")->required();
   cmd->add_flag("--json", o->json, "print JSON");
   cmd->callback([o, &out] {
@@ -170,6 +176,8 @@ void add_status(CLI::App& app, std::ostream& out) {
     out << table.render();
   });
 }
+
+namespace {
 
 std::string cell_text(const storage::QueryCell& cell, bool compact) {
   return std::visit(
@@ -250,12 +258,15 @@ class JsonSink final : public storage::RowSink {
   bool first_ = true;
 };
 
-void add_query(CLI::App& app, std::ostream& out) {
+}  // namespace
+
+void build_query_command(CLI::App& query, const CommandContext& context) {
+  std::ostream& out = context.out;
   struct Options {
     std::string db, sql, format = "table";
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("query", "run read-only SQL on a results database");
+  CLI::App* cmd = &query;
   cmd->add_option("--db", o->db, "SQLite results database")->required();
   cmd->add_option("sql", o->sql, "SQL (SELECT ...; several statements allowed)")->required();
   cmd->add_option("--format", o->format, "table | csv | json")
@@ -271,13 +282,14 @@ void add_query(CLI::App& app, std::ostream& out) {
   });
 }
 
-void add_merge(CLI::App& app, std::ostream& out) {
+void build_merge_command(CLI::App& merge, const CommandContext& context) {
+  std::ostream& out = context.out;
   struct Options {
     std::string out_path;
     std::vector<std::string> shards;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("merge", "merge shard databases into one, without duplicates");
+  CLI::App* cmd = &merge;
   cmd->add_option("--out", o->out_path, "output database (created if missing)")->required();
   cmd->add_option("shards", o->shards, "shard databases")->required();
   cmd->callback([o, &out] {
@@ -289,13 +301,5 @@ void add_merge(CLI::App& app, std::ostream& out) {
   });
 }
 
-}  // namespace
-
-void add_sweep_commands(CLI::App& app, std::ostream& out, std::ostream& err, int& exit_code) {
-  add_run(app, out, err, exit_code);
-  add_status(app, out);
-  add_query(app, out);
-  add_merge(app, out);
-}
 
 }  // namespace ctrlsweep::cli

@@ -180,6 +180,23 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{{"simulate", "nowhere"}, "unknown scenario 'nowhere'"},
         BadInput{{}, "A subcommand is required"}));
 
+// Only the command named on the line gets its option tree; the others must still be
+// listed by --help, and each one's own help must show its options.
+TEST(Cli, HelpListsEveryCommandAndEachCommandBuildsItsOwnOptions) {
+  const CliRun top = run({"--help"});
+  ASSERT_EQ(top.code, 0);
+  for (const char* name : {"design", "compare", "analyze", "scenarios", "simulate", "run", "status", "query",
+                           "merge", "report"}) {
+    EXPECT_NE(top.out.find(std::string("\n  ") + name + " "), std::string::npos) << name;
+  }
+  EXPECT_NE(run({"design", "--help"}).out.find("didf"), std::string::npos);
+  EXPECT_NE(run({"run", "--help"}).out.find("--threads"), std::string::npos);
+  EXPECT_NE(run({"report", "--help"}).out.find("--gnuplot"), std::string::npos);
+  const CliRun version = run({"--version"});
+  EXPECT_EQ(version.code, 0);
+  EXPECT_EQ(version.out, "ctrlsweep 0.1.0\n");
+}
+
 // The real binary, for the process exit status.
 int exit_status(const std::string& args) {
   const std::string command = std::string(CTRLSWEEP_BINARY) + " " + args + " >/dev/null 2>&1";
