@@ -2,17 +2,24 @@
 
 #include <sqlite3.h>
 
+#include <cctype>
+
 #include <fmt/format.h>
 
 namespace ctrlsweep::storage {
 namespace {
 
 [[noreturn]] void fail(sqlite3* db, std::string_view what) {
-  throw StorageError(fmt::format("SQLite: {}: {}", what, db ? sqlite3_errmsg(db) : "out of memory"));
+  throw StorageError(fmt::format("SQLite: {}: {}", what, db ? sqlite3_errmsg(db) : "out of memory"),
+                     db ? sqlite3_extended_errcode(db) : SQLITE_NOMEM);
 }
 
 // SQLITE_TRANSIENT without the old-style cast of its macro definition.
 const sqlite3_destructor_type kTransient = reinterpret_cast<sqlite3_destructor_type>(static_cast<std::intptr_t>(-1));
+
+void refuse_function(sqlite3_context* context, int /*argc*/, sqlite3_value** /*argv*/) {
+  sqlite3_result_error(context, "this function is disabled in ctrlsweep", -1);
+}
 
 }  // namespace
 
@@ -73,8 +80,9 @@ bool Statement::step() {
   if (rc == SQLITE_DONE) return false;
   const std::string message = fmt::format("SQLite: {} (in '{}')", sqlite3_errmsg(db_),
                                           std::string_view(sqlite3_sql(stmt_)).substr(0, 200));
+  const int code = sqlite3_extended_errcode(db_);
   sqlite3_reset(stmt_);
-  throw StorageError(message);
+  throw StorageError(message, code);
 }
 
 void Statement::run() {
@@ -98,21 +106,54 @@ std::string Statement::column_text(int column) const {
 }
 bool Statement::readonly() const { return sqlite3_stmt_readonly(stmt_) != 0; }
 
+std::string sqlite_file_uri(const std::string& path, std::string_view query) {
+  // An absolute path gets an empty authority ("file:///..."), so that a path starting
+  // with "//" is not read as a host name.
+  std::string uri = !path.empty() && path[0] == '/' ? "file://" : "file:";
+  for (const char c : path) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (std::isalnum(byte) || c == '-' || c == '.' || c == '_' || c == '~' || c == '/') {
+      uri += c;
+    } else {
+      uri += fmt::format("%{:02X}", byte);
+    }
+  }
+  if (!query.empty()) uri += fmt::format("?{}", query);
+  return uri;
+}
+
 Database::Database(const std::string& path, Mode mode) : path_(path) {
-  int flags = SQLITE_OPEN_NOMUTEX;
+  int flags = SQLITE_OPEN_NOMUTEX | SQLITE_OPEN_URI;
+  std::string_view query;
   switch (mode) {
     case Mode::kReadWriteCreate: flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE; break;
     case Mode::kReadWrite: flags |= SQLITE_OPEN_READWRITE; break;
     case Mode::kReadOnly: flags |= SQLITE_OPEN_READONLY; break;
+    case Mode::kReadOnlyImmutable:
+      flags |= SQLITE_OPEN_READONLY;
+      query = "immutable=1";
+      break;
   }
-  if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+  const std::string uri = path == ":memory:" ? path : sqlite_file_uri(path, query);
+  if (sqlite3_open_v2(uri.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
     const std::string message = fmt::format("cannot open database '{}': {}", path,
                                             db_ ? sqlite3_errmsg(db_) : "out of memory");
+    const int code = db_ ? sqlite3_extended_errcode(db_) : SQLITE_NOMEM;
     sqlite3_close(db_);
     db_ = nullptr;
-    throw StorageError(message);
+    throw StorageError(message, code);
   }
   sqlite3_extended_result_codes(db_, 1);
+  // A file may come from anyone: SQL cannot write the schema or shadow tables, load an
+  // extension, or reach fts3_tokenizer(), which hands out and accepts raw C pointers.
+  // (The schema itself is verified to be ctrlsweep's before a file is used: schema.hpp.)
+  sqlite3_db_config(db_, SQLITE_DBCONFIG_DEFENSIVE, 1, nullptr);
+  sqlite3_db_config(db_, SQLITE_DBCONFIG_ENABLE_LOAD_EXTENSION, 0, nullptr);
+  sqlite3_db_config(db_, SQLITE_DBCONFIG_ENABLE_FTS3_TOKENIZER, 0, nullptr);
+  for (const int arguments : {1, 2}) {
+    sqlite3_create_function(db_, "fts3_tokenizer", arguments, SQLITE_UTF8, nullptr, refuse_function, nullptr,
+                            nullptr);
+  }
   sqlite3_busy_timeout(db_, 30000);
 }
 
@@ -137,7 +178,7 @@ void Database::execute(std::string_view sql) {
     const std::string message = fmt::format("SQLite: {} (in '{}')", error ? error : sqlite3_errmsg(db_),
                                             sql.substr(0, 200));
     sqlite3_free(error);
-    throw StorageError(message);
+    throw StorageError(message, sqlite3_extended_errcode(db_));
   }
 }
 

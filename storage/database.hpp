@@ -17,7 +17,12 @@ namespace ctrlsweep::storage {
 
 class StorageError : public std::runtime_error {
  public:
-  explicit StorageError(const std::string& message) : std::runtime_error(message) {}
+  explicit StorageError(const std::string& message, int code = 0) : std::runtime_error(message), code_(code) {}
+  // SQLite's extended result code (SQLITE_BUSY, SQLITE_NOTADB, ...), 0 when none applies.
+  int code() const { return code_; }
+
+ private:
+  int code_;
 };
 
 class Statement {
@@ -60,9 +65,15 @@ class Statement {
   sqlite3_stmt* stmt_ = nullptr;
 };
 
+// Every connection is opened by a `file:` URI built from the path (so no character of a
+// path is ever read as URI syntax; ":memory:" is the one exception), in SQLite's defensive
+// mode (no writes to the schema or shadow tables by SQL), with extension loading and
+// fts3_tokenizer() (raw C pointers in and out) disabled.
 class Database {
  public:
-  enum class Mode { kReadWriteCreate, kReadWrite, kReadOnly };
+  // kReadOnlyImmutable: for a file no one writes and whose directory may be read-only
+  // (no -shm or -wal is created; SQLite assumes the file does not change while open).
+  enum class Mode { kReadWriteCreate, kReadWrite, kReadOnly, kReadOnlyImmutable };
   Database(const std::string& path, Mode mode);
   ~Database();
   Database(Database&& other) noexcept;
@@ -84,6 +95,10 @@ class Database {
   sqlite3* db_ = nullptr;
   std::string path_;
 };
+
+// `path` as an SQLite `file:` URI (RFC 3986 percent-encoding of everything but unreserved
+// characters and '/'), with `query` ("mode=ro", ...) appended when not empty.
+std::string sqlite_file_uri(const std::string& path, std::string_view query = {});
 
 // BEGIN IMMEDIATE on construction; ROLLBACK unless commit() was called.
 class Transaction {

@@ -22,14 +22,8 @@ MergeSummary merge_databases(Database& out, const std::vector<std::string>& shar
       throw InputError(fmt::format("merge: '{}' is the output database itself", path));
     }
     Statement attach = out.prepare("ATTACH DATABASE ? AS shard");
-    attach.bind(1, fmt::format("file:{}?mode=ro", path));
-    try {
-      attach.run();
-    } catch (const StorageError&) {
-      Statement plain = out.prepare("ATTACH DATABASE ? AS shard");
-      plain.bind(1, path);
-      plain.run();
-    }
+    attach.bind(1, sqlite_file_uri(path, "mode=ro"));
+    attach.run();
     struct Detach {
       Database& db;
       ~Detach() {

@@ -1,7 +1,12 @@
 #include "storage/schema.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 #include <vector>
+
+#include <sqlite3.h>
 
 #include <fmt/format.h>
 
@@ -201,16 +206,102 @@ std::vector<Migration> migrations() {
 
 int user_version(const Database& db) { return static_cast<int>(db.scalar_int("PRAGMA user_version")); }
 
+struct SchemaObject {
+  std::string type, name, table, sql;
+  bool operator==(const SchemaObject&) const = default;
+};
+
+// The schema objects of a file, in a fixed order; SQLite's own statistics tables (which
+// `ANALYZE` may add and which hold no code) are left out.
+std::vector<SchemaObject> schema_objects(const Database& db) {
+  std::vector<SchemaObject> objects;
+  Statement s = db.prepare(
+      "SELECT type, name, tbl_name, coalesce(sql, '') FROM sqlite_schema "
+      "WHERE name NOT IN ('sqlite_stat1', 'sqlite_stat4') ORDER BY type, name");
+  while (s.step()) objects.push_back({s.column_text(0), s.column_text(1), s.column_text(2), s.column_text(3)});
+  return objects;
+}
+
+void migrate_in_transaction(Database& db, int target, bool check);
+
+// What the migrations create, for every version (built once, in memory).
+const std::vector<SchemaObject>& expected_schema(int version) {
+  static const std::vector<std::vector<SchemaObject>> all = [] {
+    std::vector<std::vector<SchemaObject>> schemas(kSchemaVersion + 1);
+    Database memory(":memory:", Database::Mode::kReadWriteCreate);
+    for (int v = 1; v <= kSchemaVersion; ++v) {
+      migrate_in_transaction(memory, v, /*check=*/false);
+      schemas[static_cast<std::size_t>(v)] = schema_objects(memory);
+    }
+    return schemas;
+  }();
+  return all[static_cast<std::size_t>(version)];
+}
+
 void check_is_ours(const Database& db, int version) {
   if (version > kSchemaVersion) {
     throw InputError(fmt::format("{}: schema version {} is newer than this ctrlsweep's ({}); "
                                  "use a newer ctrlsweep",
                                  db.path(), version, kSchemaVersion));
   }
-  if (version == 0 && db.scalar_int("SELECT count(*) FROM sqlite_schema") > 0) {
-    throw InputError(fmt::format("{}: not a ctrlsweep results database (it has tables but no "
-                                 "ctrlsweep schema version)",
-                                 db.path()));
+  const std::vector<SchemaObject> found = schema_objects(db);
+  if (version == 0) {
+    if (!found.empty()) {
+      throw InputError(fmt::format("{}: not a ctrlsweep results database (it has tables but no "
+                                   "ctrlsweep schema version)",
+                                   db.path()));
+    }
+    return;
+  }
+  if (version < 0) throw InputError(fmt::format("{}: not a ctrlsweep results database (schema version {})", db.path(), version));
+  const std::vector<SchemaObject>& expected = expected_schema(version);
+  for (const SchemaObject& object : found) {
+    if (std::find(expected.begin(), expected.end(), object) == expected.end()) {
+      throw InputError(fmt::format("{}: not a ctrlsweep results database of schema version {}: {} '{}' is not "
+                                   "one ctrlsweep creates (or its definition was changed); refusing to read it",
+                                   db.path(), version, object.type, object.name));
+    }
+  }
+  for (const SchemaObject& object : expected) {
+    if (std::find(found.begin(), found.end(), object) == found.end()) {
+      throw InputError(fmt::format("{}: not a ctrlsweep results database of schema version {}: {} '{}' is missing",
+                                   db.path(), version, object.type, object.name));
+    }
+  }
+}
+
+// Applies the migrations after the file's version up to `target` inside the caller's
+// write transaction.
+void migrate_in_transaction(Database& db, int target, bool check = true) {
+  int version = user_version(db);
+  if (check) check_is_ours(db, version);
+  if (version == 0 && target > 0) {
+    // Large pages for a new file: a sweep appends wide rows, and every page is a write
+    // system call (twice, with the WAL checkpoint). Takes effect because nothing has
+    // been written yet.
+    db.execute("PRAGMA page_size = 65536");
+  }
+  for (const Migration& m : migrations()) {
+    if (m.version <= version || m.version > target) continue;
+    db.execute(m.sql);
+    db.execute(fmt::format("PRAGMA user_version = {}", m.version));
+    version = m.version;
+  }
+}
+
+// PRAGMA journal_mode = WAL needs a moment with no other connection inside a
+// transaction and, unlike BEGIN, does not wait for it: retried within the busy timeout.
+void use_write_ahead_log(Database& db) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  for (;;) {
+    try {
+      db.execute("PRAGMA journal_mode = WAL");
+      return;
+    } catch (const StorageError& e) {
+      if ((e.code() & 0xff) != SQLITE_BUSY && (e.code() & 0xff) != SQLITE_LOCKED) throw;
+      if (std::chrono::steady_clock::now() > deadline) throw;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
   }
 }
 
@@ -236,16 +327,9 @@ std::string sweep_rows(std::int64_t sweep_id, std::string_view alias) {
 std::string view_name(Family family) { return fmt::format("v_{}", to_string(family)); }
 
 void migrate(Database& db, int target) {
-  int version = user_version(db);
-  check_is_ours(db, version);
-  for (const Migration& m : migrations()) {
-    if (m.version <= version || m.version > target) continue;
-    Transaction transaction(db);
-    db.execute(m.sql);
-    db.execute(fmt::format("PRAGMA user_version = {}", m.version));
-    transaction.commit();
-    version = m.version;
-  }
+  Transaction transaction(db);
+  migrate_in_transaction(db, target);
+  transaction.commit();
 }
 
 Database open_results_database(const std::string& path) {
@@ -253,29 +337,57 @@ Database open_results_database(const std::string& path) {
   if (!parent.empty() && !std::filesystem::is_directory(parent)) {
     throw InputError(fmt::format("--db {}: no such directory '{}'", path, parent.string()));
   }
-  Database db(path, Database::Mode::kReadWriteCreate);
-  try {
-    // Large pages for a new file: a sweep appends wide rows, and every page is a write
-    // system call (twice, with the WAL checkpoint). Ignored for an existing file.
-    if (db.scalar_int("SELECT count(*) FROM sqlite_schema") == 0) db.execute("PRAGMA page_size = 65536");
-    db.execute("PRAGMA journal_mode = WAL");
-  } catch (const StorageError& e) {
-    throw InputError(fmt::format("{}: not an SQLite database ({})", path, e.what()));
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    throw InputError(fmt::format("--db {}: not a regular file", path));
   }
+  Database db(path, Database::Mode::kReadWriteCreate);
+  // Identify first, then touch: the file's version and tables are read, and a new file's
+  // schema created, inside one write transaction (BEGIN IMMEDIATE waits for a concurrent
+  // first run to finish creating it). Only a file found to be ours is switched to WAL.
+  try {
+    Transaction transaction(db);
+    migrate_in_transaction(db, kSchemaVersion);
+    transaction.commit();
+  } catch (const StorageError& e) {
+    if ((e.code() & 0xff) == SQLITE_NOTADB) {
+      throw InputError(fmt::format("{}: not an SQLite database ({})", path, e.what()));
+    }
+    throw;
+  }
+  use_write_ahead_log(db);
   db.execute("PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;");
-  migrate(db);
   return db;
 }
 
 Database open_results_database_readonly(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw InputError(fmt::format("--db: no such file '{}'", path));
-  Database db(path, Database::Mode::kReadOnly);
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(fmt::format("--db: no such file '{}'", path));
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(fmt::format("--db {}: not a regular file", path));
   int version = 0;
-  try {
+  const auto open = [&](Database::Mode mode) {
+    Database db(path, mode);
     version = user_version(db);
-  } catch (const StorageError& e) {
-    throw InputError(fmt::format("{}: not an SQLite database ({})", path, e.what()));
-  }
+    return db;
+  };
+  Database db = [&] {
+    try {
+      return open(Database::Mode::kReadOnly);
+    } catch (const StorageError& e) {
+      // A file the user may only read, in a directory they may not write: SQLite cannot
+      // create the -shm beside it. Without a -wal file (nothing uncheckpointed), the
+      // file alone is the whole database and can be read as immutable.
+      const int code = e.code() & 0xff;
+      const bool cannot_write_beside = code == SQLITE_READONLY || code == SQLITE_CANTOPEN;
+      if (cannot_write_beside && !std::filesystem::exists(path + "-wal", ec)) {
+        try {
+          return open(Database::Mode::kReadOnlyImmutable);
+        } catch (const StorageError&) {
+        }
+      }
+      throw InputError(fmt::format("{}: cannot read it as an SQLite database ({})", path, e.what()));
+    }
+  }();
   check_is_ours(db, version);
   if (version == 0) throw InputError(fmt::format("{}: empty database (no sweep has run into it)", path));
   if (version < kSchemaVersion) {

@@ -16,8 +16,15 @@
 // results tables: it is what the separate points table of versions 1-2 held.
 // Views (public interface): v_disturbance, v_transient, v_pendubot, v_points.
 //
-// Schema version lives in PRAGMA user_version; migrations run in order, each in its own
-// transaction. A database from a newer ctrlsweep is refused, never altered.
+// Schema version lives in PRAGMA user_version; migrations run in order, all in the one
+// write transaction that also identifies the file. A database from a newer ctrlsweep is
+// refused, never altered.
+//
+// A results file may come from anyone, so a file is ours only when its schema (every
+// table, index, view and trigger, with its SQL) is exactly what this ctrlsweep's
+// migrations create for its version: a view or trigger added by someone else, which
+// would run inside `report` or `merge`, makes the file refused before anything in it is
+// read or changed.
 
 #include <cstdint>
 #include <string>
@@ -31,8 +38,8 @@ namespace ctrlsweep::storage {
 inline constexpr int kSchemaVersion = 3;
 
 // Read-write, created if missing; WAL, synchronous = NORMAL, foreign keys on, busy
-// timeout; migrated to kSchemaVersion. Throws InputError for a file that is not a
-// ctrlsweep database or comes from a newer version.
+// timeout; migrated to kSchemaVersion. Throws InputError, with the file unchanged, for a
+// file that is not a ctrlsweep database (schema as above) or comes from a newer version.
 Database open_results_database(const std::string& path);
 
 // Read-only (query, report, status). The file must exist and be a ctrlsweep database

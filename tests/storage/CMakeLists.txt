@@ -1,3 +1,3 @@
-foreach(name IN ITEMS schema read_only_query)
+foreach(name IN ITEMS database schema read_only_query merge)
   ctrlsweep_add_test(NAME ${name}_test SOURCES ${name}_test.cpp LIBS ctrlsweep_storage LABELS storage)
 endforeach()

@@ -2,7 +2,12 @@
 // views with the columns the spec names.
 #include "storage/schema.hpp"
 
+#include <atomic>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <mutex>
+#include <thread>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -164,14 +169,106 @@ TEST(Schema, VersionTwoFileKeepsEveryPointThroughTheOneRowMigration) {
   EXPECT_EQ(db.scalar_int("SELECT count(*) FROM v_transient"), 3);
 }
 
-TEST(Schema, ForeignFilesAreRefused) {
+std::string bytes_of(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+TEST(Schema, ForeignFilesAreRefusedAndLeftByteForByteAsTheyWere) {
   const std::string path = temp_db("schema_foreign");
   {
     Database db(path, Database::Mode::kReadWriteCreate);
-    db.execute("CREATE TABLE mine (x INTEGER)");
+    db.execute("CREATE TABLE mine (x INTEGER); INSERT INTO mine VALUES (1)");
   }
+  const std::string before = bytes_of(path);
   EXPECT_THROW(open_results_database(path), InputError);
+  EXPECT_EQ(bytes_of(path), before);  // journal_mode used to be switched to WAL first
+  EXPECT_FALSE(std::filesystem::exists(path + "-wal"));
   EXPECT_THROW(open_results_database_readonly(temp_db("schema_missing")), InputError);
+
+  const std::string text = temp_db("schema_text");
+  std::ofstream(text) << "sweep,k\nx,1\n";
+  EXPECT_THROW(open_results_database(text), InputError);
+  EXPECT_EQ(bytes_of(text), "sweep,k\nx,1\n");
+  EXPECT_THROW(open_results_database(std::filesystem::temp_directory_path().string()), InputError);
+}
+
+TEST(Schema, NewerFilesAreRefusedUnchanged) {
+  const std::string path = temp_db("schema_newer");
+  { Database db = open_results_database(path); }
+  {
+    Database db(path, Database::Mode::kReadWrite);
+    db.execute("PRAGMA journal_mode = DELETE; PRAGMA user_version = 99");
+  }
+  const std::string before = bytes_of(path);
+  EXPECT_THROW(open_results_database(path), InputError);
+  EXPECT_EQ(bytes_of(path), before);
+}
+
+// A view or trigger in a file would run inside report, merge and status: only the schema
+// ctrlsweep itself creates is accepted.
+TEST(Schema, FilesWithObjectsCtrlsweepDoesNotCreateAreRefused) {
+  for (const char* extra : {"CREATE VIEW v_more AS SELECT 1",
+                            "CREATE TRIGGER t AFTER INSERT ON sweeps BEGIN SELECT 1; END",
+                            "CREATE INDEX sweeps_by_host ON sweeps (host)"}) {
+    const std::string path = temp_db("schema_extra");
+    { Database db = open_results_database(path); }
+    {
+      Database db(path, Database::Mode::kReadWrite);
+      db.execute(extra);
+    }
+    EXPECT_THROW(open_results_database_readonly(path), InputError) << extra;
+    EXPECT_THROW(open_results_database(path), InputError) << extra;
+  }
+  // A changed definition of one of ctrlsweep's own views is refused too.
+  const std::string path = temp_db("schema_changed_view");
+  { Database db = open_results_database(path); }
+  {
+    Database db(path, Database::Mode::kReadWrite);
+    db.execute("DROP VIEW v_points; CREATE VIEW v_points AS SELECT 1 AS sweep");
+  }
+  EXPECT_THROW(open_results_database_readonly(path), InputError);
+}
+
+// Two first runs into one new file: schema creation waits for the other run's write
+// transaction instead of failing with "table sweeps already exists" or "locked".
+TEST(Schema, ConcurrentFirstOpensOfANewFileBothSucceed) {
+  for (int trial = 0; trial < 20; ++trial) {
+    const std::string path = temp_db("schema_race");
+    std::atomic<int> ready{0}, failures{0};
+    std::string message;
+    std::mutex mutex;
+    auto open = [&] {
+      ++ready;
+      while (ready.load() < 2) {
+      }
+      try {
+        Database db = open_results_database(path);
+      } catch (const std::exception& e) {
+        ++failures;
+        const std::lock_guard<std::mutex> lock(mutex);
+        message = e.what();
+      }
+    };
+    std::thread a(open), b(open);
+    a.join();
+    b.join();
+    ASSERT_EQ(failures.load(), 0) << "trial " << trial << ": " << message;
+    Database db = open_results_database_readonly(path);
+    EXPECT_EQ(db.scalar_int("PRAGMA user_version"), kSchemaVersion);
+  }
+}
+
+// Readers work on a file they can only read, in a directory they cannot write: here the
+// -shm SQLite would create beside the file is blocked by a directory of that name, the
+// same failure a read-only directory gives (and one a test run as root can produce).
+TEST(Schema, ReadersOpenAFileWhoseSharedMemoryFileCannotBeCreated) {
+  const std::string path = temp_db("schema_readonly_dir");
+  { Database db = open_results_database(path); }
+  std::filesystem::create_directory(path + "-shm");
+  Database db = open_results_database_readonly(path);
+  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM sweeps"), 0);
+  std::filesystem::remove(path + "-shm");
 }
 
 }  // namespace

@@ -1,0 +1,80 @@
+// merge_databases(): shards are attached by an encoded read-only URI, so the file merged
+// is the one named, whatever characters its path holds, and the shard is not written.
+#include "storage/merge.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include <gtest/gtest.h>
+
+#include "engine/input_error.hpp"
+#include "storage/schema.hpp"
+#include "storage/sweep_store.hpp"
+
+namespace ctrlsweep::storage {
+namespace {
+
+namespace fs = std::filesystem;
+
+void make_results_file(const fs::path& path, const std::string& sweep) {
+  Database db = open_results_database(path.string());
+  SweepDefinition d;
+  d.name = sweep;
+  d.scenario = "transient";
+  d.family = "transient";
+  d.spec_hash = "h-" + sweep;
+  d.base_params = "{}";
+  d.grid = "{}";
+  d.engine_version = "2";
+  d.total_points = 3;
+  (void)register_sweep(db, d, RunContext{"host", 1});
+  db.execute("PRAGMA wal_checkpoint(TRUNCATE)");
+}
+
+std::string bytes_of(const fs::path& path) {
+  std::ifstream f(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+TEST(Merge, ShardPathsWithUriCharactersMergeThatVeryFile) {
+  const fs::path dir = fs::temp_directory_path() / "ctrlsweep_test_merge_uri";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // Decoy files that an unencoded "file:" URI would have opened instead.
+  make_results_file(dir / "xA.db", "decoy-a");
+  make_results_file(dir / "y", "decoy-y");
+  make_results_file(dir / "x%41.db", "percent");
+  make_results_file(dir / "y#z.db", "hash");
+  const std::string before = bytes_of(dir / "x%41.db");
+  Database out = open_results_database((dir / "out.db").string());
+  const MergeSummary s = merge_databases(out, {(dir / "x%41.db").string(), (dir / "y#z.db").string()});
+  EXPECT_EQ(s.sweeps_created, 2);
+  EXPECT_EQ(out.scalar_int("SELECT count(*) FROM sweeps WHERE name IN ('percent', 'hash')"), 2);
+  EXPECT_EQ(out.scalar_int("SELECT count(*) FROM sweeps WHERE name LIKE 'decoy%'"), 0);
+  EXPECT_EQ(bytes_of(dir / "x%41.db"), before);
+  fs::remove_all(dir);
+}
+
+TEST(Merge, AShardWithAViewOfItsOwnIsRefusedBeforeAnythingIsCopied) {
+  const fs::path dir = fs::temp_directory_path() / "ctrlsweep_test_merge_view";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  make_results_file(dir / "shard.db", "crafted");
+  {
+    Database db((dir / "shard.db").string(), Database::Mode::kReadWrite);
+    db.execute("CREATE VIEW v_extra AS SELECT 1");
+  }
+  Database out = open_results_database((dir / "out.db").string());
+  try {
+    (void)merge_databases(out, {(dir / "shard.db").string()});
+    FAIL() << "a shard with a foreign view was merged";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("view 'v_extra'"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(out.scalar_int("SELECT count(*) FROM sweeps"), 0);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace ctrlsweep::storage
