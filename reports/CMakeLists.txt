@@ -1,6 +1,8 @@
 # ctrlsweep_reports: reports (HTML, Markdown, CSV, gnuplot figures, findings) from a
 # results database alone. Uses storage/ and engine/.
 add_library(ctrlsweep_reports
+  text_encoding.cpp
+  output_file.cpp
   gnuplot_figure.cpp
   report_data.cpp
   sweep_figures.cpp

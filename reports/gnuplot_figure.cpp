@@ -1,22 +1,48 @@
 #include "reports/gnuplot_figure.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 
 #include <fmt/format.h>
+
+#include "reports/output_file.hpp"
+#include "reports/text_encoding.hpp"
 
 namespace ctrlsweep::reports {
 namespace {
 
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+// Runs `gnuplot SCRIPT` in `directory` with its output in LOG there; no shell is
+// involved, so no character of a path or program name is ever interpreted. Returns the
+// exit status (-1 when it could not be started or did not exit normally).
+int run_gnuplot(const std::string& gnuplot, const std::string& directory, const std::string& script,
+                const std::string& log) {
+  posix_spawn_file_actions_t actions;
+  if (posix_spawn_file_actions_init(&actions) != 0) return -1;
+  int status = -1;
+  if (posix_spawn_file_actions_addchdir_np(&actions, directory.c_str()) == 0 &&
+      posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0) == 0 &&
+      posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644) == 0 &&
+      posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO) == 0) {
+    std::string program = gnuplot, argument = script;
+    char* argv[] = {program.data(), argument.data(), nullptr};
+    pid_t pid = 0;
+    if (posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv, environ) == 0) {
+      int wait_status = 0;
+      while (waitpid(pid, &wait_status, 0) < 0 && errno == EINTR) {
+      }
+      status = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : -1;
+    }
   }
-  return out + "\"";
+  posix_spawn_file_actions_destroy(&actions);
+  return status;
 }
 
 std::string number(double x) {
@@ -27,13 +53,21 @@ std::string number(double x) {
 
 }  // namespace
 
-std::string figure_stem(const std::string& sweep, const std::string& what) {
-  std::string s = sweep + "-" + what;
-  for (char& c : s) {
+std::string file_stem(std::string_view text) {
+  std::string stem(text);
+  for (char& c : stem) {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
   }
-  return s;
+  if (stem.size() > kMaxFileStemLength) {
+    // Cut, with a hash of the whole text so that stems of long texts stay distinct.
+    std::uint64_t hash = 14695981039346656037ull;  // FNV-1a
+    for (const char c : text) hash = (hash ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+    stem = fmt::format("{}-{:016x}", stem.substr(0, kMaxFileStemLength - 17), hash);
+  }
+  return stem;
 }
+
+std::string figure_stem(const std::string& sweep, const std::string& what) { return file_stem(sweep + "-" + what); }
 
 std::string find_gnuplot() {
   const char* path = std::getenv("PATH");
@@ -58,9 +92,10 @@ RenderedFigure render(const GnuplotFigure& f, const std::string& directory, cons
   const fs::path dat = fs::path(directory) / (f.name + ".dat");
   const fs::path gp = fs::path(directory) / (f.name + ".gp");
   {
-    std::ofstream d(dat);
+    OutputFile file(dat);
+    std::ostream& d = file.stream();
     for (std::size_t s = 0; s < f.series.size(); ++s) {
-      d << "# " << f.series[s].title << "\n";
+      d << "# " << printable_text(f.series[s].title) << "\n";
       double previous_x = NAN;
       for (const auto& row : f.series[s].rows) {
         // An image block needs a blank line between scan lines (each new x).
@@ -72,45 +107,46 @@ RenderedFigure render(const GnuplotFigure& f, const std::string& directory, cons
       if (f.series[s].rows.empty()) d << "NaN NaN\n";  // gnuplot needs one row per block
       d << "\n\n";
     }
+    file.commit();
   }
   {
-    std::ofstream g(gp);
-    g << "# " << f.title << "\n# Data: " << dat.filename().string() << " (one block per series, in plot order)\n";
+    OutputFile file(gp);
+    std::ostream& g = file.stream();
+    g << "# " << printable_text(f.title) << "\n# Data: " << dat.filename().string() << " (one block per series, in plot order)\n";
     g << "set terminal svg size 760,480 dynamic enhanced font 'Helvetica,12' background rgb 'white'\n";
-    g << "set output " << quoted(f.name + ".svg") << "\n";
-    g << "set title " << quoted(f.title) << " noenhanced\n";
-    g << "set xlabel " << quoted(f.xlabel) << " noenhanced\nset ylabel " << quoted(f.ylabel) << " noenhanced\n";
+    g << "set output " << gnuplot_string(f.name + ".svg") << "\n";
+    g << "set title " << gnuplot_string(f.title) << " noenhanced\n";
+    g << "set xlabel " << gnuplot_string(f.xlabel) << " noenhanced\nset ylabel " << gnuplot_string(f.ylabel) << " noenhanced\n";
     g << "set grid\nset key outside right top noenhanced\n";
     if (f.log_x) g << "set logscale x\n";
     if (f.log_y) g << "set logscale y\n";
     if (f.equal_axes) g << "set size ratio -1\n";
     for (const auto& e : f.extra) g << e << "\n";
-    const std::string data = quoted(dat.filename().string());
+    const std::string data = gnuplot_string(dat.filename().string());
     bool image = false;
     for (const auto& s : f.series) image |= s.style == "image";
-    if (image) g << "set cblabel " << quoted(f.zlabel) << " noenhanced\nset palette rgb 33,13,10\n";
+    if (image) g << "set cblabel " << gnuplot_string(f.zlabel) << " noenhanced\nset palette rgb 33,13,10\n";
     g << "plot ";
     for (std::size_t s = 0; s < f.series.size(); ++s) {
       const Series& series = f.series[s];
       g << (s ? ", \\\n     " : "") << data << " index " << s;
       if (series.style == "image") {
-        g << " using 1:2:3 with image title " << quoted(series.title);
+        g << " using 1:2:3 with image title " << gnuplot_string(series.title);
       } else {
         g << " using 1:2 with " << series.style;
         if (series.style != "lines") g << " pt " << series.point_type << " ps 0.6";
-        g << " lw 1.5 title " << quoted(series.title);
+        g << " lw 1.5 title " << gnuplot_string(series.title);
       }
     }
     g << "\n";
+    file.commit();
   }
   if (gnuplot.empty()) {
     out.reason = "gnuplot is not installed (scripts/install_deps.sh installs gnuplot-nox); the .dat and .gp "
                  "files are written";
     return out;
   }
-  const std::string command = fmt::format("cd {} && {} {} > {} 2>&1", quoted(directory), quoted(gnuplot),
-                                          quoted(gp.filename().string()), quoted(f.name + ".log"));
-  const int status = std::system(command.c_str());
+  const int status = run_gnuplot(gnuplot, directory, gp.filename().string(), f.name + ".log");
   const fs::path svg = fs::path(directory) / (f.name + ".svg");
   if (status != 0 || !fs::exists(svg) || fs::file_size(svg) == 0) {
     out.reason = fmt::format("gnuplot failed on {} (see {}.log)", gp.filename().string(), f.name);

@@ -3,9 +3,12 @@
 // NAME.dat (one gnuplot data block per series), NAME.gp (the script, which reads the
 // .dat beside it, so a user can restyle and re-run it with `gnuplot NAME.gp`) and, by
 // running gnuplot, NAME.svg. When gnuplot is absent or fails, the .dat and .gp are still
-// written and the result says why the SVG is missing.
+// written and the result says why the SVG is missing. Every text is encoded for gnuplot
+// (text_encoding.hpp), gnuplot runs without a shell, and a failed write throws
+// std::runtime_error naming the file.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace ctrlsweep::reports {
@@ -40,7 +43,14 @@ struct RenderedFigure {
 // `gnuplot` is the program to run ("" disables rendering, e.g. when it is not installed).
 RenderedFigure render(const GnuplotFigure& figure, const std::string& directory, const std::string& gnuplot);
 
-// A figure's file stem: "SWEEP-WHAT" with anything but letters, digits, - and _ made _.
+inline constexpr std::size_t kMaxFileStemLength = 120;
+
+// A file name stem for any text: anything but letters, digits, - and _ made _, and a
+// text longer than kMaxFileStemLength cut and given a hash of the whole, so that every
+// file a report writes has a name the file system accepts, inside its folder.
+std::string file_stem(std::string_view text);
+
+// A figure's file stem: file_stem("SWEEP-WHAT").
 std::string figure_stem(const std::string& sweep, const std::string& what);
 
 // The gnuplot executable on PATH, or "" when there is none.

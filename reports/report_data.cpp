@@ -4,7 +4,9 @@
 
 #include <fmt/format.h>
 
+#include "engine/input_error.hpp"
 #include "storage/schema.hpp"
+#include "storage/sweep_name.hpp"
 #include "storage/sweep_store.hpp"
 
 namespace ctrlsweep::reports {
@@ -22,6 +24,13 @@ std::vector<std::string> SweepInfo::axes(bool numeric) const {
 std::vector<SweepInfo> load_sweeps(const storage::Database& db) {
   std::vector<SweepInfo> all;
   for (const storage::SweepProgress& p : storage::sweep_progress(db)) {
+    // A results file may come from anyone: its names become file names and anchors,
+    // its family a view name in SQL, so both are held to the rules a spec follows.
+    if (!storage::is_valid_sweep_name(p.name)) {
+      throw InputError(fmt::format("{}: sweep {} has the name {:?}, which no spec can give ({}); refusing to report on it",
+                                   db.path(), p.id, p.name.substr(0, 80), storage::sweep_name_rule()));
+    }
+    (void)parse_family(p.family);
     SweepInfo info;
     info.id = p.id;
     info.name = p.name;
@@ -36,7 +45,10 @@ std::vector<SweepInfo> load_sweeps(const storage::Database& db) {
     s.bind(1, p.id);
     if (s.step()) {
       info.description = s.column_text(0);
-      info.grid = nlohmann::json::parse(s.column_text(1));
+      info.grid = nlohmann::json::parse(s.column_text(1), nullptr, /*allow_exceptions=*/false);
+      if (!info.grid.is_object() || !info.grid.contains("axes") || !info.grid["axes"].is_array()) {
+        throw InputError(fmt::format("{}: sweep '{}' has no valid grid description", db.path(), p.name));
+      }
     }
     all.push_back(std::move(info));
   }

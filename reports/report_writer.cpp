@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -11,9 +12,11 @@
 #include "reports/design_figures.hpp"
 #include "reports/findings.hpp"
 #include "reports/gnuplot_figure.hpp"
+#include "reports/output_file.hpp"
 #include "reports/paper_references.hpp"
 #include "reports/report_data.hpp"
 #include "reports/sweep_figures.hpp"
+#include "reports/text_encoding.hpp"
 #include "storage/schema.hpp"
 #include "storage/sweep_store.hpp"
 
@@ -21,20 +24,6 @@ namespace ctrlsweep::reports {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string html_escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string read_file(const fs::path& path) {
   std::ifstream f(path, std::ios::binary);
@@ -51,13 +40,16 @@ std::string inline_svg(const fs::path& path) {
 }
 
 // Every row of the sweep's family view, as CSV.
-void write_csv(const storage::Database& db, const SweepInfo& sweep, const fs::path& path) {
-  std::ofstream out(path);
+void write_csv(const storage::Database& db, const SweepInfo& sweep, const fs::path& path,
+               const std::function<bool()>& stop_requested) {
+  OutputFile file(path);
+  std::ostream& out = file.stream();
   storage::Statement s = db.prepare(fmt::format("SELECT * FROM {} WHERE sweep = ? ORDER BY point_index", sweep.view));
   s.bind(1, sweep.name);
   for (int c = 0; c < s.columns(); ++c) out << (c ? "," : "") << csv_field(s.column_name(c));
   out << "\n";
-  while (s.step()) {
+  for (std::int64_t row = 0; s.step(); ++row) {
+    if (row % 4096 == 0 && stop_requested && stop_requested()) throw ReportInterrupted();
     for (int c = 0; c < s.columns(); ++c) {
       if (c) out << ',';
       if (s.is_null(c)) continue;
@@ -65,6 +57,7 @@ void write_csv(const storage::Database& db, const SweepInfo& sweep, const fs::pa
     }
     out << "\n";
   }
+  file.commit();
 }
 
 struct SweepSection {
@@ -98,11 +91,16 @@ ReportSummary write_report(const ReportOptions& options) {
   ReportSummary summary;
   std::vector<SweepSection> sections;
   for (const SweepInfo& sweep : sweeps) {
-    SweepSection section{sweep, {}, "csv/" + sweep.name + ".csv"};
-    write_csv(db, sweep, dir / section.csv);
+    const auto check_stop = [&] {
+      if (options.stop_requested && options.stop_requested()) throw ReportInterrupted();
+    };
+    check_stop();
+    SweepSection section{sweep, {}, "csv/" + file_stem(sweep.name) + ".csv"};
+    write_csv(db, sweep, dir / section.csv, options.stop_requested);
     std::vector<GnuplotFigure> figures = sweep_figures(db, sweep);
     for (auto& f : design_figures(db, sweep)) figures.push_back(std::move(f));
     for (const GnuplotFigure& f : figures) {
+      check_stop();
       section.figures.push_back(render(f, (dir / "figures").string(), gnuplot));
       ++(section.figures.back().svg.empty() ? summary.figures_missing : summary.figures);
     }
@@ -114,7 +112,7 @@ ReportSummary write_report(const ReportOptions& options) {
 
   const std::string generated = storage::utc_now();
   std::ostringstream md, html;
-  md << "# ctrlsweep report\n\nDatabase: `" << options.database << "`, generated " << generated << ". "
+  md << "# ctrlsweep report\n\nDatabase: " << markdown_text(options.database) << ", generated " << generated << ". "
      << sections.size() << " sweep(s), " << summary.figures << " figure(s)"
      << (summary.figures_missing ? fmt::format(", {} figure(s) not rendered", summary.figures_missing) : "") << ".\n\n";
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>ctrlsweep report</title>\n"
@@ -122,7 +120,7 @@ ReportSummary write_report(const ReportOptions& options) {
           "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:4px 8px;text-align:left}"
           "figure{margin:1.5em 0}figcaption{font-size:90%;color:#444}.partial{color:#a00;font-weight:bold}"
           ".verdict{font-weight:bold}.missing{color:#a00}</style></head><body>\n"
-       << "<h1>ctrlsweep report</h1>\n<p>Database: <code>" << html_escape(options.database) << "</code>, generated "
+       << "<h1>ctrlsweep report</h1>\n<p>Database: <code>" << html_text(options.database) << "</code>, generated "
        << generated << ". " << sections.size() << " sweep(s), " << summary.figures << " figure(s)"
        << (summary.figures_missing ? fmt::format(", {} figure(s) not rendered", summary.figures_missing) : "")
        << ".</p>\n";
@@ -130,9 +128,10 @@ ReportSummary write_report(const ReportOptions& options) {
   md << "## Findings\n\n| claim | verdict | what the data says |\n| --- | --- | --- |\n";
   html << "<h2 id=\"findings\">Findings</h2>\n<table><tr><th>claim</th><th>verdict</th><th>what the data says</th></tr>\n";
   for (const Finding& f : findings) {
-    md << "| " << f.claim << " | **" << f.verdict << "** | " << f.evidence << " |\n";
-    html << "<tr><td>" << html_escape(f.claim) << "</td><td class=\"verdict\">" << html_escape(f.verdict) << "</td><td>"
-         << html_escape(f.evidence) << "</td></tr>\n";
+    md << "| " << markdown_text(f.claim) << " | **" << markdown_text(f.verdict) << "** | " << markdown_text(f.evidence)
+       << " |\n";
+    html << "<tr><td>" << html_text(f.claim) << "</td><td class=\"verdict\">" << html_text(f.verdict) << "</td><td>"
+         << html_text(f.evidence) << "</td></tr>\n";
   }
   html << "</table>\n";
   md << "\n## Sweeps\n\n| sweep | scenario | status | stored | ok | failed | total |\n| --- | --- | --- | --- | --- | --- | --- |\n";
@@ -140,39 +139,40 @@ ReportSummary write_report(const ReportOptions& options) {
           "<th>total</th></tr>\n";
   for (const auto& s : sections) {
     const SweepInfo& i = s.info;
-    md << "| " << i.name << " | " << i.scenario << " | " << i.status << (i.partial() ? " (partial)" : "") << " | "
+    md << "| " << markdown_text(i.name) << " | " << markdown_text(i.scenario) << " | " << markdown_text(i.status)
+       << (i.partial() ? " (partial)" : "") << " | "
        << i.ok + i.failed << " | " << i.ok << " | " << i.failed << " | " << i.total << " |\n";
-    html << "<tr><td><a href=\"#" << html_escape(i.name) << "\">" << html_escape(i.name) << "</a></td><td>"
-         << html_escape(i.scenario) << "</td><td" << (i.partial() ? " class=\"partial\"" : "") << ">"
-         << html_escape(i.status) << (i.partial() ? " (partial)" : "") << "</td><td>" << i.ok << "</td><td>"
+    html << "<tr><td><a href=\"#" << html_text(i.name) << "\">" << html_text(i.name) << "</a></td><td>"
+         << html_text(i.scenario) << "</td><td" << (i.partial() ? " class=\"partial\"" : "") << ">"
+         << html_text(i.status) << (i.partial() ? " (partial)" : "") << "</td><td>" << i.ok << "</td><td>"
          << i.failed << "</td><td>" << i.total << "</td></tr>\n";
   }
   html << "</table>\n";
   for (const auto& s : sections) {
     const SweepInfo& i = s.info;
     const std::string reference = paper_reference(i.name);
-    md << "\n## " << i.name << "\n\n" << i.description << "\n\n";
-    if (!reference.empty()) md << "*Paper:* " << reference << "\n\n";
-    md << progress_line(i) << ". Data: [" << s.csv << "](" << s.csv << ").\n";
-    html << "<h2 id=\"" << html_escape(i.name) << "\">" << html_escape(i.name) << "</h2>\n<p>"
-         << html_escape(i.description) << "</p>\n";
-    if (!reference.empty()) html << "<p><em>Paper:</em> " << html_escape(reference) << "</p>\n";
+    md << "\n## " << markdown_text(i.name) << "\n\n" << markdown_text(i.description) << "\n\n";
+    if (!reference.empty()) md << "*Paper:* " << markdown_text(reference) << "\n\n";
+    md << markdown_text(progress_line(i)) << ". Data: [" << markdown_text(s.csv) << "](" << s.csv << ").\n";
+    html << "<h2 id=\"" << html_text(i.name) << "\">" << html_text(i.name) << "</h2>\n<p>"
+         << html_text(i.description) << "</p>\n";
+    if (!reference.empty()) html << "<p><em>Paper:</em> " << html_text(reference) << "</p>\n";
     html << "<p" << (i.partial() ? " class=\"partial\"" : "") << ">"
-         << html_escape(progress_line(i)) << ". Data: <a href=\"" << html_escape(s.csv) << "\">" << html_escape(s.csv)
+         << html_text(progress_line(i)) << ". Data: <a href=\"" << html_text(s.csv) << "\">" << html_text(s.csv)
          << "</a>.</p>\n";
     for (const RenderedFigure& f : s.figures) {
       if (f.svg.empty()) {
-        md << "\n*Figure `" << f.name << "` not rendered: " << f.reason << ".*\n";
-        html << "<p class=\"missing\">Figure <code>" << html_escape(f.name) << "</code> not rendered: "
-             << html_escape(f.reason) << ".</p>\n";
+        md << "\n*Figure " << markdown_text(f.name) << " not rendered: " << markdown_text(f.reason) << ".*\n";
+        html << "<p class=\"missing\">Figure <code>" << html_text(f.name) << "</code> not rendered: "
+             << html_text(f.reason) << ".</p>\n";
         continue;
       }
-      md << "\n![" << f.title << "](figures/" << f.svg << ")\n\n" << f.caption << " (data: figures/" << f.name
-         << ".dat, script: figures/" << f.name << ".gp)\n";
-      html << "<figure id=\"" << html_escape(f.name) << "\">" << inline_svg(dir / "figures" / f.svg) << "<figcaption>"
-           << html_escape(f.caption)
-           << " Data: <code>figures/" << html_escape(f.name) << ".dat</code>, script: <code>figures/"
-           << html_escape(f.name) << ".gp</code>.</figcaption></figure>\n";
+      md << "\n![" << markdown_text(f.title) << "](figures/" << f.svg << ")\n\n" << markdown_text(f.caption)
+         << " (data: figures/" << markdown_text(f.name) << ".dat, script: figures/" << markdown_text(f.name) << ".gp)\n";
+      html << "<figure id=\"" << html_text(f.name) << "\">" << inline_svg(dir / "figures" / f.svg) << "<figcaption>"
+           << html_text(f.caption)
+           << " Data: <code>figures/" << html_text(f.name) << ".dat</code>, script: <code>figures/"
+           << html_text(f.name) << ".gp</code>.</figcaption></figure>\n";
     }
   }
   // A self-check a browser runs on load: every inline figure must have a drawn extent.
@@ -189,8 +189,10 @@ ReportSummary write_report(const ReportOptions& options) {
           "})();\n</script>\n</body></html>\n";
   summary.html = (dir / "index.html").string();
   summary.markdown = (dir / "report.md").string();
-  std::ofstream(summary.html) << html.str();
-  std::ofstream(summary.markdown) << md.str();
+  // Written last, each renamed into place whole: a report whose index.html exists is
+  // complete.
+  write_file(summary.html, html.str());
+  write_file(summary.markdown, md.str());
   return summary;
 }
 

@@ -8,6 +8,8 @@
 // partial. Without gnuplot the tables and findings are still written and each missing
 // figure is listed with the reason.
 
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,15 @@ struct ReportOptions {
   std::string sweep;      // only this sweep ("" = all)
   std::string directory;  // created if missing
   std::string gnuplot;    // program; "" = look it up on PATH; "none" = do not render
+  // Polled between files (and every few thousand CSV rows); true makes write_report
+  // stop, remove its partial file and throw ReportInterrupted. Empty: never stops.
+  std::function<bool()> stop_requested;
+};
+
+// A report stopped by ReportOptions::stop_requested (`ctrlsweep report` exits 130).
+class ReportInterrupted : public std::runtime_error {
+ public:
+  ReportInterrupted() : std::runtime_error("report interrupted: files written so far are complete, index.html not updated") {}
 };
 
 struct ReportSummary {
@@ -28,7 +39,10 @@ struct ReportSummary {
   std::string html, markdown;  // paths written
 };
 
-// Throws InputError for an unknown sweep or an unusable database or directory.
+// Throws InputError for an unknown sweep or an unusable database or directory (a sweep
+// name in the file that breaks the spec's naming rule included), std::runtime_error
+// naming the file when a write fails. Every file is written under a temporary name and
+// renamed into place; index.html and report.md come last.
 ReportSummary write_report(const ReportOptions& options);
 
 }  // namespace ctrlsweep::reports

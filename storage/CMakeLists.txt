@@ -2,6 +2,7 @@
 # Uses engine/ for the scenario families' result columns; nothing in engine/ uses it.
 add_library(ctrlsweep_storage
   database.cpp
+  sweep_name.cpp
   schema.cpp
   sweep_store.cpp
   result_writer.cpp

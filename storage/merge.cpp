@@ -6,8 +6,8 @@
 
 #include "engine/input_error.hpp"
 #include "storage/schema.hpp"
+#include "storage/sweep_name.hpp"
 #include "storage/sweep_store.hpp"
-
 
 namespace ctrlsweep::storage {
 
@@ -43,6 +43,12 @@ MergeSummary merge_databases(Database& out, const std::vector<std::string>& shar
       Statement sweeps = out.prepare("SELECT id, name, spec_hash, engine_version FROM shard.sweeps ORDER BY id");
       while (sweeps.step()) {
         shard_sweeps.push_back({sweeps.column_int(0), sweeps.column_text(1), sweeps.column_text(2), sweeps.column_text(3)});
+      }
+    }
+    for (const ShardSweep& shard_sweep : shard_sweeps) {  // all checked before any is copied
+      if (!is_valid_sweep_name(shard_sweep.name)) {
+        throw InputError(fmt::format("merge: sweep {} in {} has the name {:?}, which no spec can give ({})",
+                                     shard_sweep.id, path, shard_sweep.name.substr(0, 80), sweep_name_rule()));
       }
     }
     for (const ShardSweep& shard_sweep : shard_sweeps) {

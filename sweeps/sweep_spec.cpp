@@ -10,6 +10,7 @@
 #include <fmt/ranges.h>
 #include <toml++/toml.h>
 
+#include "storage/sweep_name.hpp"
 #include "sweeps/point_grid.hpp"
 
 namespace ctrlsweep {
@@ -281,12 +282,6 @@ TracePolicy parse_traces(const Context& ctx, const toml::table& table) {
   return policy;
 }
 
-bool valid_name(const std::string& name) {
-  return std::all_of(name.begin(), name.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
-  });
-}
-
 }  // namespace
 
 SweepSpec parse_sweep_spec(const std::string& text, const std::string& path) {
@@ -317,9 +312,9 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& path) {
     }
   }
   spec.name = required_string(ctx, *sweep, "name", sweep_line);
-  if (!valid_name(spec.name)) {
+  if (!storage::is_valid_sweep_name(spec.name)) {
     ctx.fail(sweep->get("name")->source(), "sweep.name",
-             fmt::format("'{}': use letters, digits, '-', '_' and '.' only", spec.name));
+             fmt::format("{:?}: {}", spec.name.substr(0, 80), storage::sweep_name_rule()));
   }
   const std::string scenario_name = required_string(ctx, *sweep, "scenario", sweep_line);
   try {

@@ -6,6 +6,8 @@
 
 #include "reports/report_writer.hpp"
 #include "sweeps/cli/commands.hpp"
+#include "sweeps/cli/exit_codes.hpp"
+#include "sweeps/stop_signal.hpp"
 
 namespace ctrlsweep::cli {
 
@@ -17,8 +19,21 @@ void build_report_command(CLI::App& report, const CommandContext& context) {
   cmd->add_option("--sweep", o->sweep, "only this sweep (default: all)");
   cmd->add_option("--out", o->directory, "output directory (created if missing)")->required();
   cmd->add_option("--gnuplot", o->gnuplot, "gnuplot program (default: from PATH; 'none': no figures)");
-  cmd->callback([o, &out] {
-    const reports::ReportSummary s = reports::write_report(*o);
+  std::ostream& err = context.err;
+  int& exit_code = context.exit_code;
+  cmd->callback([o, &out, &err, &exit_code] {
+    // SIGINT/SIGTERM stop the report between files (each file is written whole or not at
+    // all): exit 130.
+    const StopSignal stop;
+    o->stop_requested = [&stop] { return stop.requested(); };
+    reports::ReportSummary s;
+    try {
+      s = reports::write_report(*o);
+    } catch (const reports::ReportInterrupted& e) {
+      err << "ctrlsweep: " << e.what() << "\n";
+      exit_code = kExitInterrupted;
+      return;
+    }
     out << fmt::format("report: {} sweep(s), {} figure(s){}, {} finding(s)\n  {}\n  {}\n", s.sweeps, s.figures,
                        s.figures_missing ? fmt::format(" ({} not rendered: see the report)", s.figures_missing) : "",
                        s.findings, s.html, s.markdown);

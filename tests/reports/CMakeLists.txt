@@ -1,3 +1,6 @@
+foreach(name IN ITEMS text_encoding gnuplot_figure)
+  ctrlsweep_add_test(NAME ${name}_test SOURCES ${name}_test.cpp LIBS ctrlsweep_reports LABELS reports)
+endforeach()
 ctrlsweep_add_test(NAME report_writer_test SOURCES report_writer_test.cpp LIBS ctrlsweep_reports ctrlsweep_sweeps
                    LABELS reports)
 target_compile_definitions(report_writer_test PRIVATE CTRLSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -15,6 +15,8 @@
 #include <gtest/gtest.h>
 
 #include "reports/findings.hpp"
+#include "reports/gnuplot_figure.hpp"
+#include "engine/input_error.hpp"
 #include "storage/schema.hpp"
 #include "sweeps/sweep_runner.hpp"
 
@@ -176,6 +178,66 @@ TEST_F(ReportTest, WithoutGnuplotTablesRemainAndMissingFiguresAreExplained) {
   EXPECT_NE(html.find("<td>pendubot</td>"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir_ / "plain" / "figures" / "pendubot-table1-trace-u-linearization_mid.gp"));
   EXPECT_THROW(write_report({db_, "no-such-sweep", (dir_ / "x").string(), "none"}), InputError);
+}
+
+// A results file from anyone: a crafted sweep name is refused (it would have become a
+// gnuplot command line and a path outside --out), a long valid one gets file names that
+// exist, and a write that fails is an error naming the file, not exit 0.
+TEST_F(ReportTest, CraftedFilesAreRefusedAndEveryLinkPointsToAWrittenFile) {
+  const fs::path crafted = dir_ / "crafted.db";
+  run_sweep(load_sweep_spec(spec_path("demo_cra_cdm_orders")), crafted.string(), RunOptions{});
+  const auto rename_sweep = [&](const std::string& name) {
+    storage::Database db(crafted.string(), storage::Database::Mode::kReadWrite);
+    storage::Statement s = db.prepare("UPDATE sweeps SET name = ?");
+    s.bind(1, name);
+    s.run();
+  };
+  const fs::path victim = dir_ / "victim";
+  for (const std::string& name : {std::string("a\nsystem(\"touch ") + (dir_ / "pwned").string() + "\")\n#",
+                                  "../../" + victim.string(), std::string(".hidden")}) {
+    rename_sweep(name);
+    EXPECT_THROW(write_report({crafted.string(), "", (dir_ / "crafted").string(), ""}), InputError) << name;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "pwned"));
+  EXPECT_FALSE(fs::exists(victim.string() + ".csv"));
+
+  rename_sweep(std::string(300, 'n'));
+  const ReportSummary s = write_report({crafted.string(), "", (dir_ / "long").string(), ""});
+  const std::string html = read(s.html);
+  const std::regex link("(?:href|Data: <code>|script: <code>)=?\"?((?:csv|figures)/[^\"<]+)");
+  int links = 0;
+  for (auto m = std::sregex_iterator(html.begin(), html.end(), link); m != std::sregex_iterator(); ++m, ++links) {
+    EXPECT_TRUE(fs::exists(dir_ / "long" / (*m)[1].str())) << (*m)[1].str();
+  }
+  EXPECT_GT(links, find_gnuplot().empty() ? 0 : 3);
+
+  // index.html cannot be written (a directory of that name): exit-1 error naming it, and
+  // no temporary file left behind.
+  const fs::path blocked = dir_ / "blocked";
+  fs::create_directories(blocked / "index.html" / "x");
+  try {
+    (void)write_report({crafted.string(), "", blocked.string(), "none"});
+    FAIL() << "a failed write was not reported";
+  } catch (const InputError&) {
+    FAIL() << "a failed write is not bad input";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("index.html"), std::string::npos) << e.what();
+  }
+  for (const auto& entry : fs::recursive_directory_iterator(blocked)) {
+    EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
+  }
+}
+
+// A stop request ends the report between files: complete files only, no index.html.
+TEST_F(ReportTest, AStopRequestLeavesOnlyCompleteFiles) {
+  ReportOptions options{db_, "", (dir_ / "stopped").string(), "none"};
+  int polls = 0;
+  options.stop_requested = [&polls] { return ++polls > 3; };
+  EXPECT_THROW(write_report(options), ReportInterrupted);
+  EXPECT_FALSE(fs::exists(dir_ / "stopped" / "index.html"));
+  for (const auto& entry : fs::recursive_directory_iterator(dir_ / "stopped")) {
+    EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
+  }
 }
 
 TEST_F(ReportTest, LoadsInHeadlessChromiumWithEveryFigureDrawn) {
