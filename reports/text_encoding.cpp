@@ -56,35 +56,43 @@ std::string gnuplot_string(std::string_view text) {
   return out + "'";
 }
 
+namespace {
+
+// The entity of an HTML-special character (quotes included when `quotes`), or nullptr.
+const char* html_entity(char c, bool quotes) {
+  switch (c) {
+    case '&': return "&amp;";
+    case '<': return "&lt;";
+    case '>': return "&gt;";
+    case '"': return quotes ? "&quot;" : nullptr;
+    case '\'': return quotes ? "&#39;" : nullptr;
+    default: return nullptr;
+  }
+}
+
+}  // namespace
+
 std::string html_text(std::string_view text) {
   std::string out;
   for (const char c : printable_text(text)) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
+    const char* entity = html_entity(c, /*quotes=*/true);
+    if (entity != nullptr) out += entity;
+    else out += c;
   }
   return out;
 }
 
 std::string markdown_text(std::string_view text) {
+  static constexpr std::string_view kMarkdownPunctuation = "\\`*_[]()#|!~";
   std::string out;
   for (const char c : printable_text(text)) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '\\': case '`': case '*': case '_': case '[': case ']': case '(': case ')': case '#': case '|':
-      case '!': case '~':
-        out += '\\';
-        out += c;
-        break;
-      default: out += c;
+    const char* entity = html_entity(c, /*quotes=*/false);
+    if (entity != nullptr) {
+      out += entity;
+      continue;
     }
+    if (kMarkdownPunctuation.find(c) != std::string_view::npos) out += '\\';
+    out += c;
   }
   return out;
 }
