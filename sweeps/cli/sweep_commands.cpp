@@ -247,7 +247,9 @@ class JsonSink final : public storage::RowSink {
           },
           cells[i]);
     }
-    out_ << (first_ ? "\n  " : ",\n  ") << o.dump();
+    // Text that is not valid UTF-8 (a crafted file) is written with U+FFFD, not refused
+    // half-way through the array.
+    out_ << (first_ ? "\n  " : ",\n  ") << o.dump(-1, ' ', false, Json::error_handler_t::replace);
     first_ = false;
   }
   void end() override { out_ << (first_ ? "]\n" : "\n]\n"); }
@@ -264,11 +266,16 @@ void build_query_command(CLI::App& query, const CommandContext& context) {
   std::ostream& out = context.out;
   struct Options {
     std::string db, sql, format = "table";
+    double time_limit = 0.0, memory_limit_mb = 0.0;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = &query;
   cmd->add_option("--db", o->db, "SQLite results database")->required();
   cmd->add_option("sql", o->sql, "SQL (SELECT ...; several statements allowed)")->required();
+  cmd->add_option("--time-limit", o->time_limit, "stop the query after this many seconds (default: no limit)")
+      ->check(CLI::Range(0.0, 1e9));
+  cmd->add_option("--memory-limit", o->memory_limit_mb, "stop the query when SQLite needs more MiB (default: no limit)")
+      ->check(CLI::Range(0.0, 1e9));
   cmd->add_option("--format", o->format, "table | csv | json")
       ->check(CLI::IsMember({"table", "csv", "json"}))
       ->capture_default_str();
@@ -278,7 +285,10 @@ void build_query_command(CLI::App& query, const CommandContext& context) {
     if (o->format == "csv") sink = std::make_unique<CsvSink>(out);
     else if (o->format == "json") sink = std::make_unique<JsonSink>(out);
     else sink = std::make_unique<TableSink>(out);
-    storage::run_read_only_query(db, o->sql, *sink);
+    storage::QueryLimits limits;
+    limits.seconds = o->time_limit;
+    limits.memory_bytes = static_cast<std::int64_t>(o->memory_limit_mb * 1024.0 * 1024.0);
+    storage::run_read_only_query(db, o->sql, *sink, limits);
   });
 }
 

@@ -2,6 +2,7 @@
 // with a message naming it, and the file is unchanged afterwards.
 #include "storage/read_only_query.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -99,6 +100,69 @@ TEST_F(ReadOnlyQuery, WritesAreRefusedWithAClearMessage) {
   EXPECT_EQ(contents(), before);
   const std::string bad = refusal("SELEKT 1");
   EXPECT_NE(bad.find("SQL error"), std::string::npos) << bad;
+}
+
+// Functions are allow-listed: fts3_tokenizer() leaked a library address and, given one,
+// crashed the process; load_extension() would run code.
+TEST_F(ReadOnlyQuery, OnlyAllowListedFunctionsRun) {
+  for (const char* sql : {"SELECT hex(fts3_tokenizer('simple'))",
+                          "SELECT fts3_tokenizer('simple', x'4141414141414141')",
+                          "SELECT load_extension('libc.so.6')", "SELECT name FROM sweeps WHERE sqlite_offset(name) > 0",
+                          "SELECT readfile('/etc/passwd')"}) {
+    const std::string message = refusal(sql);
+    const bool refused = message.find("refusing the function") != std::string::npos ||
+                         message.find("no such function") != std::string::npos;
+    EXPECT_TRUE(refused) << sql << " -> " << message;
+  }
+  EXPECT_EQ(refusal("SELECT round(sqrt(2.0), 3), json_extract('{\"a\": 1}', '$.a'), upper(name), "
+                    "row_number() OVER () FROM sweeps"),
+            "(accepted)");
+  const auto names = allowed_query_functions();
+  EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
+  EXPECT_EQ(std::count(names.begin(), names.end(), "fts3_tokenizer"), 0);
+}
+
+TEST_F(ReadOnlyQuery, TableValuedFunctionsAndPragmaFunctionsAreReads) {
+  Database db = open_results_database_readonly(path_);
+  CollectingSink sink;
+  run_read_only_query(db, "SELECT value FROM json_each('[1, 2, 3]')", sink);
+  EXPECT_EQ(sink.rows.size(), 3u);
+  CollectingSink pragma;
+  run_read_only_query(db, "SELECT name FROM pragma_table_info('sweeps') WHERE name = 'spec_hash'", pragma);
+  EXPECT_EQ(pragma.rows.size(), 1u);
+}
+
+// "SELECT 1; DELETE ..." printed the first result before refusing the second.
+TEST_F(ReadOnlyQuery, EveryStatementIsCheckedBeforeTheFirstRuns) {
+  Database db = open_results_database_readonly(path_);
+  CollectingSink sink;
+  EXPECT_THROW(run_read_only_query(db, "SELECT 1; DELETE FROM sweeps", sink), InputError);
+  EXPECT_TRUE(sink.columns.empty());
+  EXPECT_TRUE(sink.rows.empty());
+}
+
+TEST_F(ReadOnlyQuery, BlobsArriveAsLiteralsAndLimitsStopAQuery) {
+  Database db = open_results_database_readonly(path_);
+  CollectingSink sink;
+  run_read_only_query(db, "SELECT x'00ff'", sink);
+  EXPECT_EQ(std::get<std::string>(sink.rows.at(0).at(0)), "X'00FF'");
+  QueryLimits time;
+  time.seconds = 0.2;
+  const std::string endless = "WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n) SELECT count(*) FROM n";
+  try {
+    run_read_only_query(db, endless, sink, time);
+    FAIL() << "an endless query was not stopped";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("time limit"), std::string::npos) << e.what();
+  }
+  QueryLimits memory;
+  memory.memory_bytes = 16 << 20;
+  EXPECT_THROW(run_read_only_query(db, "SELECT length(group_concat(randomblob(1000))) FROM (WITH RECURSIVE n(i) AS "
+                                       "(SELECT 1 UNION ALL SELECT i + 1 FROM n WHERE i < 100000) SELECT i FROM n)",
+                                   sink, memory),
+               InputError);
+  // The limits end with the query.
+  run_read_only_query(db, "SELECT length(randomblob(50000000))", sink);
 }
 
 }  // namespace

@@ -160,6 +160,12 @@ TEST_F(SweepCommands, QueryRefusesWritesAndFormatsResults) {
   const Output json = shell(ctrlsweep("query --db " + db + " --format json \"SELECT method, w_d FROM v_disturbance "
                                       "ORDER BY w_d LIMIT 1\""));
   EXPECT_EQ(json.text, "[\n  {\"method\":\"didf\",\"w_d\":60.0}\n]\n");
+  // A blob and text that is not UTF-8 still give one valid JSON document (it printed "["
+  // and then failed).
+  const Output blob = shell(ctrlsweep("query --db " + db + " --format json \"SELECT x'00ff' AS b, "
+                                      "CAST(x'ff' AS TEXT) AS t\""));
+  EXPECT_EQ(blob.code, 0) << blob.text;
+  EXPECT_EQ(blob.text, "[\n  {\"b\":\"X'00FF'\",\"t\":\"\xef\xbf\xbd\"}\n]\n");
   EXPECT_EQ(shell(ctrlsweep("query --db " + path("none.db") + " \"SELECT 1\"")).code, 2);
 }
 
