@@ -1,5 +1,6 @@
 #include "storage/sweep_store.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 
@@ -62,19 +63,38 @@ std::int64_t register_sweep(Database& db, const SweepDefinition& d, const RunCon
   return id;
 }
 
-std::vector<bool> stored_points(const Database& db, std::int64_t sweep_id, std::int64_t total_points) {
-  std::vector<bool> stored(static_cast<std::size_t>(total_points), false);
+namespace {
+
+// The stored point indices of a sweep in [first, last] that are congruent to `shard`
+// modulo `shard_count`, as SQL over every family's results table (a range of rowids).
+std::string stored_in_range_sql(std::int64_t sweep_id, std::int64_t first, std::int64_t last, std::string_view what,
+                                std::int64_t shard, std::int64_t shard_count) {
   std::string sql;
   for (Family family : kFamilies) {
-    sql += fmt::format("{}SELECT point_index FROM {} WHERE {}", sql.empty() ? "" : " UNION ALL ",
-                       results_table(family), sweep_rows(sweep_id));
+    sql += fmt::format("{}SELECT {} FROM {} WHERE row_id BETWEEN {} AND {} AND point_index % {} = {}",
+                       sql.empty() ? "" : " UNION ALL ", what, results_table(family), point_row_id(sweep_id, first),
+                       point_row_id(sweep_id, last), shard_count, shard);
   }
-  Statement s = db.prepare(sql);
-  while (s.step()) {
-    const std::int64_t i = s.column_int(0);
-    if (i >= 0 && i < total_points) stored[static_cast<std::size_t>(i)] = true;
-  }
-  return stored;
+  return sql;
+}
+
+}  // namespace
+
+std::vector<std::int64_t> stored_point_indices(const Database& db, std::int64_t sweep_id, std::int64_t first,
+                                               std::int64_t last, std::int64_t shard, std::int64_t shard_count) {
+  std::vector<std::int64_t> indices;
+  if (first > last) return indices;
+  Statement s = db.prepare(stored_in_range_sql(sweep_id, first, last, "point_index", shard, shard_count));
+  while (s.step()) indices.push_back(s.column_int(0));
+  std::sort(indices.begin(), indices.end());
+  return indices;
+}
+
+std::int64_t count_stored_points(const Database& db, std::int64_t sweep_id, std::int64_t shard,
+                                 std::int64_t shard_count) {
+  return db.scalar_int(fmt::format("SELECT sum(n) FROM ({})",
+                                   stored_in_range_sql(sweep_id, 0, kPointsPerSweep - 1, "count(*) AS n", shard,
+                                                       shard_count)));
 }
 
 double sweep_elapsed_seconds(const Database& db, std::int64_t sweep_id) {

@@ -35,8 +35,15 @@ struct RunContext {
 // is taken by a different grid or engine version.
 std::int64_t register_sweep(Database& db, const SweepDefinition& definition, const RunContext& context);
 
-// stored[i] is true when point i of the sweep has a result.
-std::vector<bool> stored_points(const Database& db, std::int64_t sweep_id, std::int64_t total_points);
+// The point indices in [first, last] with index % shard_count == shard that have a
+// stored result, ascending. A run asks chunk by chunk, so its memory for resume
+// bookkeeping does not grow with the grid.
+std::vector<std::int64_t> stored_point_indices(const Database& db, std::int64_t sweep_id, std::int64_t first,
+                                               std::int64_t last, std::int64_t shard = 0, std::int64_t shard_count = 1);
+
+// How many points with index % shard_count == shard have a stored result.
+std::int64_t count_stored_points(const Database& db, std::int64_t sweep_id, std::int64_t shard = 0,
+                                 std::int64_t shard_count = 1);
 
 double sweep_elapsed_seconds(const Database& db, std::int64_t sweep_id);
 

@@ -40,15 +40,25 @@ std::string parameters_json(const ParameterSchema& schema, const std::vector<con
 }
 
 PointGrid::PointGrid(const SweepSpec& spec) : spec_(&spec) {
-  constexpr std::int64_t kLimit = std::numeric_limits<std::int64_t>::max() / 4;
+  // A results file numbers a sweep's points below 2^32 (storage/schema.hpp); the
+  // products are checked before they are formed, so no extent can overflow them.
+  const auto too_many = [&] {
+    std::string extents;
+    for (const auto& dimension : spec.dimensions) {
+      extents += fmt::format("{}{}", extents.empty() ? "" : " x ", spec.axes[dimension.front()].values.size());
+    }
+    return SpecError(fmt::format("{}: the grid has more than {} points ({} methods x {}); one sweep holds at most "
+                                 "that many: split the grid into several sweeps",
+                                 spec.path, kMaxGridPoints, spec.methods.size(), extents));
+  };
   for (const auto& dimension : spec.dimensions) {
     const auto extent = static_cast<std::int64_t>(spec.axes[dimension.front()].values.size());
-    if (per_method_ > kLimit / extent) throw SpecError(fmt::format("{}: the grid has too many points", spec.path));
+    if (per_method_ > kMaxGridPoints / extent) throw too_many();
     per_method_ *= extent;
     extents_.push_back(extent);
   }
   const auto methods = static_cast<std::int64_t>(spec.methods.size());
-  if (per_method_ > kLimit / methods) throw SpecError(fmt::format("{}: the grid has too many points", spec.path));
+  if (per_method_ > kMaxGridPoints / methods) throw too_many();
   size_ = per_method_ * methods;
 }
 

@@ -20,9 +20,12 @@ struct GridPoint {
   std::string key;          // stable point key (point_key.hpp)
 };
 
+// The most points one sweep may have: a results file numbers them below 2^32.
+inline constexpr std::int64_t kMaxGridPoints = std::int64_t{1} << 32;
+
 class PointGrid {
  public:
-  explicit PointGrid(const SweepSpec& spec);  // throws SpecError when the size overflows
+  explicit PointGrid(const SweepSpec& spec);  // throws SpecError above kMaxGridPoints
 
   std::int64_t size() const { return size_; }
   GridPoint point(std::int64_t index) const;

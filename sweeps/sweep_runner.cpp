@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 #include <ostream>
@@ -70,7 +71,6 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
 
   std::optional<storage::Database> db;
   std::int64_t sweep_id = 0;
-  std::vector<bool> stored(static_cast<std::size_t>(grid.size()), false);
   double elapsed_before = 0.0;
   if (!options.discard_results) {
     db.emplace(storage::open_results_database(database_path));
@@ -87,14 +87,17 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
     definition.engine_version = std::string(kEngineVersion);
     definition.total_points = grid.size();
     sweep_id = storage::register_sweep(*db, definition, {host_name(), summary.threads});
-    stored = storage::stored_points(*db, sweep_id, grid.size());
     elapsed_before = storage::sweep_elapsed_seconds(*db, sweep_id);
   }
 
   const std::int64_t shard_count = options.shard_count, shard = options.shard_index;
   const std::int64_t shard_slots = (grid.size() + shard_count - 1 - shard) / shard_count;
   summary.shard_points = shard_slots;
-  for (std::int64_t j = 0; j < shard_slots; ++j) summary.already_stored += stored[static_cast<std::size_t>(j * shard_count + shard)];
+  if (db) summary.already_stored = storage::count_stored_points(*db, sweep_id, shard, shard_count);
+  // Which points are stored is read chunk by chunk, through a second connection (the
+  // writer owns the first): memory for it does not grow with the grid.
+  std::optional<storage::Database> reader;
+  if (db) reader.emplace(storage::open_results_database_readonly(database_path));
   const std::int64_t to_do = summary.shard_points - summary.already_stored;
 
   std::atomic<std::int64_t> computed{0}, failed{0};
@@ -126,47 +129,73 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
   std::atomic<bool> cut_short{false};
   double evaluate_seconds = 0.0;
   constexpr std::size_t kHandOver = 64;  // points per push to the writer
+  // Shard slots per chunk: the stored points of one chunk are read at a time, and a stop
+  // request is seen within one chunk's pass over points it no longer evaluates.
+  constexpr std::int64_t kChunk = 1 << 16;
+  std::vector<bool> chunk_stored;  // of the current chunk's slots
+  bool stop_all = false;
 #pragma omp parallel num_threads(summary.threads) reduction(+ : evaluate_seconds)
   {
     const std::unique_ptr<ScenarioWorkspace> workspace = scenario.make_workspace();
     std::vector<storage::StoredPoint> buffer;
     Clock::time_point last_push = Clock::now();
+    for (std::int64_t chunk_begin = 0; chunk_begin < shard_slots; chunk_begin += kChunk) {
+      const std::int64_t chunk_end = std::min(shard_slots, chunk_begin + kChunk);
+#pragma omp single
+      {
+        stop_all = stop_requested();
+        if (stop_all) {
+          cut_short.store(true, std::memory_order_relaxed);
+        } else {
+          chunk_stored.assign(static_cast<std::size_t>(chunk_end - chunk_begin), false);
+          if (reader) {
+            for (const std::int64_t index : storage::stored_point_indices(
+                     *reader, sweep_id, chunk_begin * shard_count + shard, (chunk_end - 1) * shard_count + shard, shard,
+                     shard_count)) {
+              chunk_stored[static_cast<std::size_t>((index - shard) / shard_count - chunk_begin)] = true;
+            }
+          }
+        }
+      }  // implicit barrier: every thread sees the same stop_all and chunk_stored
+      if (stop_all) break;
 #pragma omp for schedule(dynamic, 2)
-    for (std::int64_t j = 0; j < shard_slots; ++j) {
-      const std::int64_t index = j * shard_count + shard;
-      if (stored[static_cast<std::size_t>(index)]) continue;
-      if (stop_requested()) {
-        cut_short.store(true, std::memory_order_relaxed);
-        continue;
+      for (std::int64_t j = chunk_begin; j < chunk_end; ++j) {
+        const std::int64_t index = j * shard_count + shard;
+        if (chunk_stored[static_cast<std::size_t>(j - chunk_begin)]) continue;
+        if (stop_requested()) {
+          cut_short.store(true, std::memory_order_relaxed);
+          continue;
+        }
+        EvaluateOptions evaluate_options;
+        evaluate_options.keep_trace = spec.traces.keeps(index);
+        evaluate_options.max_trace_samples = spec.traces.max_samples;
+        evaluate_options.cancel = options.stop;
+        storage::StoredPoint point;
+        try {
+          point = evaluate_point(scenario, grid.point(index), *workspace, evaluate_options);
+        } catch (const std::exception& e) {  // grid expansion itself failed: a bug, but keep going
+          point.index = index;
+          point.outcome.status = "error";
+          point.outcome.message = e.what();
+        }
+        if (point.outcome.status == "interrupted") {
+          cut_short.store(true, std::memory_order_relaxed);
+          continue;
+        }
+        evaluate_seconds += point.wall_seconds;
+        if (point.outcome.status != "ok") failed.fetch_add(1, std::memory_order_relaxed);
+        computed.fetch_add(1, std::memory_order_relaxed);
+        buffer.push_back(std::move(point));
+        if (buffer.size() >= kHandOver || Clock::now() - last_push > std::chrono::milliseconds(200)) {
+          deliver(std::move(buffer));
+          buffer.clear();
+          last_push = Clock::now();
+        }
       }
-      EvaluateOptions evaluate_options;
-      evaluate_options.keep_trace = spec.traces.keeps(index);
-      evaluate_options.max_trace_samples = spec.traces.max_samples;
-      evaluate_options.cancel = options.stop;
-      storage::StoredPoint point;
-      try {
-        point = evaluate_point(scenario, grid.point(index), *workspace, evaluate_options);
-      } catch (const std::exception& e) {  // grid expansion itself failed: a bug, but keep going
-        point.index = index;
-        point.outcome.status = "error";
-        point.outcome.message = e.what();
-      }
-      if (point.outcome.status == "interrupted") {
-        cut_short.store(true, std::memory_order_relaxed);
-        continue;
-      }
-      evaluate_seconds += point.wall_seconds;
-      if (point.outcome.status != "ok") failed.fetch_add(1, std::memory_order_relaxed);
-      computed.fetch_add(1, std::memory_order_relaxed);
-      buffer.push_back(std::move(point));
-      if (buffer.size() >= kHandOver || Clock::now() - last_push > std::chrono::milliseconds(200)) {
-        deliver(std::move(buffer));
-        buffer.clear();
-        last_push = Clock::now();
-      }
-    }
+    }  // implicit barrier of the omp for: chunk_stored is not reused before every thread is done
     deliver(std::move(buffer));
   }
+  reader.reset();
   storage::ResultWriterSummary written;
   if (writer) {
     written = writer->close();

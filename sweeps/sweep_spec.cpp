@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -127,12 +128,23 @@ std::vector<double> range_triple(const Context& ctx, const toml::node& node, std
   if (a == nullptr || a->size() != 3 || !(*a)[0].is_number() || !(*a)[1].is_number() || !(*a)[2].is_integer()) {
     ctx.fail(node.source(), qualified, fmt::format("{} expects [start, stop, count] with an integer count", form));
   }
-  const double start = std::stod(number_text((*a)[0]));
-  const double stop = std::stod(number_text((*a)[1]));
+  const auto end_value = [&](const toml::node& end) {
+    try {
+      return std::stod(number_text(end));
+    } catch (const std::exception&) {  // out of the range of a double
+      ctx.fail(end.source(), qualified, fmt::format("range end {} is not a finite number", number_text(end)));
+    }
+  };
+  const double start = end_value((*a)[0]);
+  const double stop = end_value((*a)[1]);
   const std::int64_t count = (*a)[2].as_integer()->get();
   if (!std::isfinite(start) || !std::isfinite(stop)) ctx.fail(node.source(), qualified, "range ends must be finite");
   if (count < 2) ctx.fail(node.source(), qualified, fmt::format("{} count must be >= 2, got {} (use a list for one value)", form, count));
-  if (count > 100'000'000) ctx.fail(node.source(), qualified, fmt::format("{} count {} is too large", form, count));
+  if (count > static_cast<std::int64_t>(kMaxAxisValues)) {
+    ctx.fail(node.source(), qualified,
+             fmt::format("{} count {} is larger than {} (each value is held in memory while the sweep runs)", form,
+                         count, kMaxAxisValues));
+  }
   if (start == stop) ctx.fail(node.source(), qualified, fmt::format("empty range: start = stop = {}", start));
   if (start > stop) ctx.fail(node.source(), qualified, fmt::format("reversed range: start {} > stop {}", start, stop));
   std::vector<double> values(static_cast<std::size_t>(count));
@@ -413,11 +425,25 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& path) {
 }
 
 SweepSpec load_sweep_spec(const std::string& path) {
+  // A spec is a small text file: a FIFO would block, /dev/zero would fill the memory, a
+  // directory would read as empty.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw SpecError(fmt::format("{}: no such spec file", path));
+  if (!std::filesystem::is_regular_file(status)) {
+    throw SpecError(fmt::format("{}: not a regular file ({}); a spec is a TOML text file", path,
+                                std::filesystem::is_directory(status) ? "a directory" : "a device, FIFO or socket"));
+  }
   std::ifstream file(path, std::ios::binary);
   if (!file) throw SpecError(fmt::format("{}: cannot read the spec file", path));
-  std::ostringstream text;
-  text << file.rdbuf();
-  return parse_sweep_spec(text.str(), path);
+  std::string text(kMaxSpecBytes + 1, '\0');
+  file.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(file.gcount()));
+  if (text.size() > kMaxSpecBytes) {
+    throw SpecError(fmt::format("{}: larger than {} bytes; a spec describes a grid, it does not list it", path,
+                                kMaxSpecBytes));
+  }
+  return parse_sweep_spec(text, path);
 }
 
 }  // namespace ctrlsweep

@@ -64,7 +64,12 @@ struct SweepSpec {
   TracePolicy traces;
 };
 
-// Throws SpecError (exit 2); reads the file (a missing file is a SpecError too).
+inline constexpr std::size_t kMaxSpecBytes = 1 << 20;
+// Values of one linspace/logspace axis (a list is bounded by kMaxSpecBytes).
+inline constexpr std::size_t kMaxAxisValues = 1'000'000;
+
+// Throws SpecError (exit 2); reads the file (a missing file, one that is not a regular
+// file, or one larger than kMaxSpecBytes is a SpecError too).
 SweepSpec load_sweep_spec(const std::string& path);
 SweepSpec parse_sweep_spec(const std::string& text, const std::string& path);
 

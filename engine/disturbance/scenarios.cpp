@@ -44,21 +44,27 @@ ParameterSpec choice(std::string name, std::vector<std::string> choices, std::st
   return s;
 }
 
+// Far above any loop of these scenarios, low enough that nothing derived from them
+// overflows; what a run would cost (its samples) is checked per point.
+constexpr double kMaxFrequency = 1e6;  // rad/s
+constexpr double kMaxHorizon = 1e6;    // s
+
 std::vector<ParameterSpec> common_parameters(double w, double amplitude, double horizon) {
   std::vector<std::string> methods;
   for (Method m : kAllMethods) methods.emplace_back(to_string(m));
   std::vector<ParameterSpec> p = {
       choice("method", methods, "cancellation method under test"),
-      real("w_d", w, "rad/s", 0.0, true, "disturbance frequency (initial value for non-constant profiles)"),
-      real("w0", w, "rad/s", 0.0, true, "design frequency of DIDF and the adaptive methods"),
+      bounded(real("w_d", w, "rad/s", 0.0, true, "disturbance frequency (initial value for non-constant profiles)"),
+              kMaxFrequency),
+      bounded(real("w0", w, "rad/s", 0.0, true, "design frequency of DIDF and the adaptive methods"), kMaxFrequency),
       real("A_d", amplitude, "", 0.0, false, "disturbance amplitude"),
       real("phi_d", 0.0, "rad", -kInf, false, "disturbance initial phase"),
       choice("profile", {"constant", "step", "drift", "fm"}, "disturbance frequency profile"),
-      real("w_d2", kDerived, "rad/s", 0.0, true, "step profile: frequency after t_s", "= w_d"),
+      bounded(real("w_d2", kDerived, "rad/s", 0.0, true, "step profile: frequency after t_s", "= w_d"), kMaxFrequency),
       real("t_s", kDerived, "s", 0.0, false, "step profile: switching time", "= horizon / 2"),
       real("drift_rate", 0.0, "rad/s^2", -kInf, false, "drift profile: dw_d/dt"),
       real("dw", 0.0, "rad/s", 0.0, false, "fm profile: frequency deviation"),
-      real("w_m", 1.0, "rad/s", 0.0, true, "fm profile: modulation frequency"),
+      bounded(real("w_m", 1.0, "rad/s", 0.0, true, "fm profile: modulation frequency"), kMaxFrequency),
       real("r", 0.0, "", -kInf, false, "step reference amplitude (0 = none)"),
       choice("design", {"math", "nyquist", "manual"}, "DIDF coefficient design"),
       real("kp", kDerived, "", -kInf, false, "DIDF real coefficient (design = manual)", "designed"),
@@ -76,15 +82,14 @@ std::vector<ParameterSpec> common_parameters(double w, double amplitude, double 
       real("g2", kDerived, "", -kInf, false, "PLL: frequency-loop gain (< 0)", "-1 / (2 tau_a)"),
       real("a", kDerived, "rad/s", -kInf, false, "PLL: loop filter zero, F = (s+a)/(s+b)", "= b"),
       real("b", kDerived, "rad/s", 0.0, true, "PLL: loop filter pole", "= a (F = 1)"),
-      real("horizon", horizon, "s", 0.0, true, "simulated time"),
+      bounded(real("horizon", horizon, "s", 0.0, true, "simulated time"), kMaxHorizon),
       bounded(real("window_fraction", 0.3, "", 0.0, true, "metrics window: last fraction of the horizon"), 1.0),
       real("rtol", 1e-6, "", 0.0, true, "relative tolerance"),
       real("atol", 1e-9, "", 0.0, true, "absolute tolerance"),
       choice("integrator", {"auto", "exact", "adams", "bdf", "erk", "dopri5"},
              "auto: exact for LTI loops, else dopri5 (own Dormand-Prince 5(4)); adams, bdf = CVODE; "
              "erk = ARKODE Dormand-Prince 5(4)"),
-      bounded(real("max_steps", 1e6, "", 1.0, false, "solver step limit for the whole run"), kInf,
-              Kind::kInteger),
+      bounded(real("max_steps", 1e6, "", 1.0, false, "solver step limit for the whole run"), 1e9, Kind::kInteger),
   };
   return p;
 }

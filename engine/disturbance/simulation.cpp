@@ -228,7 +228,16 @@ RunPlan make_run_plan(const ClosedLoopModel& model, const SimulationOptions& opt
   }
   plan.window_start = plan.horizon - periods * plan.period;
   plan.dt = plan.period / options.samples_per_period;
-  plan.grid_points = static_cast<long>(std::floor(plan.horizon / plan.dt + 1e-9));
+  // The recorder keeps one envelope sample per grid point: refuse, with the reason, a
+  // run whose grid would not fit (and never cast an out-of-range double).
+  const double grid_points = std::floor(plan.horizon / plan.dt + 1e-9);
+  if (!(grid_points <= kMaxGridPointsPerRun)) {
+    throw InputError(fmt::format("horizon = {:g} s at a mean w_d of {:.4g} rad/s: the run would record {:.3g} samples "
+                                 "({} per disturbance period); at most {:.0e} are allowed: shorten the horizon",
+                                 plan.horizon, plan.mean_frequency, grid_points, options.samples_per_period,
+                                 kMaxGridPointsPerRun));
+  }
+  plan.grid_points = static_cast<long>(grid_points);
   plan.window_index = plan.grid_points - static_cast<long>(periods) * options.samples_per_period;
   return plan;
 }

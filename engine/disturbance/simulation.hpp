@@ -42,6 +42,10 @@ std::string_view to_string(Integrator integrator);
 enum class RunStatus { kOk, kDiverged, kSolverError, kNonfinite, kUnstableNominal, kInterrupted };
 std::string_view to_string(RunStatus status);
 
+// The most envelope samples one run records (16 bytes each); a run that would need more
+// fails with InputError before it starts.
+inline constexpr double kMaxGridPointsPerRun = 1e7;
+
 struct SimulationOptions {
   double horizon = 1.0;
   double window_fraction = 0.3;

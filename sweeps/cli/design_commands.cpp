@@ -15,6 +15,7 @@
 #include "engine/transient_analysis.hpp"
 #include "sweeps/cli/commands.hpp"
 #include "sweeps/cli/json_output.hpp"
+#include "sweeps/cli/number_validators.hpp"
 #include "engine/number_list.hpp"
 #include "sweeps/cli/text_table.hpp"
 #include "sweeps/cli/transient_report.hpp"
@@ -84,8 +85,8 @@ void add_cra(CLI::App& design, std::ostream& out) {
   auto json = std::make_shared<bool>(false);
   CLI::App* cmd = design.add_subcommand("cra", "characteristic ratio assignment target polynomial");
   cmd->add_option("--order", options->order, "polynomial order n (>= 2)")->required();
-  cmd->add_option("--alpha", options->alpha, "alpha_1 (paper: 2.45)")->capture_default_str();
-  cmd->add_option("--tau", options->tau, "generalized time constant a1/a0")->capture_default_str();
+  cmd->add_option("--alpha", options->alpha, "alpha_1 (paper: 2.45)")->check(finite_number(true))->capture_default_str();
+  cmd->add_option("--tau", options->tau, "generalized time constant a1/a0")->check(finite_number(true))->capture_default_str();
   cmd->add_flag("--json", *json, "print JSON");
   cmd->callback([options, json, &out] {
     const Polynomial p = cra_polynomial(*options);
@@ -108,7 +109,7 @@ void add_cdm(CLI::App& design, std::ostream& out) {
   cmd->add_option("--order", options->order, "polynomial order n (>= 2)")->required();
   cmd->add_option("--gamma", *gamma_text,
                   "stability indices gamma_1,...,gamma_{n-1} (default: Manabe standard form)");
-  cmd->add_option("--tau", options->tau, "equivalent time constant a1/a0")->capture_default_str();
+  cmd->add_option("--tau", options->tau, "equivalent time constant a1/a0")->check(finite_number(true))->capture_default_str();
   cmd->add_flag("--json", *json, "print JSON");
   cmd->callback([options, gamma_text, json, &out] {
     if (!gamma_text->empty()) options->gamma = parse_number_list(*gamma_text, "--gamma");
@@ -180,8 +181,9 @@ void add_pendubot(CLI::App& design, std::ostream& out) {
   auto json = std::make_shared<bool>(false);
   CLI::App* cmd = design.add_subcommand(
       "pendubot", "Pendubot state feedback (Table 1): dominant, CDM, CRA and proposed designs");
-  cmd->add_option("--k", options->k, "ratio scaling k of the proposed design")->capture_default_str();
+  cmd->add_option("--k", options->k, "ratio scaling k of the proposed design")->check(finite_number(true))->capture_default_str();
   cmd->add_option("--reference", options->reference, "step amplitude r on theta1")
+      ->check(finite_number())
       ->capture_default_str();
   cmd->add_flag("--json", *json, "print JSON");
   cmd->callback([options, json, &out] {
@@ -247,8 +249,8 @@ void build_compare_command(CLI::App& compare, const CommandContext& context) {
   CLI::App* cmd = compare.add_subcommand("cra-cdm", "CRA vs CDM standard form across orders");
   cmd->add_option("--min-order", o->min_order, "lowest order")->capture_default_str();
   cmd->add_option("--max-order", o->max_order, "highest order")->capture_default_str();
-  cmd->add_option("--alpha", o->alpha, "CRA alpha")->capture_default_str();
-  cmd->add_option("--tau", o->tau, "tau of both designs")->capture_default_str();
+  cmd->add_option("--alpha", o->alpha, "CRA alpha")->check(finite_number(true))->capture_default_str();
+  cmd->add_option("--tau", o->tau, "tau of both designs")->check(finite_number(true))->capture_default_str();
   cmd->add_flag("--json", o->json, "print JSON");
   cmd->callback([o, &out] {
     if (o->min_order < 2 || o->max_order < o->min_order) {

@@ -13,6 +13,7 @@
 #include "sweeps/cli/commands.hpp"
 #include "sweeps/cli/exit_codes.hpp"
 #include "sweeps/cli/json_output.hpp"
+#include "sweeps/cli/number_validators.hpp"
 #include "sweeps/cli/text_table.hpp"
 
 namespace ctrlsweep::cli {
@@ -99,16 +100,17 @@ void add_design_didf(CLI::App& design, std::ostream& out) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = design.add_subcommand("didf", "complex DIDF coefficients and the root locus in l");
   cmd->add_option("--scenario", o->scenario, "didf_ex1 | didf_ex2")->capture_default_str();
-  cmd->add_option("--w0", o->w0, "design frequency (default: the scenario's)");
+  cmd->add_option("--w0", o->w0, "design frequency (default: the scenario's)")->check(finite_number(true));
   cmd->add_option("--method", o->method, "math | nyquist")->capture_default_str();
-  cmd->add_option("--l", o->l, "dither amplitude")->capture_default_str();
-  cmd->add_option("--kc", o->kc, "didf_ex2 controller gain")->capture_default_str();
+  cmd->add_option("--l", o->l, "dither amplitude")->check(finite_number(true))->capture_default_str();
+  cmd->add_option("--kc", o->kc, "didf_ex2 controller gain")->check(finite_number())->capture_default_str();
   cmd->add_option("--injection", o->injection, "subtract | add (root locus sign)")->capture_default_str();
   cmd->add_option("--shifter", o->shifter, "allpass | derivative (real locus)")->capture_default_str();
   cmd->add_option("--check-l", o->check_l,
                   "dither amplitudes at which to compare the predicted rightmost root with a "
                   "simulated dithered run (step reference, no disturbance)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(finite_number(true));
   cmd->add_flag("--json", o->json, "print JSON");
   cmd->callback([o, &out] {
     const DisturbanceScenario& scenario = find_disturbance_scenario(o->scenario);
@@ -237,7 +239,11 @@ void build_simulate_command(CLI::App& simulate, const CommandContext& context) {
       if (eq == std::string::npos || eq == 0) {
         throw InputError(fmt::format("--set '{}': expected key=value", set));
       }
-      overrides.emplace_back(set.substr(0, eq), set.substr(eq + 1));
+      const std::string key = set.substr(0, eq);
+      for (const auto& [earlier, value] : overrides) {
+        if (earlier == key) throw InputError(fmt::format("--set {}: given twice ({} and {})", key, value, set.substr(eq + 1)));
+      }
+      overrides.emplace_back(key, set.substr(eq + 1));
     }
     const ParameterSet values = scenario.schema.resolve(overrides, scenario.name);
     ScenarioRun run = build_scenario_run(scenario, values);

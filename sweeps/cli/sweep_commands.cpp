@@ -20,6 +20,7 @@
 #include "sweeps/cli/commands.hpp"
 #include "sweeps/cli/exit_codes.hpp"
 #include "sweeps/cli/json_output.hpp"
+#include "sweeps/cli/number_validators.hpp"
 #include "sweeps/cli/text_table.hpp"
 #include "sweeps/point_grid.hpp"
 #include "sweeps/progress_reporter.hpp"
@@ -71,11 +72,11 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
   cmd->add_option("spec", o->spec, "sweep spec (TOML)")->required();
   CLI::Option* db = cmd->add_option("--db", o->db, "SQLite results database (created if missing)");
   cmd->add_flag("--check", o->check, "validate the spec and print its size; run nothing, open no database");
-  cmd->add_option("--threads", o->threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", o->threads, "OpenMP threads, 1 to 1024; 0 (the default): OMP_NUM_THREADS or all cores")
+      ->check(CLI::Range(0, 1024));
   cmd->add_option("--shard", o->shard, "compute only the points with index % N == i (i/N)")->capture_default_str();
   cmd->add_option("--log-interval", o->log_interval, "seconds between progress lines when not on a terminal")
-      ->check(CLI::PositiveNumber)
+      ->check(finite_number(true))
       ->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress output");
   cmd->add_flag("--json", o->json, "print the run summary as JSON");
@@ -109,6 +110,7 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
       j["shard"] = o->shard;
       j["shard_points"] = s.shard_points;
       j["already_stored"] = s.already_stored;
+      j["stored_by_another_run"] = s.skipped_present;
       j["computed"] = s.computed;
       j["failed"] = s.failed;
       j["interrupted"] = s.interrupted;
@@ -121,11 +123,15 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
       out << j.dump(2) << "\n";
     } else {
       const std::int64_t stored = s.already_stored + s.computed;
-      out << fmt::format("sweep {} ({}): {} points{}; {} already stored, {} computed ({} failed) in {:.2f} s on {} "
+      out << fmt::format("sweep {} ({}): {} points{}; {} already stored{}, {} computed ({} failed) in {:.2f} s on {} "
                          "threads ({:.0f} points/s); storage {:.3f} s CPU ({} of wall)\n",
                          s.sweep, spec.scenario->name(), s.total_points,
                          shard_count > 1 ? fmt::format(", shard {} has {}", o->shard, s.shard_points) : "",
-                         s.already_stored, s.computed, s.failed, s.wall_seconds, s.threads,
+                         s.already_stored,
+                         s.skipped_present > 0
+                             ? fmt::format(" (and {} stored by another run while this one computed them)", s.skipped_present)
+                             : "",
+                         s.computed, s.failed, s.wall_seconds, s.threads,
                          s.wall_seconds > 0 ? static_cast<double>(s.computed) / s.wall_seconds : 0.0,
                          s.storage_cpu_seconds, percent(s.storage_cpu_seconds, s.wall_seconds));
       if (s.interrupted) {
@@ -273,8 +279,10 @@ void build_query_command(CLI::App& query, const CommandContext& context) {
   cmd->add_option("--db", o->db, "SQLite results database")->required();
   cmd->add_option("sql", o->sql, "SQL (SELECT ...; several statements allowed)")->required();
   cmd->add_option("--time-limit", o->time_limit, "stop the query after this many seconds (default: no limit)")
+      ->check(finite_number())
       ->check(CLI::Range(0.0, 1e9));
   cmd->add_option("--memory-limit", o->memory_limit_mb, "stop the query when SQLite needs more MiB (default: no limit)")
+      ->check(finite_number())
       ->check(CLI::Range(0.0, 1e9));
   cmd->add_option("--format", o->format, "table | csv | json")
       ->check(CLI::IsMember({"table", "csv", "json"}))

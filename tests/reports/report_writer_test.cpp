@@ -32,6 +32,15 @@ std::string read(const fs::path& path) {
   return s.str();
 }
 
+ReportOptions report_options(std::string database, std::string sweep, std::string directory, std::string gnuplot) {
+  ReportOptions options;
+  options.database = std::move(database);
+  options.sweep = std::move(sweep);
+  options.directory = std::move(directory);
+  options.gnuplot = std::move(gnuplot);
+  return options;
+}
+
 std::string spec_path(const std::string& name) {
   return std::string(CTRLSWEEP_SOURCE_DIR) + "/sweeps/specs/" + name + ".toml";
 }
@@ -113,7 +122,7 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
 }
 
 TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
-  ReportOptions options{db_, "", (dir_ / "report").string(), ""};
+  ReportOptions options = report_options(db_, "", (dir_ / "report").string(), "");
   const ReportSummary s = write_report(options);
   EXPECT_EQ(s.sweeps, 14);
   EXPECT_GT(s.figures, 15);
@@ -169,7 +178,7 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
 }
 
 TEST_F(ReportTest, WithoutGnuplotTablesRemainAndMissingFiguresAreExplained) {
-  ReportOptions options{db_, "pendubot-table1", (dir_ / "plain").string(), "none"};
+  ReportOptions options = report_options(db_, "pendubot-table1", (dir_ / "plain").string(), "none");
   const ReportSummary s = write_report(options);
   EXPECT_EQ(s.figures, 0);
   EXPECT_GT(s.figures_missing, 0);
@@ -177,7 +186,7 @@ TEST_F(ReportTest, WithoutGnuplotTablesRemainAndMissingFiguresAreExplained) {
   EXPECT_NE(html.find("not rendered: gnuplot is not installed"), std::string::npos);
   EXPECT_NE(html.find("<td>pendubot</td>"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir_ / "plain" / "figures" / "pendubot-table1-trace-u-linearization_mid.gp"));
-  EXPECT_THROW(write_report({db_, "no-such-sweep", (dir_ / "x").string(), "none"}), InputError);
+  EXPECT_THROW(write_report(report_options(db_, "no-such-sweep", (dir_ / "x").string(), "none")), InputError);
 }
 
 // A results file from anyone: a crafted sweep name is refused (it would have become a
@@ -196,13 +205,13 @@ TEST_F(ReportTest, CraftedFilesAreRefusedAndEveryLinkPointsToAWrittenFile) {
   for (const std::string& name : {std::string("a\nsystem(\"touch ") + (dir_ / "pwned").string() + "\")\n#",
                                   "../../" + victim.string(), std::string(".hidden")}) {
     rename_sweep(name);
-    EXPECT_THROW(write_report({crafted.string(), "", (dir_ / "crafted").string(), ""}), InputError) << name;
+    EXPECT_THROW(write_report(report_options(crafted.string(), "", (dir_ / "crafted").string(), "")), InputError) << name;
   }
   EXPECT_FALSE(fs::exists(dir_ / "pwned"));
   EXPECT_FALSE(fs::exists(victim.string() + ".csv"));
 
   rename_sweep(std::string(300, 'n'));
-  const ReportSummary s = write_report({crafted.string(), "", (dir_ / "long").string(), ""});
+  const ReportSummary s = write_report(report_options(crafted.string(), "", (dir_ / "long").string(), ""));
   const std::string html = read(s.html);
   const std::regex link("(?:href|Data: <code>|script: <code>)=?\"?((?:csv|figures)/[^\"<]+)");
   int links = 0;
@@ -216,7 +225,7 @@ TEST_F(ReportTest, CraftedFilesAreRefusedAndEveryLinkPointsToAWrittenFile) {
   const fs::path blocked = dir_ / "blocked";
   fs::create_directories(blocked / "index.html" / "x");
   try {
-    (void)write_report({crafted.string(), "", blocked.string(), "none"});
+    (void)write_report(report_options(crafted.string(), "", blocked.string(), "none"));
     FAIL() << "a failed write was not reported";
   } catch (const InputError&) {
     FAIL() << "a failed write is not bad input";
@@ -230,7 +239,7 @@ TEST_F(ReportTest, CraftedFilesAreRefusedAndEveryLinkPointsToAWrittenFile) {
 
 // A stop request ends the report between files: complete files only, no index.html.
 TEST_F(ReportTest, AStopRequestLeavesOnlyCompleteFiles) {
-  ReportOptions options{db_, "", (dir_ / "stopped").string(), "none"};
+  ReportOptions options = report_options(db_, "", (dir_ / "stopped").string(), "none");
   int polls = 0;
   options.stop_requested = [&polls] { return ++polls > 3; };
   EXPECT_THROW(write_report(options), ReportInterrupted);
@@ -242,7 +251,7 @@ TEST_F(ReportTest, AStopRequestLeavesOnlyCompleteFiles) {
 
 TEST_F(ReportTest, LoadsInHeadlessChromiumWithEveryFigureDrawn) {
   const fs::path out = dir_ / "browser";
-  const ReportSummary s = write_report({db_, "", out.string(), ""});
+  const ReportSummary s = write_report(report_options(db_, "", out.string(), ""));
   ASSERT_GT(s.figures, 0);
   const fs::path screenshot = fs::path(CTRLSWEEP_BINARY_DIR) / "report_screenshot.png";
   fs::remove(screenshot);

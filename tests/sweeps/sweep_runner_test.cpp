@@ -136,6 +136,56 @@ TEST(SweepRunner, StopRequestEndsCleanlyAndTheSameRunResumes) {
   EXPECT_EQ(snapshot(path, "v_disturbance"), snapshot(reference, "v_disturbance"));
 }
 
+// Which points are stored is read chunk by chunk (65,536 shard slots each), so a resumed
+// run across several chunks must skip exactly the stored ones; and a stop is honoured at
+// once even on a grid of billions of points (the loop used to visit every slot).
+TEST(SweepRunner, ResumeAcrossChunksComputesEveryPointOnceAndAStopIsImmediate) {
+  const SweepSpec spec = parse_sweep_spec(R"(
+[sweep]
+name = "many"
+scenario = "transient"
+methods = ["cra"]
+[grid]
+order = [3, 4, 5, 6, 7]
+tau = { logspace = [-1.0, 1.0, 30000] }
+)",
+                                          "many.toml");
+  const std::string path = temp_db("chunks");
+  std::atomic<bool> stop{false};
+  RunOptions options = quiet(2);
+  options.stop = &stop;
+  // Every third point stored first, in every chunk.
+  RunOptions third = options;
+  third.shard_index = 1;
+  third.shard_count = 3;
+  const RunSummary partial = run_sweep(spec, path, third);
+  EXPECT_EQ(partial.computed, 50000);
+  const RunSummary rest = run_sweep(spec, path, options);
+  EXPECT_EQ(rest.already_stored, 50000);
+  EXPECT_EQ(rest.computed, 100000);
+  EXPECT_EQ(rest.skipped_present, 0);
+  {
+    storage::Database db = storage::open_results_database_readonly(path);
+    EXPECT_EQ(db.scalar_int("SELECT count(*) FROM v_transient"), 150000);
+  }
+
+  const SweepSpec huge = parse_sweep_spec(R"(
+[sweep]
+name = "huge"
+scenario = "didf_ex1"
+methods = ["none"]
+[grid]
+w_d = { linspace = [50.0, 150.0, 100000] }
+l = { linspace = [0.5, 2.0, 40000] }
+)",
+                                          "huge.toml");
+  stop = true;
+  const RunSummary stopped = run_sweep(huge, temp_db("huge"), options);
+  EXPECT_TRUE(stopped.interrupted);
+  EXPECT_EQ(stopped.computed, 0);
+  EXPECT_EQ(stopped.total_points, 4'000'000'000);
+}
+
 TEST(SweepRunner, PointFailuresAreRecordedAndTheSweepGoesOn) {
   const std::string path = temp_db("failures");
   const SweepSpec spec = parse_sweep_spec(R"(

@@ -2,6 +2,13 @@
 // anything runs; a valid spec expands to the grid it describes.
 #include "sweeps/sweep_spec.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+
 #include <gtest/gtest.h>
 
 #include "sweeps/point_grid.hpp"
@@ -57,6 +64,9 @@ struct BadCase {
   std::string from, to, expected;  // expected: a prefix "spec.toml:LINE: key: ..." fragment
 };
 
+// Readable test names in ctest and in failure messages.
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.expected; }
+
 class MalformedSpec : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(MalformedSpec, NamesFileLineAndKey) {
@@ -96,7 +106,45 @@ INSTANTIATE_TEST_SUITE_P(
                 "kp = [-1, -2]\nkq = [-1]\nzip = [[\"kp\", \"kq\"]]",
                 "spec.toml:13: grid.zip: zipped axes must have equal lengths"},
         BadCase{"l = 1.0", "l = 1.0\ndesign = \"manual\"",
-                "spec.toml:5: sweep.methods: method = didf at grid point 3"}));
+                "spec.toml:5: sweep.methods: method = didf at grid point 3"},
+        // Hostile sizes and numbers: refused when the spec is read, not by bad_alloc later.
+        BadCase{"[50.0, 150.0, 3]", "[50.0, 150.0, 2000000]", "grid.w_d: linspace count 2000000 is larger than 1000000"},
+        BadCase{"[50.0, 150.0, 3]", "[50.0, 1e999, 3]", "spec.toml:11: TOML: Error while parsing floating-point"},
+        BadCase{"[50.0, 150.0, 3]", "[50.0, 1e12, 3]", "grid.w_d: w_d = 500000000025: must be <= 1000000 rad/s"},
+        BadCase{"w_d = { linspace = [50.0, 150.0, 3] }",
+                "w_d = { linspace = [50.0, 150.0, 100000] }\nrho = { linspace = [1.0, 40.0, 100000] }",
+                "the grid has more than 4294967296 points (2 methods x 100000 x 100000)"},
+        BadCase{"[grid]", "[solver]\nhorizon = 1e9\n[grid]", "solver.horizon: horizon = 1e+09: must be <= 1000000 s"},
+        BadCase{"name = \"ex1\"", "name = \"..\"", "spec.toml:3: sweep.name: \"..\": use letters"},
+        BadCase{"name = \"ex1\"", "name = \"a\\nb\"", "sweep.name: \"a\\nb\": use letters"}));
+
+// A spec must be a small regular file: a FIFO blocked, /dev/zero filled the memory, a
+// directory read as an empty spec ("[sweep] table is missing").
+TEST(SweepSpec, OnlySmallRegularFilesAreRead) {
+  const auto dir = std::filesystem::temp_directory_path() / ("ctrlsweep_spec_files_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string fifo = (dir / "fifo.toml").string();
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const std::string big = (dir / "big.toml").string();
+  std::ofstream(big) << kValid << "\n#" << std::string(kMaxSpecBytes, 'x') << "\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {dir.string(), "not a regular file (a directory)"},
+      {fifo, "not a regular file (a device, FIFO or socket)"},
+      {"/dev/zero", "not a regular file (a device, FIFO or socket)"},
+      {(dir / "missing.toml").string(), "no such spec file"},
+      {big, "larger than 1048576 bytes"},
+  };
+  for (const auto& [path, expected] : cases) {
+    try {
+      (void)load_sweep_spec(path);
+      ADD_FAILURE() << path << " was read";
+    } catch (const SpecError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
 
 TEST(SweepSpec, TransientAndPendubotSpecsParse) {
   const SweepSpec t = parse_sweep_spec(R"(

@@ -148,6 +148,11 @@ struct BadInput {
   std::string message;
 };
 
+// Readable test names in ctest and in failure messages.
+void PrintTo(const BadInput& b, std::ostream* os) {
+  for (const auto& a : b.args) *os << a << ' ';
+}
+
 class CliBadInput : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(CliBadInput, ExitsTwoWithAClearMessage) {
@@ -178,7 +183,18 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{{"simulate", "didf_ex1", "--set", "A_d=nan"}, "not finite"},
         BadInput{{"simulate", "didf_ex1", "--set", "method"}, "expected key=value"},
         BadInput{{"simulate", "nowhere"}, "unknown scenario 'nowhere'"},
-        BadInput{{}, "A subcommand is required"}));
+        BadInput{{}, "A subcommand is required"},
+        // Hostile numbers and files: bad input (exit 2), not a failure further in.
+        BadInput{{"design", "pendubot", "--reference", "inf"}, "'inf' is not a finite number"},
+        BadInput{{"design", "cra", "--order", "4", "--tau", "nan"}, "'nan' is not a finite number"},
+        BadInput{{"simulate", "didf_ex1", "--set", "w_d=90", "--set", "w_d=110"}, "--set w_d: given twice"},
+        BadInput{{"simulate", "didf_ex1", "--set", "w_d=1e308"}, "w_d = 1e308: must be <= 1000000"},
+        BadInput{{"simulate", "didf_ex1", "--set", "horizon=1e5", "--set", "w_d=1e5", "--set", "w0=1e5"},
+                 "at most 1e+07 are allowed: shorten the horizon"},
+        BadInput{{"simulate", "didf_ex1", "--set", "max_steps=1e300"}, "max_steps = 1e300: must be <= 1000000000"},
+        BadInput{{"run", "spec.toml", "--threads", "2147483647"}, "not in range 0 to 1024"},
+        BadInput{{"run", "spec.toml", "--log-interval", "nan"}, "'nan' is not a finite number"},
+        BadInput{{"run", "/dev/zero", "--check"}, "/dev/zero: not a regular file"}));
 
 // Only the command named on the line gets its option tree; the others must still be
 // listed by --help, and each one's own help must show its options.
