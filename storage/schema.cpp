@@ -200,8 +200,12 @@ DROP TABLE traces;
   return sql;
 }
 
+// Version 4: the process that runs a sweep (sweeps.owner_pid, with sweeps.host), so that
+// `status` can tell a sweep still running from one whose process was killed.
+std::string run_owner() { return "ALTER TABLE sweeps ADD COLUMN owner_pid INTEGER;\n"; }
+
 std::vector<Migration> migrations() {
-  return {{1, create_tables()}, {2, create_views()}, {3, one_row_per_point()}};
+  return {{1, create_tables()}, {2, create_views()}, {3, one_row_per_point()}, {4, run_owner()}};
 }
 
 int user_version(const Database& db) { return static_cast<int>(db.scalar_int("PRAGMA user_version")); }
@@ -275,12 +279,6 @@ void check_is_ours(const Database& db, int version) {
 void migrate_in_transaction(Database& db, int target, bool check = true) {
   int version = user_version(db);
   if (check) check_is_ours(db, version);
-  if (version == 0 && target > 0) {
-    // Large pages for a new file: a sweep appends wide rows, and every page is a write
-    // system call (twice, with the WAL checkpoint). Takes effect because nothing has
-    // been written yet.
-    db.execute("PRAGMA page_size = 65536");
-  }
   for (const Migration& m : migrations()) {
     if (m.version <= version || m.version > target) continue;
     db.execute(m.sql);
@@ -342,6 +340,11 @@ Database open_results_database(const std::string& path) {
     throw InputError(fmt::format("--db {}: not a regular file", path));
   }
   Database db(path, Database::Mode::kReadWriteCreate);
+  // Large pages for a new file: a sweep appends wide rows, and every page is a write
+  // system call (twice, with the WAL checkpoint). The pragma writes nothing: it applies
+  // when an empty file gets its first page, and must come before the transaction opens
+  // the file; an existing file keeps its page size.
+  db.execute("PRAGMA page_size = 65536");
   // Identify first, then touch: the file's version and tables are read, and a new file's
   // schema created, inside one write transaction (BEGIN IMMEDIATE waits for a concurrent
   // first run to finish creating it). Only a file found to be ours is switched to WAL.
@@ -356,6 +359,10 @@ Database open_results_database(const std::string& path) {
     throw;
   }
   use_write_ahead_log(db);
+  // SQLite's automatic checkpoint counts pages (1000 by default): with 64 KiB pages the
+  // WAL grew to ~64 MB before its first checkpoint. Checkpoint every ~4 MiB instead.
+  const std::int64_t page_size = db.scalar_int("PRAGMA page_size");
+  db.execute(fmt::format("PRAGMA wal_autocheckpoint = {}", std::max<std::int64_t>(16, (4 << 20) / std::max<std::int64_t>(page_size, 512))));
   db.execute("PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;");
   return db;
 }

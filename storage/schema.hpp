@@ -1,10 +1,11 @@
 #pragma once
 // The results database (SPEC 6): schema, migrations and connection set-up.
 //
-// Tables (all STRICT), schema version 3:
+// Tables (all STRICT), schema version 4:
 //   sweeps               one row per sweep name: spec text and hash, the base parameter
 //                        set (JSON: every parameter at its fixed or default value; null =
-//                        derived), engine version, host, threads, timing, status
+//                        derived), engine version, host, threads, timing, status, and
+//                        while a run is on, the process running it (host, owner_pid)
 //   results_disturbance  one row per stored point of the family, rowid = sweep_id * 2^32 +
 //   results_transient    point_index (the index in the sweep's grid, which the spec hash
 //   results_pendubot     pins down): stable key, point_method, the grid values
@@ -35,7 +36,7 @@
 
 namespace ctrlsweep::storage {
 
-inline constexpr int kSchemaVersion = 3;
+inline constexpr int kSchemaVersion = 4;
 
 // Read-write, created if missing; WAL, synchronous = NORMAL, foreign keys on, busy
 // timeout; migrated to kSchemaVersion. Throws InputError, with the file unchanged, for a

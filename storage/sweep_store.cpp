@@ -41,21 +41,22 @@ std::int64_t register_sweep(Database& db, const SweepDefinition& d, const RunCon
     }
     Statement update = db.prepare(
         "UPDATE sweeps SET status = 'running', host = ?, threads = ?, started_at = ?, updated_at = ?, "
-        "spec_text = ?, spec_path = ?, description = ? WHERE id = ?");
+        "spec_text = ?, spec_path = ?, description = ?, owner_pid = ? WHERE id = ?");
     const std::string now = utc_now();
     update.bind(1, context.host).bind(2, context.threads).bind(3, now).bind(4, now);
-    update.bind(5, d.spec_text).bind(6, d.spec_path).bind(7, d.description).bind(8, id);
+    update.bind(5, d.spec_text).bind(6, d.spec_path).bind(7, d.description).bind(8, context.process_id).bind(9, id);
     update.run();
   } else {
     Statement insert = db.prepare(
         "INSERT INTO sweeps (name, scenario, family, description, spec_path, spec_text, spec_hash, "
         "base_params, grid, engine_version, total_points, host, threads, created_at, started_at, "
-        "updated_at, status) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,'running')");
+        "updated_at, owner_pid, status) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,'running')");
     const std::string now = utc_now();
     insert.bind(1, d.name).bind(2, d.scenario).bind(3, d.family).bind(4, d.description);
     insert.bind(5, d.spec_path).bind(6, d.spec_text).bind(7, d.spec_hash).bind(8, d.base_params);
     insert.bind(9, d.grid).bind(10, d.engine_version).bind(11, d.total_points);
     insert.bind(12, context.host).bind(13, context.threads).bind(14, now).bind(15, now).bind(16, now);
+    insert.bind(17, context.process_id);
     insert.run();
     id = db.last_insert_rowid();
   }
@@ -108,7 +109,7 @@ void end_sweep_run(Database& db, std::int64_t sweep_id, double elapsed_seconds,
   Transaction transaction(db);
   const std::string stored = stored_point_count(sweep_id);
   Statement s = db.prepare(fmt::format(
-      "UPDATE sweeps SET elapsed_seconds = ?1, updated_at = ?2, "
+      "UPDATE sweeps SET elapsed_seconds = ?1, updated_at = ?2, owner_pid = NULL, "
       "status = CASE WHEN {0} >= total_points THEN 'finished' ELSE ?4 END, "
       "finished_at = CASE WHEN {0} >= total_points THEN ?2 ELSE finished_at END WHERE id = ?3",
       stored));
@@ -127,7 +128,8 @@ std::vector<SweepProgress> sweep_progress(const Database& db) {
   Statement s = db.prepare(fmt::format(
       "SELECT s.id, s.name, s.scenario, s.family, s.status, s.host, s.created_at, coalesce(s.updated_at, ''), "
       "coalesce(s.finished_at, ''), s.total_points, coalesce(c.ok, 0), coalesce(c.failed, 0), s.threads, "
-      "s.elapsed_seconds FROM sweeps AS s LEFT JOIN ({}) AS c ON c.sweep_id = s.id ORDER BY s.id",
+      "s.elapsed_seconds, coalesce(s.owner_pid, 0) FROM sweeps AS s LEFT JOIN ({}) AS c ON c.sweep_id = s.id "
+      "ORDER BY s.id",
       counts));
   std::vector<SweepProgress> all;
   while (s.step()) {
@@ -146,6 +148,7 @@ std::vector<SweepProgress> sweep_progress(const Database& db) {
     p.failed = s.column_int(11);
     p.threads = static_cast<int>(s.column_int(12));
     p.elapsed_seconds = s.column_double(13);
+    p.owner_pid = s.column_int(14);
     all.push_back(p);
   }
   return all;

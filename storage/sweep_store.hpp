@@ -28,6 +28,7 @@ struct SweepDefinition {
 struct RunContext {
   std::string host;
   int threads = 1;
+  std::int64_t process_id = 0;  // of the run, recorded while it runs (0: not recorded)
 };
 
 // Inserts the sweep, or returns the id of the existing sweep of that name when it has the
@@ -57,6 +58,7 @@ struct SweepProgress {
   std::int64_t total = 0, ok = 0, failed = 0;
   int threads = 0;
   double elapsed_seconds = 0.0;
+  std::int64_t owner_pid = 0;  // the running process (with host) while status is running; 0 when none
   std::int64_t pending() const { return total - ok - failed; }
   double rate() const { return elapsed_seconds > 0 ? static_cast<double>(ok + failed) / elapsed_seconds : 0.0; }
 };

@@ -6,6 +6,7 @@ add_library(ctrlsweep_sweeps
   sweep_identity.cpp
   progress_reporter.cpp
   stop_signal.cpp
+  run_owner.cpp
   sweep_runner.cpp
 )
 target_include_directories(ctrlsweep_sweeps PUBLIC ${PROJECT_SOURCE_DIR})

@@ -16,18 +16,13 @@
 #include "storage/sweep_store.hpp"
 #include "sweeps/point_grid.hpp"
 #include "sweeps/progress_reporter.hpp"
+#include "sweeps/run_owner.hpp"
 #include "sweeps/sweep_identity.hpp"
 
 namespace ctrlsweep {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string host_name() {
-  char buffer[256] = {};
-  if (gethostname(buffer, sizeof buffer - 1) != 0) return "unknown";
-  return buffer;
-}
 
 // Evaluates one point; every failure becomes a recorded status.
 storage::StoredPoint evaluate_point(const Scenario& scenario, const GridPoint& point, ScenarioWorkspace& workspace,
@@ -86,7 +81,7 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
     definition.grid = grid_json(spec);
     definition.engine_version = std::string(kEngineVersion);
     definition.total_points = grid.size();
-    sweep_id = storage::register_sweep(*db, definition, {host_name(), summary.threads});
+    sweep_id = storage::register_sweep(*db, definition, {host_name(), summary.threads, static_cast<std::int64_t>(getpid())});
     elapsed_before = storage::sweep_elapsed_seconds(*db, sweep_id);
   }
 

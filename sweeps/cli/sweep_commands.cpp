@@ -24,6 +24,7 @@
 #include "sweeps/cli/text_table.hpp"
 #include "sweeps/point_grid.hpp"
 #include "sweeps/progress_reporter.hpp"
+#include "sweeps/run_owner.hpp"
 #include "sweeps/stop_signal.hpp"
 #include "sweeps/sweep_runner.hpp"
 #include "sweeps/sweep_spec.hpp"
@@ -159,7 +160,7 @@ void build_status_command(CLI::App& status, const CommandContext& context) {
     if (o->json) {
       Json list = Json::array();
       for (const auto& p : all) {
-        list.push_back({{"sweep", p.name}, {"scenario", p.scenario}, {"family", p.family}, {"status", p.status},
+        list.push_back({{"sweep", p.name}, {"scenario", p.scenario}, {"family", p.family}, {"status", displayed_status(p)},
                         {"total", p.total}, {"done", p.ok}, {"failed", p.failed}, {"pending", p.pending()},
                         {"elapsed_seconds", p.elapsed_seconds}, {"rate", p.rate()}, {"threads", p.threads},
                         {"host", p.host}, {"created_at", p.created_at}, {"updated_at", p.updated_at},
@@ -175,7 +176,7 @@ void build_status_command(CLI::App& status, const CommandContext& context) {
     TextTable table({"sweep", "scenario", "status", "done", "failed", "pending", "total", "elapsed", "rate (pt/s)",
                      "updated (UTC)"});
     for (const auto& p : all) {
-      table.add_row({p.name, p.scenario, p.status, std::to_string(p.ok), std::to_string(p.failed),
+      table.add_row({p.name, p.scenario, displayed_status(p), std::to_string(p.ok), std::to_string(p.failed),
                      std::to_string(p.pending()), std::to_string(p.total), format_duration(p.elapsed_seconds),
                      format_number(p.rate(), 4), p.updated_at});
     }

@@ -37,6 +37,9 @@ TEST(Schema, NewDatabaseIsWalStrictAndCurrent) {
   EXPECT_EQ(db.scalar_int("PRAGMA user_version"), kSchemaVersion);
   EXPECT_EQ(db.scalar_text("PRAGMA journal_mode").value_or(""), "wal");
   EXPECT_EQ(db.scalar_int("PRAGMA foreign_keys"), 1);
+  // 64 KiB pages, a checkpoint every 4 MiB of WAL (not SQLite's default 1000 pages = 64 MB).
+  EXPECT_EQ(db.scalar_int("PRAGMA page_size"), 65536);
+  EXPECT_EQ(db.scalar_int("PRAGMA wal_autocheckpoint"), 64);
   Statement tables = db.prepare("SELECT name, strict FROM pragma_table_list WHERE schema = 'main' AND type = 'table' "
                                 "AND name NOT LIKE 'sqlite_%'");
   int count = 0;

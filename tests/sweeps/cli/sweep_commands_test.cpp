@@ -120,6 +120,11 @@ TEST_F(SweepCommands, KilledAndInterruptedSweepsResumeToTheUninterruptedResult) 
     waitpid(child, &status, 0);
     if (sig == SIGKILL) {
       EXPECT_TRUE(WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 0));
+      // Its status stays "running" in the file; status sees the process is gone.
+      if (WIFSIGNALED(status)) {
+        const Output after_kill = shell(ctrlsweep("status --db " + db + " --json"));
+        EXPECT_NE(after_kill.text.find("\"status\": \"stale\""), std::string::npos) << after_kill.text;
+      }
     } else if (WIFEXITED(status)) {
       EXPECT_TRUE(WEXITSTATUS(status) == 130 || WEXITSTATUS(status) == 0) << WEXITSTATUS(status);
     }
