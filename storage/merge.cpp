@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include <sqlite3.h>
+
 #include <fmt/format.h>
 
 #include "engine/input_error.hpp"
@@ -11,9 +13,10 @@
 
 namespace ctrlsweep::storage {
 
-MergeSummary merge_databases(Database& out, const std::vector<std::string>& shard_paths) {
-  MergeSummary summary;
-  for (const std::string& path : shard_paths) {
+namespace {
+
+void merge_one(Database& out, const std::string& path, MergeSummary& summary) {
+  {
     {  // validates the shard (exists, ours, current schema) before attaching it
       const Database check = open_results_database_readonly(path);
       (void)check;
@@ -127,6 +130,39 @@ MergeSummary merge_databases(Database& out, const std::vector<std::string>& shar
       summary.points_already_present += offered - added;
     }
     transaction.commit();
+  }
+}
+
+}  // namespace
+
+MergeSummary merge_databases(Database& out, const std::vector<std::string>& shard_paths,
+                             const std::atomic<bool>* stop) {
+  MergeSummary summary;
+  // SQLite calls this every few thousand virtual-machine steps; non-zero interrupts the
+  // statement, and the shard's transaction rolls back.
+  const auto stop_requested = [](void* flag) {
+    return static_cast<const std::atomic<bool>*>(flag)->load(std::memory_order_relaxed) ? 1 : 0;
+  };
+  if (stop != nullptr) sqlite3_progress_handler(out.handle(), 1000, stop_requested, const_cast<std::atomic<bool>*>(stop));
+  struct ClearHandler {
+    sqlite3* db;
+    ~ClearHandler() { sqlite3_progress_handler(db, 0, nullptr, nullptr); }
+  } clear_handler{out.handle()};
+  std::size_t merged = 0;
+  for (const std::string& path : shard_paths) {
+    if (stop != nullptr && stop->load()) {
+      throw MergeInterrupted(fmt::format("merge interrupted: {} of {} shard(s) merged", merged, shard_paths.size()));
+    }
+    try {
+      merge_one(out, path, summary);
+    } catch (const StorageError& e) {
+      if ((e.code() & 0xff) == SQLITE_INTERRUPT) {
+        throw MergeInterrupted(fmt::format("merge interrupted: {} of {} shard(s) merged, {} rolled back", merged,
+                                           shard_paths.size(), path));
+      }
+      throw;
+    }
+    ++merged;
   }
   return summary;
 }

@@ -5,6 +5,8 @@
 // output is left as it was). Points already in the output are kept, never replaced, so
 // merging is idempotent and shards may overlap.
 
+#include <atomic>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,7 +20,17 @@ struct MergeSummary {
   long long points_already_present = 0;
 };
 
-// Each shard in its own transaction: a failure leaves the earlier shards merged.
-MergeSummary merge_databases(Database& out, const std::vector<std::string>& shard_paths);
+// A merge stopped by its stop flag: the shard being merged was rolled back, the ones
+// before it are merged (`ctrlsweep merge` exits 130; the same command finishes the job).
+class MergeInterrupted : public std::runtime_error {
+ public:
+  explicit MergeInterrupted(const std::string& message) : std::runtime_error(message) {}
+};
+
+// Each shard in its own transaction: a failure leaves the earlier shards merged. `stop`
+// (may be null) is polled while SQLite works; once true the merge throws
+// MergeInterrupted.
+MergeSummary merge_databases(Database& out, const std::vector<std::string>& shard_paths,
+                             const std::atomic<bool>* stop = nullptr);
 
 }  // namespace ctrlsweep::storage

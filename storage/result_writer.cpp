@@ -72,10 +72,18 @@ ResultWriter::~ResultWriter() {
 void ResultWriter::push(std::vector<StoredPoint>&& points, int producer) {
   if (points.empty()) return;
   std::unique_lock lock(mutex_);
+  std::int64_t rows = 0;
+  for (const StoredPoint& p : points) {
+    ++rows;
+    for (const auto& sample : p.outcome.trace.samples) rows += static_cast<std::int64_t>(sample.size()) - 1;
+  }
   not_full_.wait(lock, [this] {
-    return static_cast<int>(queue_.size()) < options_.queue_batches || failed_.load();
+    const bool room = static_cast<int>(queue_.size()) < options_.queue_batches &&
+                      (queue_.empty() || queued_rows_ < options_.queue_rows);
+    return room || failed_.load();
   });
   if (failed_.load()) return;  // close() reports the error
+  queued_rows_ += rows;
   queue_.push_back(Batch{producer, std::move(points)});
   not_empty_.notify_one();
 }
@@ -167,6 +175,7 @@ void ResultWriter::loop() {
         std::unique_lock lock(mutex_);
         not_empty_.wait_for(lock, std::chrono::milliseconds(100), [this] { return !queue_.empty() || closing_; });
         work.swap(queue_);
+        queued_rows_ = 0;
         closing = closing_;
       }
       not_full_.notify_all();

@@ -40,6 +40,9 @@ struct ResultWriterOptions {
   int batch_rows = 4096;
   double batch_seconds = 0.5;
   int queue_batches = 64;  // bound on the queue, in pushed batches
+  // Bound on the queue in rows (a point plus its trace samples): what a stop waits for
+  // the writer to commit stays a fraction of a second even for trace-heavy sweeps.
+  std::int64_t queue_rows = 100'000;
   int producers = 1;       // threads that push (see push())
   double elapsed_before = 0.0;  // the sweep's elapsed time from earlier runs
   std::function<void()> tick;   // called from the writer thread about every 0.1 s
@@ -90,6 +93,7 @@ class ResultWriter {
   std::mutex mutex_;
   std::condition_variable not_empty_, not_full_;
   std::deque<Batch> queue_;
+  std::int64_t queued_rows_ = 0;
   std::vector<std::vector<std::vector<StoredPoint>>> spent_;  // per producer, stored batches
   bool closing_ = false;
 

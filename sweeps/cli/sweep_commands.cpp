@@ -311,10 +311,22 @@ void build_merge_command(CLI::App& merge, const CommandContext& context) {
   CLI::App* cmd = &merge;
   cmd->add_option("--out", o->out_path, "output database (created if missing)")->required();
   cmd->add_option("shards", o->shards, "shard databases")->required();
-  cmd->callback([o, &out] {
+  std::ostream& err = context.err;
+  int& exit_code = context.exit_code;
+  cmd->callback([o, &out, &err, &exit_code] {
     for (const auto& shard : o->shards) (void)storage::open_results_database_readonly(shard);
     storage::Database db = storage::open_results_database(o->out_path);
-    const storage::MergeSummary s = storage::merge_databases(db, o->shards);
+    // SIGINT/SIGTERM roll back the shard being merged and stop: exit 130, the same
+    // command finishes the merge.
+    const StopSignal stop;
+    storage::MergeSummary s;
+    try {
+      s = storage::merge_databases(db, o->shards, &stop.flag());
+    } catch (const storage::MergeInterrupted& e) {
+      err << "ctrlsweep: " << e.what() << "; run the same command to finish\n";
+      exit_code = kExitInterrupted;
+      return;
+    }
     out << fmt::format("merged {} database(s) into {}: {} new sweep(s), {} points added, {} already present\n",
                        o->shards.size(), o->out_path, s.sweeps_created, s.points_added, s.points_already_present);
   });

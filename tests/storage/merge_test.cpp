@@ -76,5 +76,20 @@ TEST(Merge, AShardWithAViewOfItsOwnIsRefusedBeforeAnythingIsCopied) {
   fs::remove_all(dir);
 }
 
+TEST(Merge, AStopRequestEndsTheMergeWithNothingHalfCopied) {
+  const fs::path dir = fs::temp_directory_path() / "ctrlsweep_test_merge_stop";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  make_results_file(dir / "a.db", "a");
+  make_results_file(dir / "b.db", "b");
+  Database out = open_results_database((dir / "out.db").string());
+  const std::atomic<bool> stop{true};
+  EXPECT_THROW(merge_databases(out, {(dir / "a.db").string(), (dir / "b.db").string()}, &stop), MergeInterrupted);
+  EXPECT_EQ(out.scalar_int("SELECT count(*) FROM sweeps"), 0);
+  const std::atomic<bool> go{false};
+  EXPECT_EQ(merge_databases(out, {(dir / "a.db").string(), (dir / "b.db").string()}, &go).sweeps_created, 2);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace ctrlsweep::storage
