@@ -32,15 +32,20 @@ void make_results_file(const fs::path& path, const std::string& sweep) {
   db.execute("PRAGMA wal_checkpoint(TRUNCATE)");
 }
 
+fs::path fresh_directory(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
 std::string bytes_of(const fs::path& path) {
   std::ifstream f(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
 
 TEST(Merge, ShardPathsWithUriCharactersMergeThatVeryFile) {
-  const fs::path dir = fs::temp_directory_path() / "ctrlsweep_test_merge_uri";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_directory("ctrlsweep_test_merge_uri");
   // Decoy files that an unencoded "file:" URI would have opened instead.
   make_results_file(dir / "xA.db", "decoy-a");
   make_results_file(dir / "y", "decoy-y");
@@ -57,9 +62,7 @@ TEST(Merge, ShardPathsWithUriCharactersMergeThatVeryFile) {
 }
 
 TEST(Merge, AShardWithAViewOfItsOwnIsRefusedBeforeAnythingIsCopied) {
-  const fs::path dir = fs::temp_directory_path() / "ctrlsweep_test_merge_view";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_directory("ctrlsweep_test_merge_view");
   make_results_file(dir / "shard.db", "crafted");
   {
     Database db((dir / "shard.db").string(), Database::Mode::kReadWrite);
@@ -77,9 +80,7 @@ TEST(Merge, AShardWithAViewOfItsOwnIsRefusedBeforeAnythingIsCopied) {
 }
 
 TEST(Merge, AStopRequestEndsTheMergeWithNothingHalfCopied) {
-  const fs::path dir = fs::temp_directory_path() / "ctrlsweep_test_merge_stop";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_directory("ctrlsweep_test_merge_stop");
   make_results_file(dir / "a.db", "a");
   make_results_file(dir / "b.db", "b");
   Database out = open_results_database((dir / "out.db").string());
