@@ -11,3 +11,6 @@ target_compile_definitions(sweep_commands_test PRIVATE CTRLSWEEP_BINARY="$<TARGE
 foreach(name IN ITEMS sweep_spec sweep_runner progress_reporter)
   ctrlsweep_add_test(NAME ${name}_test SOURCES ${name}_test.cpp LIBS ctrlsweep_sweeps LABELS sweeps)
 endforeach()
+
+ctrlsweep_add_test(NAME sweep_spec_mutation_test SOURCES sweep_spec_mutation_test.cpp LIBS ctrlsweep_sweeps LABELS sweeps)
+target_compile_definitions(sweep_spec_mutation_test PRIVATE CTRLSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
