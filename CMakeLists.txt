@@ -9,6 +9,19 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(CTRLSWEEP_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(CTRLSWEEP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CTRLSWEEP_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(CTRLSWEEP_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(CTRLSWEEP_SANITIZE)
+  # AddressSanitizer plus UndefinedBehaviorSanitizer's arithmetic, conversion and
+  # control-flow checks (float-to-integer overflow included), every report fatal. The
+  # pointer checks of -fsanitize=undefined (alignment, null, object-size, vptr) are left
+  # to AddressSanitizer: with them an Eigen-heavy file took 2.5 minutes to compile.
+  set(CTRLSWEEP_UB_CHECKS "signed-integer-overflow,float-cast-overflow,integer-divide-by-zero,shift,bounds,bool,enum,return,unreachable,vla-bound,builtin")
+  set(CTRLSWEEP_SANITIZER_FLAGS -fsanitize=address,${CTRLSWEEP_UB_CHECKS}
+      -fno-sanitize-recover=${CTRLSWEEP_UB_CHECKS} -fno-omit-frame-pointer)
+  add_compile_options(${CTRLSWEEP_SANITIZER_FLAGS})
+  add_link_options(${CTRLSWEEP_SANITIZER_FLAGS})
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)

@@ -34,7 +34,7 @@ ctrlsweep_set_warnings(ctrlsweep_cli)
 add_executable(ctrlsweep cli/main.cpp)
 target_link_libraries(ctrlsweep PRIVATE ctrlsweep_cli)
 # Start-up: no shared C++ runtime to load and relocate (see cmake/ctrlsweep_dependencies.cmake).
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CTRLSWEEP_SANITIZE)  # the sanitizer runtimes need the shared ones
   target_link_options(ctrlsweep PRIVATE -static-libstdc++ -static-libgcc)
 endif()
 ctrlsweep_set_warnings(ctrlsweep)

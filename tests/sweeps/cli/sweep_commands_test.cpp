@@ -152,6 +152,22 @@ TEST_F(SweepCommands, KilledAndInterruptedSweepsResumeToTheUninterruptedResult) 
   EXPECT_EQ(shell(ctrlsweep("run " + spec + " --db " + a + " --shard 2/2")).code, 2);
 }
 
+// Two first runs of one spec into one new file (14 of 20 used to fail with "table sweeps
+// already exists" or "database is locked"): both exit 0, one result per point.
+TEST_F(SweepCommands, TwoConcurrentFirstRunsBothSucceedWithOneResultPerPoint) {
+  const std::string spec = write("spec.toml", kSpec);
+  for (int trial = 0; trial < 5; ++trial) {
+    const std::string db = path("race" + std::to_string(trial) + ".db");
+    const std::string run = ctrlsweep("run " + spec + " --db " + db + " --quiet --threads 1 --shard 0/40");
+    const Output both = shell("(" + run + " & p1=$!; " + run + " & p2=$!; wait $p1; a=$?; wait $p2; b=$?; " +
+                              "echo \"exits $a $b\")");
+    EXPECT_NE(both.text.find("exits 0 0"), std::string::npos) << both.text;
+    const Output counts = shell(ctrlsweep("query --db " + db + " --format csv \"SELECT count(*), count(DISTINCT "
+                                          "point_index) FROM points\""));
+    EXPECT_EQ(counts.text, "count(*),count(DISTINCT point_index)\n6,6\n") << both.text;
+  }
+}
+
 TEST_F(SweepCommands, QueryRefusesWritesAndFormatsResults) {
   const std::string spec = write("spec.toml", kSpec);
   const std::string db = path("r.db");
