@@ -27,12 +27,15 @@ const std::string& database() {
 void BM_Report100k(benchmark::State& state) {
   const std::string db = database();
   const fs::path out = fs::temp_directory_path() / "ctrlsweep_bench_report";
+  reports::ReportOptions options;
+  options.database = db;
+  options.directory = out.string();
   int figures = 0;
   for (auto _ : state) {
     state.PauseTiming();
     fs::remove_all(out);
     state.ResumeTiming();
-    const reports::ReportSummary s = reports::write_report({db, "", out.string(), ""});
+    const reports::ReportSummary s = reports::write_report(options);
     figures = s.figures;
   }
   state.counters["figures"] = figures;

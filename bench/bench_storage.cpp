@@ -49,7 +49,7 @@ void BM_ResultWriter(benchmark::State& state) {
     for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(path + ext);
     Database db = open_results_database(path);
     SweepDefinition d{"bench", "transient", "transient", "", "", "", "h", "{}", "{}", "1", count};
-    const std::int64_t id = register_sweep(db, d, {"host", 1});
+    const std::int64_t id = register_sweep(db, d, {"host", 1, 0});
     std::vector<StoredPoint> copy = points;
     state.ResumeTiming();
     ResultWriter writer(std::move(db), id, Family::kTransient, find_scenario("transient").result_columns(), {});
@@ -93,7 +93,7 @@ void BM_RawInsertFloor(benchmark::State& state) {
     {
       Database db = open_results_database(path);  // the schema, WAL, synchronous = NORMAL
       SweepDefinition d{"bench", "transient", "transient", "", "", "", "h", "{}", "{}", "1", count};
-      id = register_sweep(db, d, {"host", 1});
+      id = register_sweep(db, d, {"host", 1, 0});
     }
     sqlite3* raw = nullptr;
     sqlite3_open(path.c_str(), &raw);

@@ -28,7 +28,7 @@ void make_results_file(const fs::path& path, const std::string& sweep) {
   d.grid = "{}";
   d.engine_version = "2";
   d.total_points = 3;
-  (void)register_sweep(db, d, RunContext{"host", 1});
+  (void)register_sweep(db, d, RunContext{"host", 1, 0});
   db.execute("PRAGMA wal_checkpoint(TRUNCATE)");
 }
 
