@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <toml++/toml.h>
+#include "sweeps/toml.hpp"
 
 #include "storage/sweep_name.hpp"
 #include "sweeps/point_grid.hpp"
@@ -294,10 +294,63 @@ TracePolicy parse_traces(const Context& ctx, const toml::table& table) {
   return policy;
 }
 
+// What TOML allows outside strings and comments is ASCII, and it allows no control
+// character but tab and line breaks (LF, CRLF) anywhere. Checked before toml++ sees the
+// text: version 3.3 of its parser reaches __builtin_unreachable() on some non-ASCII
+// characters between tokens (U+01B5 where a key may start) and asserts on some
+// malformed headers, instead of reporting an error.
+void reject_characters_toml_forbids(const Context& ctx, std::string_view text) {
+  enum class In { kCode, kComment, kBasic, kLiteral, kMultiBasic, kMultiLiteral };
+  In in = In::kCode;
+  int line = 1;
+  const auto starts = [&](std::size_t i, std::string_view what) { return text.substr(i, what.size()) == what; };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    const bool crlf = c == '\r' && i + 1 < text.size() && text[i + 1] == '\n';
+    if ((c < 0x20 && c != '\t' && c != '\n' && !crlf) || c == 0x7F) {
+      ctx.fail(line, "TOML", fmt::format("control character U+{:04X} (only tab and line breaks are allowed)", c));
+    }
+    if (c == '\n') {
+      ++line;
+      if (in == In::kComment || in == In::kBasic || in == In::kLiteral) in = In::kCode;  // (an unterminated string is toml++'s to report)
+      continue;
+    }
+    switch (in) {
+      case In::kCode:
+        if (c >= 0x80) {
+          ctx.fail(line, "TOML", "a non-ASCII character outside a string or comment (keys and values are ASCII)");
+        }
+        if (c == '#') in = In::kComment;
+        else if (starts(i, "\"\"\"")) in = In::kMultiBasic, i += 2;
+        else if (starts(i, "'''")) in = In::kMultiLiteral, i += 2;
+        else if (c == '"') in = In::kBasic;
+        else if (c == '\'') in = In::kLiteral;
+        break;
+      case In::kBasic:
+        if (c == '\\') ++i;  // an escape: the next character is part of it
+        else if (c == '"') in = In::kCode;
+        break;
+      case In::kMultiBasic:
+        if (c == '\\') ++i;
+        else if (starts(i, "\"\"\"")) in = In::kCode, i += 2;
+        break;
+      case In::kLiteral:
+        if (c == '\'') in = In::kCode;
+        break;
+      case In::kMultiLiteral:
+        if (starts(i, "'''")) in = In::kCode, i += 2;
+        break;
+      case In::kComment:
+        break;
+    }
+  }
+}
+
 }  // namespace
 
 SweepSpec parse_sweep_spec(const std::string& text, const std::string& path) {
   const Context ctx(path);
+  reject_characters_toml_forbids(ctx, text);
   toml::table root;
   try {
     root = toml::parse(text, path);

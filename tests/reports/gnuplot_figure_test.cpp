@@ -40,7 +40,9 @@ TEST(GnuplotFigure, TextFromAResultsFileCannotRunCommands) {
   // Every text stays on its own command line: no line of the script starts with system.
   std::istringstream lines(script);
   for (std::string line; std::getline(lines, line);) EXPECT_NE(line.rfind("system", 0), 0u) << line;
-  if (!find_gnuplot().empty()) EXPECT_FALSE(r.svg.empty()) << r.reason;
+  if (!find_gnuplot().empty()) {
+    EXPECT_FALSE(r.svg.empty()) << r.reason;
+  }
   fs::remove_all(dir);
 }
 

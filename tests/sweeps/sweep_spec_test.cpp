@@ -116,7 +116,19 @@ INSTANTIATE_TEST_SUITE_P(
                 "the grid has more than 4294967296 points (2 methods x 100000 x 100000)"},
         BadCase{"[grid]", "[solver]\nhorizon = 1e9\n[grid]", "solver.horizon: horizon = 1e+09: must be <= 1000000 s"},
         BadCase{"name = \"ex1\"", "name = \"..\"", "spec.toml:3: sweep.name: \"..\": use letters"},
-        BadCase{"name = \"ex1\"", "name = \"a\\nb\"", "sweep.name: \"a\\nb\": use letters"}));
+        BadCase{"name = \"ex1\"", "name = \"a\\nb\"", "sweep.name: \"a\\nb\": use letters"},
+        // Inputs on which toml++ 3.3 asserts or reaches __builtin_unreachable (found by the
+        // mutation fuzzer under the sanitizers): refused before toml++ sees them.
+        BadCase{"[grid]", "[\rgrid]", "spec.toml:10: TOML: control character U+000D"},
+        BadCase{"l = 1.0", "\xc6\xb5 = 5.0", "spec.toml:8: TOML: a non-ASCII character outside a string or comment"},
+        BadCase{"[grid]", "[{grid]", "spec.toml:10: TOML:"}));
+
+TEST(SweepSpec, NonAsciiTextInStringsAndCommentsIsFine) {
+  EXPECT_EQ(error_of(edited("l = 1.0", "l = 1.0  # \xce\xb8 in rad, \"quoted\" 'too'")), "(no error)");
+  EXPECT_EQ(error_of(edited("name = \"ex1\"", "name = \"ex1\"\ndescription = \"\xce\xb8 \\\" # \xc6\xb5\"")),
+            "(no error)");
+  EXPECT_EQ(error_of(edited("name = \"ex1\"", "name = \"ex1\"\ndescription = '''\n\xc6\xb5\n'''")), "(no error)");
+}
 
 // A spec must be a small regular file: a FIFO blocked, /dev/zero filled the memory, a
 // directory read as an empty spec ("[sweep] table is missing").
