@@ -15,12 +15,20 @@ namespace ctrlsweep::storage {
 
 namespace {
 
+void require_valid_names(const Database& shard, const std::string& path) {
+  Statement sweeps = shard.prepare("SELECT id, name FROM sweeps ORDER BY id");
+  while (sweeps.step()) {
+    const std::string name = sweeps.column_text(1);
+    if (!is_valid_sweep_name(name)) {
+      throw InputError(fmt::format("merge: sweep {} in {} has the name {:?}, which no spec can give ({})",
+                                   sweeps.column_int(0), path, name.substr(0, 80), sweep_name_rule()));
+    }
+  }
+}
+
 void merge_one(Database& out, const std::string& path, MergeSummary& summary) {
   {
-    {  // validates the shard (exists, ours, current schema) before attaching it
-      const Database check = open_results_database_readonly(path);
-      (void)check;
-    }
+    check_mergeable_shard(path);
     if (std::filesystem::equivalent(path, out.path())) {
       throw InputError(fmt::format("merge: '{}' is the output database itself", path));
     }
@@ -46,12 +54,6 @@ void merge_one(Database& out, const std::string& path, MergeSummary& summary) {
       Statement sweeps = out.prepare("SELECT id, name, spec_hash, engine_version FROM shard.sweeps ORDER BY id");
       while (sweeps.step()) {
         shard_sweeps.push_back({sweeps.column_int(0), sweeps.column_text(1), sweeps.column_text(2), sweeps.column_text(3)});
-      }
-    }
-    for (const ShardSweep& shard_sweep : shard_sweeps) {  // all checked before any is copied
-      if (!is_valid_sweep_name(shard_sweep.name)) {
-        throw InputError(fmt::format("merge: sweep {} in {} has the name {:?}, which no spec can give ({})",
-                                     shard_sweep.id, path, shard_sweep.name.substr(0, 80), sweep_name_rule()));
       }
     }
     for (const ShardSweep& shard_sweep : shard_sweeps) {
@@ -134,6 +136,13 @@ void merge_one(Database& out, const std::string& path, MergeSummary& summary) {
 }
 
 }  // namespace
+
+void check_mergeable_shard(const std::string& shard_path) {
+  // The file is ours (current schema, nothing added), and every name in it is one a spec
+  // could give: names become file names and figure text wherever the merged file goes.
+  const Database shard = open_results_database_readonly(shard_path);
+  require_valid_names(shard, shard_path);
+}
 
 MergeSummary merge_databases(Database& out, const std::vector<std::string>& shard_paths,
                              const std::atomic<bool>* stop) {

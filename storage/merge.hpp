@@ -27,6 +27,11 @@ class MergeInterrupted : public std::runtime_error {
   explicit MergeInterrupted(const std::string& message) : std::runtime_error(message) {}
 };
 
+// Throws InputError when `shard_path` cannot be merged: not a current ctrlsweep results
+// file, or a sweep name no spec can give. Reads only; `merge` calls it for every shard
+// before it creates or opens the output.
+void check_mergeable_shard(const std::string& shard_path);
+
 // Each shard in its own transaction: a failure leaves the earlier shards merged. `stop`
 // (may be null) is polled while SQLite works; once true the merge throws
 // MergeInterrupted.

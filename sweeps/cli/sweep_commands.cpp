@@ -314,7 +314,7 @@ void build_merge_command(CLI::App& merge, const CommandContext& context) {
   std::ostream& err = context.err;
   int& exit_code = context.exit_code;
   cmd->callback([o, &out, &err, &exit_code] {
-    for (const auto& shard : o->shards) (void)storage::open_results_database_readonly(shard);
+    for (const auto& shard : o->shards) storage::check_mergeable_shard(shard);  // before the output is touched
     storage::Database db = storage::open_results_database(o->out_path);
     // SIGINT/SIGTERM roll back the shard being merged and stop: exit 130, the same
     // command finishes the merge.

@@ -79,6 +79,27 @@ TEST(Merge, AShardWithAViewOfItsOwnIsRefusedBeforeAnythingIsCopied) {
   fs::remove_all(dir);
 }
 
+// A sweep name no spec can give (it would become a gnuplot command line or a path
+// wherever the merged file is reported on) is refused before the output is touched.
+TEST(Merge, AShardWithACraftedSweepNameIsRefusedBeforeTheOutputIsOpened) {
+  const fs::path dir = fresh_directory("ctrlsweep_test_merge_name");
+  make_results_file(dir / "shard.db", "fine");
+  {
+    Database db((dir / "shard.db").string(), Database::Mode::kReadWrite);
+    db.execute("UPDATE sweeps SET name = 'a' || char(10) || 'system(\"id\")'");
+  }
+  try {
+    check_mergeable_shard((dir / "shard.db").string());
+    FAIL() << "a crafted name was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("which no spec can give"), std::string::npos) << e.what();
+  }
+  Database out = open_results_database((dir / "out.db").string());
+  EXPECT_THROW(merge_databases(out, {(dir / "shard.db").string()}), InputError);
+  EXPECT_EQ(out.scalar_int("SELECT count(*) FROM sweeps"), 0);
+  fs::remove_all(dir);
+}
+
 TEST(Merge, AStopRequestEndsTheMergeWithNothingHalfCopied) {
   const fs::path dir = fresh_directory("ctrlsweep_test_merge_stop");
   make_results_file(dir / "a.db", "a");
