@@ -28,22 +28,38 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
       break;
     }
   }
+  bool known = requested.empty();
+  std::string names;
   for (const TopLevelCommand& command : top_level_commands()) {
     CLI::App* sub = app.add_subcommand(command.name, command.description);
-    if (requested == command.name) command.build(*sub, context);
+    if (requested == command.name) {
+      command.build(*sub, context);
+      known = true;
+    }
+    names += names.empty() ? command.name : std::string(", ") + command.name;
+  }
+  if (!known) {
+    err << "ctrlsweep: error: unknown command '" << requested << "' (commands: " << names << ")\n"
+        << "Run 'ctrlsweep --help' for what each does.\n";
+    return kExitBadInput;
   }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // Help and version requests come here too, with exit code 0.
-    const int code = app.exit(e, out, err);
-    if (code == 0) return kExitOk;
+    if (e.get_exit_code() == 0) {
+      (void)app.exit(e, out, err);
+      return kExitOk;
+    }
+    // Usage errors read like every other error of the program, with where to look.
+    err << "ctrlsweep: error: " << e.what() << "\n";
     const std::vector<std::string> unexpected = app.remaining(/*recurse=*/true);
     if (!unexpected.empty()) {
       err << "ctrlsweep: unrecognised argument(s):";
       for (const std::string& arg : unexpected) err << " '" << arg << "'";
       err << "\n";
     }
+    err << "Run 'ctrlsweep --help' (or 'ctrlsweep COMMAND --help') for the options.\n";
     return kExitBadInput;
   } catch (const InputError& e) {
     err << "ctrlsweep: error: " << e.what() << "\n";

@@ -183,7 +183,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{{"simulate", "didf_ex1", "--set", "A_d=nan"}, "not finite"},
         BadInput{{"simulate", "didf_ex1", "--set", "method"}, "expected key=value"},
         BadInput{{"simulate", "nowhere"}, "unknown scenario 'nowhere'"},
-        BadInput{{}, "A subcommand is required"},
+        BadInput{{}, "ctrlsweep: error: A subcommand is required"},
+        BadInput{{"desing", "cra"}, "ctrlsweep: error: unknown command 'desing' (commands: design, compare"},
+        BadInput{{"design", "cra", "--order", "x"}, "ctrlsweep: error: Could not convert: --order = x"},
         // Hostile numbers and files: bad input (exit 2), not a failure further in.
         BadInput{{"design", "pendubot", "--reference", "inf"}, "'inf' is not a finite number"},
         BadInput{{"design", "cra", "--order", "4", "--tau", "nan"}, "'nan' is not a finite number"},
