@@ -1,6 +1,6 @@
 #pragma once
 // Coefficient diagram method (Manabe): stability indices, stability limits and the
-// standard form (SPEC 3.1). The stability index gamma_i is the characteristic ratio
+// standard form. The stability index gamma_i is the characteristic ratio
 // alpha_i under another name; the functions here share characteristic_ratios.hpp.
 
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Naslin's characteristic ratios and pulsatances of P(s) = sum a_i s^i (SPEC 3.1).
+// Naslin's characteristic ratios and pulsatances of P(s) = sum a_i s^i.
 //
 //   alpha_i = a_i^2 / (a_{i-1} a_{i+1}),  i = 1..n-1   (CDM calls these gamma_i)
 //   beta_i  = a_i / a_{i+1},              i = 0..n-1   (alpha_i = beta_i / beta_{i-1})
@@ -28,7 +28,7 @@ CoefficientRatios coefficient_ratios(const Polynomial& p);
 // alpha holds alpha_1..alpha_{n-1}; the result has degree alpha.size() + 1.
 Polynomial polynomial_from_ratios(double a0, double tau, const std::vector<double>& alpha);
 
-// Lipatov-Sokolov sufficient conditions, as commonly quoted (SPEC 3.1). These are
+// Lipatov-Sokolov sufficient conditions, as commonly quoted. These are
 // sufficient tests only: the verdict on stability always comes from the roots.
 struct LipatovSokolovTest {
   // alpha_i alpha_{i+1} >= 2.1479 for all i = 1..n-2 (vacuously true for n <= 2).

@@ -1,6 +1,6 @@
 #pragma once
 // Characteristic ratio assignment (Kim, Keel & Bhattacharyya 2002) as used in the CRA
-// paper (SPEC 3.1): alpha_1 = alpha, alpha_k = (sin(k pi/n) + sin(pi/n)) / (2 sin(k pi/n))
+// paper: alpha_1 = alpha, alpha_k = (sin(k pi/n) + sin(pi/n)) / (2 sin(k pi/n))
 // * alpha for k = 2..n-1.
 
 #include <vector>

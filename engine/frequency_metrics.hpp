@@ -1,5 +1,5 @@
 #pragma once
-// Frequency-response metrics of a stable transfer function G(s) (SPEC 3.4), computed
+// Frequency-response metrics of a stable transfer function G(s), computed
 // from the exact rational function |G(jw)|^2 = N(w^2) / D(w^2):
 //   bandwidth            first w where |G(jw)| falls 3 dB below |G(0)| (inf if never)
 //   resonant_peak_db     20 log10(max_w |G(jw)| / |G(0)|) (0 when the maximum is at w = 0)

@@ -1,5 +1,5 @@
 #pragma once
-// The CRA paper's two k-scalings of an all-pole G(s) = a_0 / P(s) (SPEC 3.2).
+// The CRA paper's two k-scalings of an all-pole G(s) = a_0 / P(s).
 //
 // Theorem 1, pulsatance scaling: a'_i = k^{n-i} a_i. Every beta_i is multiplied by k, the
 //   alpha_i are kept, and the step response is exactly time-scaled: y'(t) = y(k t).

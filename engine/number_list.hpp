@@ -16,7 +16,7 @@ namespace ctrlsweep {
 // list, an empty entry, a non-numeric entry or a non-finite value.
 std::vector<double> parse_number_list(std::string_view text, std::string_view option);
 
-// A polynomial written highest power first (SPEC 2). Throws InputError as above and when
+// A polynomial written highest power first. Throws InputError as above and when
 // the leading coefficient is zero.
 Polynomial parse_polynomial(std::string_view text, std::string_view option);
 

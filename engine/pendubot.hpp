@@ -1,5 +1,5 @@
 #pragma once
-// The Pendubot benchmark of the CRA paper (SPEC 3.3): two linearizations, four target
+// The Pendubot benchmark of the CRA paper: two linearizations, four target
 // closed-loop polynomials, Ackermann state feedback u = -K x, and the closed-loop step
 // response to a reference r on theta1 through the precompensator
 // N = -1 / (C (A - B K)^{-1} B), C = [1, 0, 0, 0].

@@ -1,5 +1,5 @@
 #pragma once
-// The `pendubot` scenario (SPEC 3.3): Ackermann state feedback for one linearization and
+// The `pendubot` scenario: Ackermann state feedback for one linearization and
 // one target design per point, and the closed-loop step response on theta1.
 // Parameters: linearization (top|mid), design (dominant|cdm|cra|proposed; the sweep's
 // methods axis), k (the proposed design's Theorem 2 scaling), r (step amplitude).

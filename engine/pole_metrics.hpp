@@ -1,6 +1,6 @@
 #pragma once
 // Pole metrics: the most positive real part (stability margin) and the smallest damping
-// ratio zeta = -Re(p) / |p| over all poles (SPEC 3.4).
+// ratio zeta = -Re(p) / |p| over all poles.
 
 #include <complex>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Scenario: the one interface a sweep sees for every family of experiments (SPEC 5).
+// Scenario: the one interface a sweep sees for every family of experiments.
 // A scenario has a parameter schema (names, defaults, units, ranges), names the
 // parameter that the sweep's `methods` axis sets, declares the typed result columns of
 // its family, and evaluates one point with a per-thread workspace.

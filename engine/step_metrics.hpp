@@ -1,5 +1,5 @@
 #pragma once
-// Step-response metrics with MATLAB's current stepinfo definitions (SPEC 3.4), for
+// Step-response metrics with MATLAB's current stepinfo definitions, for
 // yinit = 0 and yfinal = the model's DC gain:
 //   rise_time        10% -> 90% of yfinal, interpolated (exactly solved) crossing times
 //   settling_time    first T with |y - yfinal| <= 2% |yfinal| for all t >= T

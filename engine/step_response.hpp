@@ -37,7 +37,7 @@ struct StepResponseOptions {
   int max_initial_samples = 4096;
   int max_samples = 400000;      // give up (std::runtime_error) beyond this
   // Tail band relative to the response scale: 2e-5 keeps any late excursion (a slow mode
-  // creeping past yfinal) well inside the 0.01-point overshoot tolerance of SPEC 3.4.
+  // creeping past yfinal) well inside the 0.01-point overshoot tolerance the tests hold.
   double settled_fraction = 2e-5;
   int primary_output = 0;        // output whose settling drives the horizon extension
   // Magnitude of the fastest finite transmission zero (0 if none or unknown). Fast zeros

@@ -49,7 +49,7 @@ ParameterSchema transient_schema() {
            "CDM stability indices gamma_1..gamma_{n-1}, lowest index first (default: Manabe form)"),
       spec("poles", Kind::kComplexList, nan, "", 0, false, 0,
            "dominant: closed-loop poles (default -1+1j,-1-1j,-9,-10,... for the order)"),
-      spec("base", Kind::kChoice, nan, "none", 0, false, 0, "scaled: example polynomial of SPEC 3.2",
+      spec("base", Kind::kChoice, nan, "none", 0, false, 0, "scaled: example polynomial of the CRA paper",
            {"none", "ex1_4th", "butterworth6", "chebyshev7", "arbitrary5"}),
       spec("den", Kind::kList, nan, "", 0, false, 0, "scaled, poly: P(s), highest power first"),
       spec("num", Kind::kList, nan, "", 0, false, 0, "poly: numerator, highest power first (default a_0)"),

@@ -1,5 +1,5 @@
 #pragma once
-// The `transient` scenario (SPEC 3, 5): one closed loop G(s) = a_0 / P(s) per point,
+// The `transient` scenario: one closed loop G(s) = a_0 / P(s) per point,
 // designed by CRA, CDM, dominant poles, from a base polynomial, or given outright, then
 // k-scaled (Theorem 1: pulsatance, Theorem 2: ratio), simulated exactly and measured.
 //
@@ -26,7 +26,7 @@ namespace ctrlsweep {
 
 std::unique_ptr<Scenario> make_transient_scenario();
 
-// The named example polynomials of SPEC 3.2 (ex1_4th, butterworth6, chebyshev7,
+// The named example polynomials of the CRA paper (ex1_4th, butterworth6, chebyshev7,
 // arbitrary5). Throws InputError for any other name.
 Polynomial transient_base_polynomial(std::string_view name);
 

@@ -188,7 +188,7 @@ Finding didf_vs_adaptive(const Database& db) {
 
 Finding injection_sign(const Database& db) {
   const std::string claim =
-      "SPEC 4.2: the paper's simulations use u = v + d - u_d (subtract); its design equations assume + u_d (add), "
+      "DIDF injection sign: the paper's simulations use u = v + d - u_d (subtract); its design equations assume + u_d (add), "
       "under which the designed kp, kq = -2, -1 put the loop on the stability boundary (the disturbance resonates) "
       "and the manual -100, -3 are unstable.";
   Statement s = db.prepare(
@@ -218,7 +218,7 @@ Finding injection_sign(const Database& db) {
 
 Finding ex2_nominal(const Database& db) {
   const std::string claim =
-      "SPEC 4.4: with the printed kc = 50 the nominal loop of Example 2 is unstable (stable only for kc below about "
+      "DIDF Example 2's printed gain: with the printed kc = 50 the nominal loop of Example 2 is unstable (stable only for kc below about "
       "11), so the scenario defaults to kc = 5.";
   Statement s = db.prepare("SELECT kc, status, message FROM v_disturbance WHERE scenario = 'didf_ex2' AND method = 'none' "
                            "GROUP BY kc ORDER BY kc");

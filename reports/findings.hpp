@@ -1,5 +1,6 @@
 #pragma once
-// The findings section: each claim of the two papers (and of SPEC 4.2/4.4) next to what
+// The findings section: each claim of the two papers (and two found in reproducing
+// them: the DIDF injection sign and Example 2's printed gain) next to what
 // the database says, with numbers. Every sentence is computed from the stored results;
 // a claim whose sweep is not in the database says which shipped spec would test it.
 

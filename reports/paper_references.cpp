@@ -28,7 +28,7 @@ std::string paper_reference(const std::string& sweep_name) {
        "DIDF paper, Fig. 12-13 (Example 2): DIDF against the adaptive PLL with the Bodson gains g1 = 5, g2 = -23, "
        "a = 1, b = 55, at w_d = pi and near it."},
       {"didf-ex2-printed-gain",
-       "SPEC 4.4: the controller gain printed for Example 2 (kc = 50) gives an unstable nominal loop."},
+       "DIDF paper, Example 2: the controller gain printed (kc = 50) gives an unstable nominal loop."},
       {"cra-theorem1-family",
        "CRA paper, Fig. 1 (Theorem 1): pulsatance scaling of the 4th-order example gives time-scaled copies of one "
        "step response with the same overshoot."},

@@ -1,5 +1,5 @@
 #pragma once
-// The results database (SPEC 6): schema, migrations and connection set-up.
+// The results database: schema, migrations and connection set-up.
 //
 // Tables (all STRICT), schema version 4:
 //   sweeps               one row per sweep name: spec text and hash, the base parameter

@@ -1,5 +1,5 @@
 #pragma once
-// SweepSpec: a parsed, fully validated sweep specification (TOML, SPEC 5).
+// SweepSpec: a parsed, fully validated sweep specification (TOML).
 //
 //   [sweep]   name (unique per database; letters, digits, - _ .), scenario, methods
 //             (the values of the scenario's method parameter), description

@@ -1,7 +1,7 @@
 #pragma once
-// The cancellation methods compared by the disturbance family (SPEC 4.2-4.3).
+// The cancellation methods compared by the disturbance family.
 //
-// Loop (SPEC 4.1): e = r - y, v = K[e], u = v + d - c (for DIDF with injection `add`:
+// Loop: e = r - y, v = K[e], u = v + d - c (for DIDF with injection `add`:
 // u = v + d + c), d = A_d cos(phi(t)). P = G/(1 + G K) is the path c -> e, so in steady
 // state e = P[c - d]: a method cancels the disturbance when c tracks d.
 //

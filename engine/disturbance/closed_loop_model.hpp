@@ -1,5 +1,5 @@
 #pragma once
-// ClosedLoopModel: the loop of SPEC 4.1 with one cancellation method, assembled into a
+// ClosedLoopModel: the disturbance loop with one cancellation method, assembled into a
 // single first-order ODE x' = f(t, x) for SUNDIALS. Immutable after construction, so one
 // model may be shared by threads; the solver workspace is per thread.
 //

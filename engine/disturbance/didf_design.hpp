@@ -1,6 +1,6 @@
 #pragma once
-// Complex DIDF coefficient design and its root locus in the dither amplitude l
-// (SPEC 4.2). Everything here is frequency-domain algebra on the loop; no simulation.
+// Complex DIDF coefficient design and its root locus in the dither amplitude l.
+// Everything here is frequency-domain algebra on the loop; no simulation.
 //
 // Design at w0: N = 1 + N_d must satisfy 1 + N G_n(j w0) = 0, i.e. N = -1 / G_n(j w0).
 //   math     eq. (22) of the paper, with G(jw0) = x1 + j y1, G_n(jw0) = x2 + j y2:

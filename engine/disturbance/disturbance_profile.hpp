@@ -1,6 +1,6 @@
 #pragma once
-// The periodic disturbance d(t) = A_d cos(phi(t)), phi' = w_d(t), phi(0) = phi_d
-// (SPEC 4.1). The phase is integrated analytically for every profile, so it adds no ODE
+// The periodic disturbance d(t) = A_d cos(phi(t)), phi' = w_d(t), phi(0) = phi_d.
+// The phase is integrated analytically for every profile, so it adds no ODE
 // state and no integration error:
 //   constant  w_d(t) = w_d
 //   step      w_d(t) = w_d before t_s, w_d2 after

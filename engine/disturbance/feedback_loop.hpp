@@ -1,5 +1,5 @@
 #pragma once
-// FeedbackLoop: plant G(s) and controller K(s) of SPEC 4.1, with e = r - y, v = K[e],
+// FeedbackLoop: plant G(s) and controller K(s) of the DIDF loop, with e = r - y, v = K[e],
 // u = v + d - c. Validation happens on construction; a value type afterwards.
 //
 //   open loop        G_n = K G

@@ -2,7 +2,7 @@
 // Internal to the disturbance simulation: the sampling plan and the metric recorder
 // shared by the SUNDIALS path (simulation.cpp) and the exact matrix-exponential path for
 // linear time-invariant loops (exact_linear_run.cpp), so both report identical metrics
-// definitions (SPEC 4.5).
+// definitions.
 
 #include <vector>
 

@@ -1,6 +1,6 @@
 #pragma once
-// The disturbance-cancellation scenarios of SPEC 4.4, with their full parameter schema
-// (the names used by `--set key=value` and sweep specs).
+// The disturbance-cancellation scenarios of the DIDF paper (Examples 1 and 2), with
+// their full parameter schema (the names used by `--set key=value` and sweep specs).
 //   didf_ex1  G = 100/(s+100), K = 1, r = 0, A_d = 1, w0 = w_d = 100 rad/s, horizon 1 s
 //   didf_ex2  G = 50/(s(s^2+15s+50)), K = kc (s+3.5)/(s+2.5), A_d = 2, w0 = w_d = pi,
 //             horizon 30 s. The paper prints kc = 50, for which the nominal loop is

@@ -1,5 +1,5 @@
 #pragma once
-// didf_ex1 and didf_ex2 (SPEC 4.4) behind the generic Scenario interface: the schema of
+// didf_ex1 and didf_ex2 behind the generic Scenario interface: the schema of
 // scenarios.hpp, one SUNDIALS SolverWorkspace per thread, and the result columns of
 // v_disturbance (the effective design values kp, kq, l, w0 next to the metrics of 4.5).
 // Failure words are the RunStatus names (diverged, solver_error, nonfinite,

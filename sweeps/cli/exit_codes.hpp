@@ -1,5 +1,5 @@
 #pragma once
-// The CLI contract (SPEC 7): exit 0 ok, 1 runtime failure, 2 bad input or usage,
+// The CLI contract: exit 0 ok, 1 runtime failure, 2 bad input or usage,
 // 130 interrupted. run_cli() is the whole program with injectable streams, so tests can
 // exercise it in-process; main() only forwards to it.
 

@@ -1,5 +1,5 @@
 #pragma once
-// JSON conventions of the CLI (SPEC 7): metric names in snake_case, complex numbers as
+// JSON conventions of the CLI: metric names in snake_case, complex numbers as
 // [re, im], polynomials highest power first, NaN and infinities as null.
 
 #include <complex>

@@ -9,7 +9,7 @@
 namespace ctrlsweep {
 namespace {
 
-// The four example polynomials of SPEC 3.2, highest power first.
+// The four example polynomials of the CRA paper, highest power first.
 const std::vector<std::vector<double>> kExamples = {
     {0.01154, 0.08877, 0.3593, 0.909, 1},
     {1, 3.8637, 7.4641, 9.1416, 7.4641, 3.8637, 1},
@@ -71,7 +71,7 @@ INSTANTIATE_TEST_SUITE_P(Examples, TheoremTwo,
                                             ::testing::Values(0.8, 1.1, 2.0, 3.0)));
 
 TEST(KScaling, ProposedPendubotPolynomialAtKOnePointOne) {
-  // SPEC 3.2: s^4 + 9.66k^3 s^3 + 46.6578k^5 s^2 + 107.31294k^6 s + 107.31294k^6.
+  // s^4 + 9.66k^3 s^3 + 46.6578k^5 s^2 + 107.31294k^6 s + 107.31294k^6.
   const double k = 1.1;
   const Polynomial q =
       scale_ratios(Polynomial::from_highest_first({1, 9.66, 46.6578, 107.31294, 107.31294}), k);

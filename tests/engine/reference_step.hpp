@@ -3,7 +3,7 @@
 // the step response of G = N/D with distinct poles by partial fractions,
 //   y(t) = G(0) + sum_i N(p_i) / (p_i D'(p_i)) e^{p_i t},
 // sampled densely and reduced with the stepinfo definitions using linear interpolation.
-// At the densities used (>= 1e6 samples) interpolation errors are far below the SPEC 3.4
+// At the densities used (>= 1e6 samples) interpolation errors are far below the
 // tolerances.
 
 #include <algorithm>

@@ -15,7 +15,7 @@ namespace {
 
 using testing::Cplx;
 
-// SPEC 3.4 tolerances: 0.01 percentage points (overshoot), 0.1 % relative (times).
+// Tolerances: 0.01 percentage points (overshoot), 0.1 % relative (times).
 void expect_time_near(double actual, double expected, const char* what) {
   EXPECT_NEAR(actual, expected, 1e-3 * std::abs(expected) + 1e-9) << what;
 }

@@ -10,7 +10,7 @@ namespace {
 using C = std::complex<double>;
 
 TEST(TransferFunction, EvaluatesExampleOnePlantAtTheDesignFrequency) {
-  // DIDF Example 1: G = 100/(s + 100), G(j100) = 0.5 - 0.5j (SPEC 4.2).
+  // DIDF Example 1: G = 100/(s + 100), G(j100) = 0.5 - 0.5j.
   const TransferFunction g(Polynomial{100.0}, Polynomial{100.0, 1.0});
   const C value = g.frequency_response(100.0);
   EXPECT_NEAR(value.real(), 0.5, 1e-15);

@@ -89,9 +89,9 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
     EXPECT_EQ(finding(all, "Theorem 2").verdict, "holds");
     EXPECT_NE(finding(all, "Theorem 2").evidence.find("4/4"), std::string::npos) << finding(all, "Theorem 2").evidence;
     EXPECT_EQ(finding(all, "Pendubot").verdict, "holds");
-    EXPECT_EQ(finding(all, "SPEC 4.2").verdict, "holds");
-    EXPECT_EQ(finding(all, "SPEC 4.4").verdict, "holds");
-    EXPECT_NE(finding(all, "SPEC 4.4").evidence.find("kc = 50: unstable_nominal"), std::string::npos);
+    EXPECT_EQ(finding(all, "DIDF injection sign").verdict, "holds");
+    EXPECT_EQ(finding(all, "DIDF Example 2's printed gain").verdict, "holds");
+    EXPECT_NE(finding(all, "DIDF Example 2's printed gain").evidence.find("kc = 50: unstable_nominal"), std::string::npos);
     EXPECT_NE(finding(all, "DIDF with").evidence.find("Sweep didf-ex1-frequency"), std::string::npos);  // the largest
     EXPECT_NE(finding(all, "DIDF with").evidence.find("didf (-100, -3): mean -28"), std::string::npos)
         << finding(all, "DIDF with").evidence;
@@ -139,7 +139,7 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
     }
     EXPECT_NE(md.find(std::string("figures/") + stem + ".svg"), std::string::npos);
   }
-  // Every reproduced paper figure (SPEC 8) is there.
+  // Every reproduced paper figure is there.
   const std::vector<std::pair<std::string, std::string>> reproductions = {
       {"DIDF Fig. 6-7", "didf-ex1-time-responses-trace-e-injection_subtract"},
       {"DIDF Fig. 6-7", "didf-ex1-time-responses-trace-c-injection_subtract"},

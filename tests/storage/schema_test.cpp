@@ -1,4 +1,4 @@
-// The results database (SPEC 6): STRICT tables, WAL, user_version migrations, the public
+// The results database: STRICT tables, WAL, user_version migrations, the public
 // views with the columns the spec names.
 #include "storage/schema.hpp"
 

@@ -1,4 +1,4 @@
-// Spec validation (SPEC 5): every mistake is reported with file, line and key before
+// Spec validation: every mistake is reported with file, line and key before
 // anything runs; a valid spec expands to the grid it describes.
 #include "sweeps/sweep_spec.hpp"
 

@@ -15,7 +15,7 @@ namespace {
 using C = std::complex<double>;
 
 TEST(DidfDesign, ExampleOneIsExactWithBothMethods) {
-  // G(j100) = 0.5 - 0.5j, N = -1 - j, N_d = -2 - j (SPEC 4.2).
+  // G(j100) = 0.5 - 0.5j, N = -1 - j, N_d = -2 - j.
   const FeedbackLoop loop = scenario_loop("didf_ex1", 1.0);
   for (auto method : {CoefficientDesign::kMath, CoefficientDesign::kNyquist}) {
     const DidfCoefficients c = design_didf_coefficients(loop, 100.0, 1.0, method);

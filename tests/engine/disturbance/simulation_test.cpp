@@ -56,7 +56,7 @@ TEST(DisturbanceSimulation, AveragedModelAgreesWithTheDitheredOneForModerateGain
   ASSERT_EQ(averaged.status, RunStatus::kOk);
   EXPECT_NEAR(dithered.metrics.residual_amplitude, averaged.metrics.residual_amplitude,
               0.02 * averaged.metrics.residual_amplitude);
-  // The designed coefficients roughly halve the baseline (SPEC 4.5).
+  // The designed coefficients roughly halve the baseline.
   EXPECT_LT(averaged.metrics.residual_amplitude, 0.6 * averaged.metrics.baseline_amplitude);
   EXPECT_GT(averaged.metrics.residual_amplitude, 0.4 * averaged.metrics.baseline_amplitude);
 }

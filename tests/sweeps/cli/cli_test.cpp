@@ -1,4 +1,4 @@
-// End-to-end tests of the CLI contract (SPEC 7): JSON keys, tables, exit codes.
+// End-to-end tests of the CLI contract: JSON keys, tables, exit codes.
 #include <sys/wait.h>
 
 #include <cstdio>
