@@ -11,26 +11,12 @@
 #include "engine/input_error.hpp"
 #include "storage/schema.hpp"
 #include "storage/sweep_store.hpp"
+#include "tests/storage/results_file.hpp"
 
 namespace ctrlsweep::storage {
 namespace {
 
 namespace fs = std::filesystem;
-
-void make_results_file(const fs::path& path, const std::string& sweep) {
-  Database db = open_results_database(path.string());
-  SweepDefinition d;
-  d.name = sweep;
-  d.scenario = "transient";
-  d.family = "transient";
-  d.spec_hash = "h-" + sweep;
-  d.base_params = "{}";
-  d.grid = "{}";
-  d.engine_version = "2";
-  d.total_points = 3;
-  (void)register_sweep(db, d, RunContext{"host", 1, 0});
-  db.execute("PRAGMA wal_checkpoint(TRUNCATE)");
-}
 
 fs::path fresh_directory(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / name;

@@ -13,6 +13,7 @@
 #include "storage/read_only_query.hpp"
 #include "storage/schema.hpp"
 #include "storage/sweep_store.hpp"
+#include "tests/storage/results_file.hpp"
 
 namespace ctrlsweep::storage {
 namespace {
@@ -76,19 +77,7 @@ TEST(ReadOnlyQueryMutation, EveryMutantGivesRowsOrAnInputErrorAndTouchesNothing)
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path file = dir / "results.db";
-  {
-    Database db = open_results_database(file.string());
-    SweepDefinition d;
-    d.name = "s";
-    d.scenario = d.family = "transient";
-    d.spec_hash = "h";
-    d.base_params = "{\"w_d\": 100}";
-    d.grid = "{}";
-    d.engine_version = "2";
-    d.total_points = 1;
-    (void)register_sweep(db, d, RunContext{"host", 1, 0});
-    db.execute("PRAGMA wal_checkpoint(TRUNCATE)");
-  }
+  make_results_file(file, "s", "{\"w_d\": 100}");
   const std::string before = bytes_of(file);
   const fs::path cwd = fs::current_path();
   fs::current_path(dir);  // relative ATTACH / VACUUM INTO targets would land here
