@@ -33,8 +33,8 @@ double thread_cpu_seconds() {
 std::string result_insert_sql(Family family, const std::vector<ResultColumn>& columns) {
   std::string names =
       "row_id, sweep_id, point_index, point_key, point_method, params, status, message, steps, "
-      "rhs_evaluations, wall_seconds";
-  std::string values = "?,?,?,?,?,?,?,?,?,?,?";
+      "rhs_evaluations, wall_seconds, host, rank";
+  std::string values = "?,?,?,?,?,?,?,?,?,?,?,?,?";
   for (const ResultColumn& c : columns) {
     names += fmt::format(", \"{}\"", c.name);
     values += ",?";
@@ -122,7 +122,13 @@ void ResultWriter::insert(const StoredPoint& p) {
   else insert_result_.bind_static(8, o.message);
   insert_result_.bind(9, static_cast<std::int64_t>(o.steps)).bind(10, static_cast<std::int64_t>(o.rhs_evaluations));
   insert_result_.bind(11, p.wall_seconds);
-  int index = 12;
+  if (p.rank >= 0 && p.rank < static_cast<int>(options_.rank_hosts.size())) {
+    insert_result_.bind_static(12, options_.rank_hosts[static_cast<std::size_t>(p.rank)]);
+  } else {
+    insert_result_.bind_null(12);
+  }
+  insert_result_.bind(13, static_cast<std::int64_t>(p.rank));
+  int index = 14;
   for (const Cell& cell : o.cells) {
     std::visit(
         [&](const auto& v) {

@@ -34,6 +34,7 @@ struct StoredPoint {
   std::string params_json;
   PointOutcome outcome;
   double wall_seconds = 0.0;
+  int rank = 0;  // the MPI rank that computed it (0 without MPI); its host: ResultWriterOptions
 };
 
 struct ResultWriterOptions {
@@ -45,6 +46,9 @@ struct ResultWriterOptions {
   std::int64_t queue_rows = 100'000;
   int producers = 1;       // threads that push (see push())
   double elapsed_before = 0.0;  // the sweep's elapsed time from earlier runs
+  // Host name of each rank (index = StoredPoint::rank), stored with every point; a rank
+  // without an entry stores NULL.
+  std::vector<std::string> rank_hosts;
   std::function<void()> tick;   // called from the writer thread about every 0.1 s
 };
 

@@ -119,14 +119,27 @@ CREATE TABLE points (
   return sql;
 }
 
-// v_points over `points` (a table in versions 1-2, a view from version 3 on).
-std::string points_view_sql() {
-  return R"sql(
+// v_points over `points` (a table in versions 1-2, a view from version 3 on); from
+// version 5 on with where each point was computed.
+std::string points_view_sql(bool with_origin = false) {
+  return fmt::format(R"sql(
 CREATE VIEW v_points AS
 SELECT s.name AS sweep, s.scenario, p.point_index, p.point_key, p.method,
-       json_patch(s.base_params, p.params) AS parameters, p.params AS grid_values
+       json_patch(s.base_params, p.params) AS parameters, p.params AS grid_values{}
 FROM points AS p JOIN sweeps AS s ON s.id = p.sweep_id;
-)sql";
+)sql",
+                     with_origin ? ", p.host, p.rank" : "");
+}
+
+// The `points` view over the three results tables (version 3 on), with the origin
+// columns from version 5 on.
+std::string points_union_view_sql(bool with_origin) {
+  std::string sql = "CREATE VIEW points AS ";
+  for (std::size_t i = 0; i < std::size(kFamilies); ++i) {
+    sql += fmt::format("{}SELECT sweep_id, point_index, point_key, point_method AS method, params{} FROM {}",
+                       i == 0 ? "" : " UNION ALL ", with_origin ? ", host, rank" : "", results_table(kFamilies[i]));
+  }
+  return sql + ";\n";
 }
 
 // Version 2: the public views over the version-1 tables.
@@ -185,14 +198,8 @@ DROP TABLE traces;
 )sql";
   for (Family family : kFamilies) sql += fmt::format("DROP TABLE {};\n", results_table(family));
   sql += "DROP TABLE points;\nALTER TABLE traces_v3 RENAME TO traces;\n";
-  std::string points_view = "CREATE VIEW points AS ";
-  for (std::size_t i = 0; i < std::size(kFamilies); ++i) {
-    const Family family = kFamilies[i];
-    sql += fmt::format("ALTER TABLE {0}_v3 RENAME TO {0};\n", results_table(family));
-    points_view += fmt::format("{}SELECT sweep_id, point_index, point_key, point_method AS method, params FROM {}",
-                               i == 0 ? "" : " UNION ALL ", results_table(family));
-  }
-  sql += points_view + ";\n";
+  for (Family family : kFamilies) sql += fmt::format("ALTER TABLE {0}_v3 RENAME TO {0};\n", results_table(family));
+  sql += points_union_view_sql(false);
   for (Family family : kFamilies) {
     sql += family_view_sql(family, "r", fmt::format("{} AS r JOIN sweeps AS s ON s.id = r.sweep_id", results_table(family)));
   }
@@ -204,8 +211,20 @@ DROP TABLE traces;
 // `status` can tell a sweep still running from one whose process was killed.
 std::string run_owner() { return "ALTER TABLE sweeps ADD COLUMN owner_pid INTEGER;\n"; }
 
+// Version 5: where each point was computed (the host name and the MPI rank; rank 0 for
+// a run without MPI), shown by v_points. Points stored before version 5 keep NULL there:
+// nothing recorded it. Adding nullable columns rewrites no row.
+std::string point_origin() {
+  std::string sql = "DROP VIEW v_points;\nDROP VIEW points;\n";
+  for (Family family : kFamilies) {
+    sql += fmt::format("ALTER TABLE {0} ADD COLUMN host TEXT;\nALTER TABLE {0} ADD COLUMN rank INTEGER;\n",
+                       results_table(family));
+  }
+  return sql + points_union_view_sql(true) + points_view_sql(true);
+}
+
 std::vector<Migration> migrations() {
-  return {{1, create_tables()}, {2, create_views()}, {3, one_row_per_point()}, {4, run_owner()}};
+  return {{1, create_tables()}, {2, create_views()}, {3, one_row_per_point()}, {4, run_owner()}, {5, point_origin()}};
 }
 
 int user_version(const Database& db) { return static_cast<int>(db.scalar_int("PRAGMA user_version")); }

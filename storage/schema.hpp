@@ -1,7 +1,7 @@
 #pragma once
 // The results database: schema, migrations and connection set-up.
 //
-// Tables (all STRICT), schema version 4:
+// Tables (all STRICT), schema version 5:
 //   sweeps               one row per sweep name: spec text and hash, the base parameter
 //                        set (JSON: every parameter at its fixed or default value; null =
 //                        derived), engine version, host, threads, timing, status, and
@@ -11,9 +11,10 @@
 //   results_pendubot     pins down): stable key, point_method, the grid values
 //                        as JSON (overlay them on sweeps.base_params for the full
 //                        parameter set: see v_points), status, message, solver statistics
-//                        (steps, rhs_evaluations, wall_seconds) and the typed metrics
+//                        (steps, rhs_evaluations, wall_seconds), the typed metrics and
+//                        where the point was computed (host, MPI rank; version 5 on)
 //   traces               downsampled time series of selected points (long format)
-// View `points` (sweep_id, point_index, point_key, method, params) unites the three
+// View `points` (sweep_id, point_index, point_key, method, params, host, rank) unites the three
 // results tables: it is what the separate points table of versions 1-2 held.
 // Views (public interface): v_disturbance, v_transient, v_pendubot, v_points.
 //
@@ -36,7 +37,7 @@
 
 namespace ctrlsweep::storage {
 
-inline constexpr int kSchemaVersion = 4;
+inline constexpr int kSchemaVersion = 5;
 
 // Read-write, created if missing; WAL, synchronous = NORMAL, foreign keys on, busy
 // timeout; migrated to kSchemaVersion. Throws InputError, with the file unchanged, for a

@@ -153,6 +153,8 @@ TEST(Schema, VersionTwoFileKeepsEveryPointThroughTheOneRowMigration) {
   EXPECT_EQ(rows_of(db), before);
   EXPECT_EQ(db.scalar_int("SELECT count(*) FROM points WHERE sweep_id = 7"), 2);
   EXPECT_EQ(db.scalar_text("SELECT parameters FROM v_points WHERE point_index = 1").value_or(""), "{\"k\":1}");
+  // Where a point was computed was not recorded before version 5: NULL, not a guess.
+  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM v_points WHERE host IS NULL AND rank IS NULL"), 2);
   EXPECT_EQ(db.scalar_int("SELECT count(*) FROM traces WHERE sweep_id = 7 AND point_index = 0"), 2);
   // Resumable: a point already there is not written twice, a new one is.
   EXPECT_EQ(db.scalar_int("SELECT row_id FROM results_transient WHERE point_index = 1"), point_row_id(7, 1));
