@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(ctrlsweep VERSION 0.1.0 LANGUAGES CXX)
+project(ctrlsweep VERSION 0.1.0 LANGUAGES CXX C)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -33,6 +33,7 @@ find_package(tomlplusplus 3 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Threads REQUIRED)
 
+include(GNUInstallDirs)
 include(cmake/ctrlsweep_warnings.cmake)
 include(cmake/ctrlsweep_dependencies.cmake)
 

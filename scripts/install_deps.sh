@@ -16,6 +16,7 @@ packages=(
   libsqlite3-dev sqlite3   # results database; the stock shell opens it too (README queries)
   libtomlplusplus-dev      # sweep specs
   libgomp1                 # OpenMP runtime (GCC)
+  libopenmpi-dev openmpi-bin  # MPI runs across machines (the plug-in and mpirun; optional to build)
   gnuplot-nox              # report figures (SVG)
   chromium                 # the report test loads the HTML headless and takes a screenshot
   python3-scipy     # bench/peer: the SciPy side of the peer comparison

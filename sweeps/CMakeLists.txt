@@ -7,12 +7,38 @@ add_library(ctrlsweep_sweeps
   progress_reporter.cpp
   stop_signal.cpp
   run_owner.cpp
+  pending_points.cpp
+  point_evaluation.cpp
   sweep_runner.cpp
+  distributed/messages.cpp
+  distributed/coordinator.cpp
+  distributed/worker.cpp
+  distributed/mpi_launch.cpp
 )
 target_include_directories(ctrlsweep_sweeps PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ctrlsweep_sweeps PUBLIC ctrlsweep_engine ctrlsweep_storage
   PRIVATE ctrlsweep_toml ctrlsweep_openmp nlohmann_json::nlohmann_json ctrlsweep_fmt)
 ctrlsweep_set_warnings(ctrlsweep_sweeps)
+target_link_libraries(ctrlsweep_sweeps PRIVATE ${CMAKE_DL_LIBS})
+# Where an installed ctrlsweep finds its MPI plug-in, relative to the program's directory.
+file(RELATIVE_PATH ctrlsweep_mpi_plugin_dir "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}/ctrlsweep")
+target_compile_definitions(ctrlsweep_sweeps PRIVATE CTRLSWEEP_MPI_PLUGIN_DIR="${ctrlsweep_mpi_plugin_dir}")
+
+# The MPI plug-in (distributed/mpi_plugin.c): a C module loaded only under an MPI
+# launcher, so that the program itself links no MPI library. Built when CMake finds MPI.
+find_package(MPI COMPONENTS C)
+if(MPI_C_FOUND)
+  add_library(ctrlsweep_mpi MODULE distributed/mpi_plugin.c)
+  target_include_directories(ctrlsweep_mpi PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(ctrlsweep_mpi PRIVATE MPI::MPI_C)
+  set_target_properties(ctrlsweep_mpi PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+    C_VISIBILITY_PRESET hidden)
+  add_dependencies(ctrlsweep_sweeps ctrlsweep_mpi)
+  set(CTRLSWEEP_HAVE_MPI ON CACHE INTERNAL "the MPI plug-in is built")
+else()
+  message(STATUS "MPI not found: ctrlsweep is built without the MPI path (mpirun runs will say so)")
+  set(CTRLSWEEP_HAVE_MPI OFF CACHE INTERNAL "the MPI plug-in is built")
+endif()
 
 # ctrlsweep_cli: argument parsing, formatting and the commands of the ctrlsweep CLI.
 add_library(ctrlsweep_cli

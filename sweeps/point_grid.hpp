@@ -31,6 +31,8 @@ class PointGrid {
   GridPoint point(std::int64_t index) const;
   // Index of the first point of method m (the methods are the outermost dimension).
   std::int64_t first_of_method(std::size_t m) const { return static_cast<std::int64_t>(m) * per_method_; }
+  // The method (its position in the spec's list) of the point with this index.
+  std::size_t method_of(std::int64_t index) const { return static_cast<std::size_t>(index / per_method_); }
 
  private:
   const SweepSpec* spec_;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <optional>
+#include <thread>
 #include <ostream>
 
 #include <fmt/format.h>
@@ -14,6 +15,10 @@
 #include "storage/result_writer.hpp"
 #include "storage/schema.hpp"
 #include "storage/sweep_store.hpp"
+#include "sweeps/distributed/coordinator.hpp"
+#include "sweeps/distributed/worker.hpp"
+#include "sweeps/pending_points.hpp"
+#include "sweeps/point_evaluation.hpp"
 #include "sweeps/point_grid.hpp"
 #include "sweeps/progress_reporter.hpp"
 #include "sweeps/run_owner.hpp"
@@ -23,32 +28,6 @@ namespace ctrlsweep {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// Evaluates one point; every failure becomes a recorded status.
-storage::StoredPoint evaluate_point(const Scenario& scenario, const GridPoint& point, ScenarioWorkspace& workspace,
-                                    const EvaluateOptions& options) {
-  storage::StoredPoint stored;
-  stored.index = point.index;
-  stored.key = point.key;
-  stored.method = point.method;
-  stored.params_json = point.params_json;
-  const Clock::time_point t0 = Clock::now();
-  const auto failure = [&](std::string status, std::string message) {
-    stored.outcome = PointOutcome{};
-    stored.outcome.status = std::move(status);
-    stored.outcome.message = std::move(message);
-    stored.outcome.cells.assign(scenario.result_columns().size(), std::monostate{});
-  };
-  try {
-    stored.outcome = scenario.evaluate(point.values, workspace, options);
-  } catch (const InputError& e) {
-    failure("invalid", e.what());
-  } catch (const std::exception& e) {
-    failure("error", e.what());
-  }
-  stored.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  return stored;
-}
 
 }  // namespace
 
@@ -62,7 +41,36 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
   RunSummary summary;
   summary.sweep = spec.name;
   summary.total_points = grid.size();
-  summary.threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  const int local_threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  summary.threads = local_threads;
+  distributed::Communicator* const communicator = options.communicator;
+  summary.ranks = communicator != nullptr ? communicator->size() : 1;
+  const auto signalled = [&] { return options.stop != nullptr && options.stop->load(std::memory_order_relaxed); };
+
+  if (communicator != nullptr && communicator->rank() != 0) {
+    summary.rank = communicator->rank();
+    const distributed::WorkerSummary worker =
+        distributed::run_worker(*communicator, spec, grid, local_threads, options.stop);
+    if (worker.exit_code != 0 && worker.exit_code != 130) {
+      throw std::runtime_error(fmt::format("rank {}: rank 0 stopped the run after an error", summary.rank));
+    }
+    summary.computed = worker.computed;
+    summary.interrupted = worker.interrupted;
+    summary.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();
+    return summary;
+  }
+
+  // Rank 0 (or the only process): every other rank says who it is before anything is
+  // written, so that a rank with another spec stops the run with nothing changed.
+  std::vector<distributed::RemoteRank> remote;
+  std::vector<std::string> hosts{host_name()};
+  if (communicator != nullptr && communicator->size() > 1) {
+    remote = distributed::gather_hellos(*communicator, spec, signalled);
+    for (const distributed::RemoteRank& r : remote) {
+      hosts.push_back(r.host);
+      summary.threads += r.threads;
+    }
+  }
 
   std::optional<storage::Database> db;
   std::int64_t sweep_id = 0;
@@ -89,11 +97,14 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
   const std::int64_t shard_slots = (grid.size() + shard_count - 1 - shard) / shard_count;
   summary.shard_points = shard_slots;
   if (db) summary.already_stored = storage::count_stored_points(*db, sweep_id, shard, shard_count);
-  // Which points are stored is read chunk by chunk, through a second connection (the
+  // Which points are stored is read slab by slab, through a second connection (the
   // writer owns the first): memory for it does not grow with the grid.
   std::optional<storage::Database> reader;
   if (db) reader.emplace(storage::open_results_database_readonly(database_path));
   const std::int64_t to_do = summary.shard_points - summary.already_stored;
+  PendingPoints pending(reader ? &*reader : nullptr,
+                        {.sweep_id = sweep_id, .shard = shard, .shard_count = shard_count, .shard_slots = shard_slots,
+                         .pending = to_do});
 
   std::atomic<std::int64_t> computed{0}, failed{0};
   std::unique_ptr<ProgressReporter> progress;
@@ -102,93 +113,102 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
         *options.progress, spec.name, to_do,
         ProgressOptions{.terminal = options.progress_terminal, .log_interval = options.log_interval});
   }
+  // Producers of the writer: rank 0's computing threads, and the coordinator's thread.
+  const int coordinator_producer = local_threads;
   storage::ResultWriterOptions writer_options;
   writer_options.batch_rows = options.batch_rows;
   writer_options.batch_seconds = options.batch_seconds;
   writer_options.elapsed_before = elapsed_before;
-  writer_options.producers = summary.threads;
+  writer_options.producers = local_threads + 1;
+  writer_options.rank_hosts = hosts;
   if (progress) writer_options.tick = [&] { progress->update(computed.load(), failed.load()); };
   std::optional<storage::ResultWriter> writer;
   if (db) writer.emplace(std::move(*db), sweep_id, scenario.family(), scenario.result_columns(), writer_options);
-  // Each thread frees the points it made (returned by the writer once stored).
-  const auto deliver = [&](std::vector<storage::StoredPoint>&& points) {
+  // Each producer frees the points it made (returned by the writer once stored).
+  const auto deliver = [&](std::vector<storage::StoredPoint>&& points, int producer) {
+    for (const storage::StoredPoint& p : points) {
+      if (p.outcome.status != "ok") failed.fetch_add(1, std::memory_order_relaxed);
+    }
+    computed.fetch_add(static_cast<std::int64_t>(points.size()), std::memory_order_relaxed);
     if (!writer) return;
-    const int thread = omp_get_thread_num();
-    writer->push(std::move(points), thread);
-    (void)writer->reclaim(thread);
+    writer->push(std::move(points), producer);
+    (void)writer->reclaim(producer);
   };
 
+  std::atomic<bool> coordinator_failed{false};  // rank 0's own threads stop with it
   const auto stop_requested = [&] {
-    return (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) || (writer && writer->failed());
+    return signalled() || (writer && writer->failed()) || coordinator_failed.load(std::memory_order_relaxed);
   };
   std::atomic<bool> cut_short{false};
   double evaluate_seconds = 0.0;
   constexpr std::size_t kHandOver = 64;  // points per push to the writer
-  // Shard slots per chunk: the stored points of one chunk are read at a time, and a stop
-  // request is seen within one chunk's pass over points it no longer evaluates.
-  constexpr std::int64_t kChunk = 1 << 16;
-  std::vector<bool> chunk_stored;  // of the current chunk's slots
-  bool stop_all = false;
-#pragma omp parallel num_threads(summary.threads) reduction(+ : evaluate_seconds)
-  {
-    const std::unique_ptr<ScenarioWorkspace> workspace = scenario.make_workspace();
-    std::vector<storage::StoredPoint> buffer;
-    Clock::time_point last_push = Clock::now();
-    for (std::int64_t chunk_begin = 0; chunk_begin < shard_slots; chunk_begin += kChunk) {
-      const std::int64_t chunk_end = std::min(shard_slots, chunk_begin + kChunk);
-#pragma omp single
-      {
-        stop_all = stop_requested();
-        if (stop_all) {
-          cut_short.store(true, std::memory_order_relaxed);
-        } else {
-          chunk_stored.assign(static_cast<std::size_t>(chunk_end - chunk_begin), false);
-          if (reader) {
-            for (const std::int64_t index : storage::stored_point_indices(
-                     *reader, sweep_id, chunk_begin * shard_count + shard, (chunk_end - 1) * shard_count + shard, shard,
-                     shard_count)) {
-              chunk_stored[static_cast<std::size_t>((index - shard) / shard_count - chunk_begin)] = true;
-            }
-          }
-        }
-      }  // implicit barrier: every thread sees the same stop_all and chunk_stored
-      if (stop_all) break;
-#pragma omp for schedule(dynamic, 2)
-      for (std::int64_t j = chunk_begin; j < chunk_end; ++j) {
-        const std::int64_t index = j * shard_count + shard;
-        if (chunk_stored[static_cast<std::size_t>(j - chunk_begin)]) continue;
+  const auto compute_locally = [&] {
+#pragma omp parallel num_threads(local_threads) reduction(+ : evaluate_seconds)
+    {
+      const std::unique_ptr<ScenarioWorkspace> workspace = scenario.make_workspace();
+      const int thread = omp_get_thread_num();
+      std::vector<storage::StoredPoint> buffer;
+      std::vector<std::int64_t> indices;
+      Clock::time_point last_push = Clock::now();
+      for (;;) {
         if (stop_requested()) {
           cut_short.store(true, std::memory_order_relaxed);
-          continue;
+          break;
         }
-        EvaluateOptions evaluate_options;
-        evaluate_options.keep_trace = spec.traces.keeps(index);
-        evaluate_options.max_trace_samples = spec.traces.max_samples;
-        evaluate_options.cancel = options.stop;
-        storage::StoredPoint point;
-        try {
-          point = evaluate_point(scenario, grid.point(index), *workspace, evaluate_options);
-        } catch (const std::exception& e) {  // grid expansion itself failed: a bug, but keep going
-          point.index = index;
-          point.outcome.status = "error";
-          point.outcome.message = e.what();
+        indices.clear();
+        if (pending.take(2, indices) == 0) break;
+        for (const std::int64_t index : indices) {
+          storage::StoredPoint point = evaluate_grid_point(spec, grid, index, *workspace, options.stop);
+          if (point.outcome.status == "interrupted") {
+            cut_short.store(true, std::memory_order_relaxed);
+            continue;
+          }
+          evaluate_seconds += point.wall_seconds;
+          buffer.push_back(std::move(point));
         }
-        if (point.outcome.status == "interrupted") {
-          cut_short.store(true, std::memory_order_relaxed);
-          continue;
-        }
-        evaluate_seconds += point.wall_seconds;
-        if (point.outcome.status != "ok") failed.fetch_add(1, std::memory_order_relaxed);
-        computed.fetch_add(1, std::memory_order_relaxed);
-        buffer.push_back(std::move(point));
         if (buffer.size() >= kHandOver || Clock::now() - last_push > std::chrono::milliseconds(200)) {
-          deliver(std::move(buffer));
+          deliver(std::move(buffer), thread);
           buffer.clear();
           last_push = Clock::now();
         }
       }
-    }  // implicit barrier of the omp for: chunk_stored is not reused before every thread is done
-    deliver(std::move(buffer));
+      deliver(std::move(buffer), thread);
+    }
+  };
+
+  if (remote.empty()) {
+    compute_locally();
+  } else {
+    // Rank 0 computes on its own threads while this thread, the one MPI may be called
+    // from, hands work to the other ranks and stores what they send.
+    std::exception_ptr local_error;
+    std::thread local([&] {
+      try {
+        compute_locally();
+      } catch (...) {
+        local_error = std::current_exception();
+      }
+    });
+    distributed::CoordinatorSummary coordinated;
+    try {
+      coordinated = distributed::coordinate(
+          *communicator, grid, pending, remote, {.local_threads = local_threads},
+          [&](std::vector<storage::StoredPoint>&& points) {
+            for (const storage::StoredPoint& p : points) evaluate_seconds += p.wall_seconds;
+            deliver(std::move(points), coordinator_producer);
+          },
+          stop_requested, [&] { return writer && writer->failed() ? 1 : 130; });
+    } catch (...) {
+      coordinator_failed.store(true);
+      local.join();
+      throw;
+    }
+    local.join();
+    if (local_error) std::rethrow_exception(local_error);
+    if (!coordinated.lost_ranks.empty()) {
+      summary.lost_ranks = coordinated.lost_ranks;
+      cut_short.store(true);
+    }
   }
   reader.reset();
   storage::ResultWriterSummary written;
@@ -202,7 +222,7 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
   summary.computed = written.inserted;
   summary.skipped_present = written.already_stored;
   summary.failed = failed.load();
-  summary.interrupted = cut_short.load() || (options.stop != nullptr && options.stop->load());
+  summary.interrupted = cut_short.load() || signalled();
   summary.storage_seconds = written.storage_seconds;
   summary.storage_cpu_seconds = written.storage_cpu_seconds;
   summary.evaluate_seconds = evaluate_seconds;

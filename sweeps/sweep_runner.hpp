@@ -6,14 +6,22 @@
 // and reason and the sweep goes on; a point whose evaluation was cut short by a stop
 // request is not stored (it stays pending and runs again on resume).
 //
-// Results do not depend on the thread count: each point is a pure function of its
-// parameters (Scenario contract), and only the order of insertion varies.
+// Results do not depend on the thread or rank count: each point is a pure function of
+// its parameters (Scenario contract), and only the order of insertion varies.
+//
+// Under MPI (RunOptions::communicator), rank 0 runs as above and also hands pieces of
+// the pending points to the other ranks, storing what they send back; on the other
+// ranks run_sweep() evaluates what rank 0 sends, opens no file and returns a summary
+// with `computed` only. A point is stored once whichever rank computed it.
 
 #include <atomic>
 #include <cstdint>
 #include <iosfwd>
 #include <string>
 
+#include <vector>
+
+#include "sweeps/distributed/communicator.hpp"
 #include "sweeps/sweep_spec.hpp"
 
 namespace ctrlsweep {
@@ -31,6 +39,9 @@ struct RunOptions {
   // Benchmarks only: evaluate every point and store nothing (no file is opened), to
   // measure what storage adds to a sweep's wall time.
   bool discard_results = false;
+  // An MPI run (null: a plain run). Rank 0 stores and schedules, also computing on its
+  // `threads`; every other rank only computes (see distributed/coordinator.hpp).
+  distributed::Communicator* communicator = nullptr;
 };
 
 struct RunSummary {
@@ -42,12 +53,15 @@ struct RunSummary {
   std::int64_t failed = 0;           // of those, with a status other than ok
   std::int64_t skipped_present = 0;  // computed but already stored by another process
   bool interrupted = false;
-  int threads = 1;
+  int threads = 1;                   // computing threads, over every rank
   double wall_seconds = 0.0;
   double storage_seconds = 0.0;      // the writer thread's wall time inside SQLite
   double storage_cpu_seconds = 0.0;  // the writer thread's CPU time (all of it is storage)
   double evaluate_seconds = 0.0;     // sum over points of their evaluation time
   std::int64_t transactions = 0;
+  int rank = 0;                      // this process's MPI rank (0 without MPI)
+  int ranks = 1;                     // processes in the run
+  std::vector<int> lost_ranks;       // ranks whose last results never came (MPI stop only)
 };
 
 // Throws InputError for a database that cannot hold this sweep (another grid under the

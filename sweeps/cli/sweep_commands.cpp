@@ -9,6 +9,7 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "engine/input_error.hpp"
 #include "reports/csv_field.hpp"
@@ -22,6 +23,7 @@
 #include "sweeps/cli/json_output.hpp"
 #include "sweeps/cli/number_validators.hpp"
 #include "sweeps/cli/text_table.hpp"
+#include "sweeps/distributed/mpi_launch.hpp"
 #include "sweeps/point_grid.hpp"
 #include "sweeps/progress_reporter.hpp"
 #include "sweeps/run_owner.hpp"
@@ -92,17 +94,33 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
     }
     if (o->db.empty()) throw InputError("run: --db FILE is required (or --check)");
     const StopSignal stop;
+    // Under an MPI launcher with more than one rank, MPI is started (and only then: a
+    // plain run loads no MPI library). Only rank 0 prints; the others compute.
+    std::unique_ptr<distributed::Communicator> communicator;
+    if (const std::optional<int> ranks = distributed::launched_world_size(); ranks && *ranks > 1) {
+      communicator = distributed::start_mpi();
+    }
+    const bool rank_zero = communicator == nullptr || communicator->rank() == 0;
     RunOptions options;
     options.threads = o->threads;
     options.shard_index = shard_index;
     options.shard_count = shard_count;
     options.stop = &stop.flag();
     options.log_interval = o->log_interval;
-    if (!o->quiet) {
+    options.communicator = communicator.get();
+    if (!o->quiet && rank_zero) {
       options.progress = &err;
       options.progress_terminal = &err == &std::cerr && isatty(STDERR_FILENO);
     }
     const RunSummary s = run_sweep(spec, o->db, options);
+    // Every rank ends MPI in order, after a stop too: a worker that exited first would make
+    // the launcher kill rank 0 while it commits. (After an error no rank gets here: the
+    // launcher stops the job when the failing rank exits.)
+    if (communicator) communicator->finalize();
+    if (!rank_zero) {
+      if (s.interrupted) exit_code = kExitInterrupted;
+      return;
+    }
     if (o->json) {
       Json j;
       j["sweep"] = s.sweep;
@@ -116,6 +134,7 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
       j["failed"] = s.failed;
       j["interrupted"] = s.interrupted;
       j["threads"] = s.threads;
+      j["ranks"] = s.ranks;
       j["wall_seconds"] = s.wall_seconds;
       j["storage_seconds"] = s.storage_seconds;
       j["storage_cpu_seconds"] = s.storage_cpu_seconds;
@@ -125,7 +144,7 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
     } else {
       const std::int64_t stored = s.already_stored + s.computed;
       out << fmt::format("sweep {} ({}): {} points{}; {} already stored{}, {} computed ({} failed) in {:.2f} s on {} "
-                         "threads ({:.0f} points/s); storage {:.3f} s CPU ({} of wall)\n",
+                         "threads{} ({:.0f} points/s); storage {:.3f} s CPU ({} of wall)\n",
                          s.sweep, spec.scenario->name(), s.total_points,
                          shard_count > 1 ? fmt::format(", shard {} has {}", o->shard, s.shard_points) : "",
                          s.already_stored,
@@ -133,9 +152,15 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
                              ? fmt::format(" (and {} stored by another run while this one computed them)", s.skipped_present)
                              : "",
                          s.computed, s.failed, s.wall_seconds, s.threads,
+                         s.ranks > 1 ? fmt::format(" in {} MPI ranks", s.ranks) : "",
                          s.wall_seconds > 0 ? static_cast<double>(s.computed) / s.wall_seconds : 0.0,
                          s.storage_cpu_seconds, percent(s.storage_cpu_seconds, s.wall_seconds));
       if (s.interrupted) {
+        if (!s.lost_ranks.empty()) {
+          out << fmt::format("rank(s) {} sent no last results before the run stopped; their points in flight were "
+                             "not stored\n",
+                             fmt::join(s.lost_ranks, ", "));
+        }
         out << fmt::format("interrupted: {} of {} points stored; run the same command to resume\n", stored,
                            s.shard_points);
       }

@@ -12,6 +12,7 @@
 
 #include "storage/merge.hpp"
 #include "storage/schema.hpp"
+#include "sweeps/run_owner.hpp"
 
 namespace ctrlsweep {
 namespace {
@@ -91,6 +92,8 @@ TEST(SweepRunner, RerunInsertsNothingAndKeepsTraces) {
   storage::Database db = storage::open_results_database_readonly(path);
   EXPECT_EQ(db.scalar_int("SELECT count(DISTINCT point_index) FROM traces"), 2);
   EXPECT_EQ(db.scalar_text("SELECT status FROM sweeps").value_or(""), "finished");
+  // A plain run computed every point on this host, as rank 0.
+  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM v_points WHERE rank = 0 AND host = '" + host_name() + "'"), 24);
   // The trace of point 0 (CRA, order 3, tau 0.5) settles at the DC gain 1.
   const auto last = db.scalar_text(
       "SELECT value FROM traces WHERE point_index = 0 AND signal = 'y' ORDER BY sample DESC LIMIT 1");

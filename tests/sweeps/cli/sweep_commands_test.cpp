@@ -15,50 +15,19 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/sweeps/process_test_support.hpp"
+
 namespace ctrlsweep {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Output {
-  int code;
-  std::string text;
-};
-
-// Runs a shell command, capturing stdout and stderr together.
-Output shell(const std::string& command) {
-  std::string text;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  char buffer[4096];
-  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) text.append(buffer, n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), text};
-}
+using testing_support::Output;
+using testing_support::shell;
 
 std::string ctrlsweep(const std::string& args) { return std::string(CTRLSWEEP_BINARY) + " " + args; }
 
-class SweepCommands : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("ctrlsweep_cli_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path(name)) << text;
-    return path(name);
-  }
-  static std::string read(const std::string& file) {
-    std::ifstream f(file, std::ios::binary);
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
-  }
-  fs::path dir_;
-};
+using SweepCommands = testing_support::ScratchDirectoryTest;
 
 // ~1 s on two threads: dithered DIDF runs at 101 frequencies.
 const char* kSpec = R"([sweep]

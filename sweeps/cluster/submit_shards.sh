@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Submits a sweep as N array tasks plus the merge that runs when all have succeeded.
+#   sweeps/cluster/submit_shards.sh SPEC OUT_DIR N [extra sbatch options...]
+set -euo pipefail
+spec=${1:?usage: submit_shards.sh SPEC OUT_DIR N [sbatch options]}
+out_dir=${2:?usage: submit_shards.sh SPEC OUT_DIR N [sbatch options]}
+count=${3:?usage: submit_shards.sh SPEC OUT_DIR N [sbatch options]}
+shift 3
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+array=$(sbatch --parsable "$@" --array=0-$((count - 1)) "$here/slurm_shards.sbatch" "$spec" "$out_dir")
+merge=$(sbatch --parsable --dependency=afterok:"${array%%;*}" "$here/slurm_merge.sbatch" "$out_dir" "$out_dir/merged.db")
+echo "shards: job $array (array 0-$((count - 1))); merge: job $merge -> $out_dir/merged.db"

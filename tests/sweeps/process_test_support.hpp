@@ -1,0 +1,77 @@
+#pragma once
+// For the tests that run ctrlsweep (or mpirun) as a process: a shell with its output and
+// exit code, and a fixture owning a scratch directory named after the test.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace ctrlsweep::testing_support {
+
+struct Output {
+  int code;
+  std::string text;
+};
+
+// Runs a shell command, capturing stdout and stderr together.
+inline Output shell(const std::string& command) {
+  std::string text;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  char buffer[4096];
+  while (std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) text.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), text};
+}
+
+// What the stock sqlite3 shell prints for `sql` on `db` (a line per row, '|' between columns).
+inline std::string sqlite(const std::string& db, const std::string& sql) {
+  return shell("sqlite3 -batch " + db + " \"" + sql + "\"").text;
+}
+
+// "rows in db|rows in reference|rows of db not in reference|rows of reference not in db"
+// for `view`, comparing every column but the timing one (wall_seconds) by value: REAL
+// columns compare bit for bit.
+inline std::string differences(const std::string& db, const std::string& reference, const std::string& view) {
+  std::string columns = sqlite(reference, "SELECT group_concat(quote(name), ',') FROM pragma_table_info('" + view +
+                                              "') WHERE name <> 'wall_seconds'");
+  columns.erase(columns.find_last_not_of('\n') + 1);
+  const auto minus = [&](const std::string& a, const std::string& b) {
+    return "(SELECT count(*) FROM (SELECT " + columns + " FROM " + a + "." + view + " EXCEPT SELECT " + columns +
+           " FROM " + b + "." + view + "))";
+  };
+  return sqlite(db, "ATTACH '" + reference + "' AS ref; SELECT (SELECT count(*) FROM main." + view +
+                        "), (SELECT count(*) FROM ref." + view + "), " + minus("main", "ref") + ", " +
+                        minus("ref", "main") + ";");
+}
+
+class ScratchDirectoryTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("ctrlsweep_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  }
+  static std::string read(const std::string& file) {
+    std::ifstream f(file, std::ios::binary);
+    std::ostringstream s;
+    s << f.rdbuf();
+    return s.str();
+  }
+  std::filesystem::path dir_;
+};
+
+}  // namespace ctrlsweep::testing_support
