@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <sqlite3.h>
 
+#include "bench/sample_points.hpp"
 #include "engine/scenario.hpp"
 #include "storage/result_writer.hpp"
 #include "storage/schema.hpp"
@@ -21,23 +22,7 @@
 namespace ctrlsweep::storage {
 namespace {
 
-std::vector<StoredPoint> sample_points(int count) {
-  const Scenario& scenario = find_scenario("transient");
-  const auto workspace = scenario.make_workspace();
-  ParameterSet values = scenario.schema().defaults();
-  values.assign(scenario.schema().parse("order", "6", "transient"));
-  const PointOutcome outcome = scenario.evaluate(values, *workspace, {});
-  std::vector<StoredPoint> points(static_cast<std::size_t>(count));
-  for (int i = 0; i < count; ++i) {
-    StoredPoint& p = points[static_cast<std::size_t>(i)];
-    p.index = i;
-    p.key = "0123456789abcdef0123456789abcdef";
-    p.method = "cra";
-    p.params_json = R"({"design":"cra","order":6,"alpha":2.3454545454545452,"tau":0.42813323987193935,"k":1.05})";
-    p.outcome = outcome;
-  }
-  return points;
-}
+std::vector<StoredPoint> sample_points(int count) { return transient_sample_points(count); }
 
 void BM_ResultWriter(benchmark::State& state) {
   const int count = static_cast<int>(state.range(0));

@@ -205,6 +205,8 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
     }
     local.join();
     if (local_error) std::rethrow_exception(local_error);
+    summary.received = coordinated.received;
+    summary.coordinator_cpu_seconds = coordinated.cpu_seconds;
     if (!coordinated.lost_ranks.empty()) {
       summary.lost_ranks = coordinated.lost_ranks;
       cut_short.store(true);

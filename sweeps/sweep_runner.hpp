@@ -62,6 +62,8 @@ struct RunSummary {
   int rank = 0;                      // this process's MPI rank (0 without MPI)
   int ranks = 1;                     // processes in the run
   std::vector<int> lost_ranks;       // ranks whose last results never came (MPI stop only)
+  std::int64_t received = 0;         // MPI rank 0: points computed by the other ranks
+  double coordinator_cpu_seconds = 0.0;  // MPI rank 0: CPU time receiving and scheduling them
 };
 
 // Throws InputError for a database that cannot hold this sweep (another grid under the

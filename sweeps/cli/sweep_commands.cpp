@@ -135,6 +135,10 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
       j["interrupted"] = s.interrupted;
       j["threads"] = s.threads;
       j["ranks"] = s.ranks;
+      if (s.ranks > 1) {
+        j["received_from_other_ranks"] = s.received;
+        j["coordinator_cpu_seconds"] = s.coordinator_cpu_seconds;
+      }
       j["wall_seconds"] = s.wall_seconds;
       j["storage_seconds"] = s.storage_seconds;
       j["storage_cpu_seconds"] = s.storage_cpu_seconds;

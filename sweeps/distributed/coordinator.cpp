@@ -1,5 +1,7 @@
 #include "sweeps/distributed/coordinator.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,6 +19,12 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 void idle() { std::this_thread::sleep_for(std::chrono::microseconds(500)); }
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 }  // namespace
 
@@ -97,6 +105,7 @@ CoordinatorSummary coordinate(Communicator& communicator, const PointGrid& grid,
   };
 
   CoordinatorSummary summary;
+  const double cpu_start = thread_cpu_seconds();
   bool stopping = false, finishing = false;
   Clock::time_point stop_deadline{};
   for (;;) {
@@ -169,6 +178,7 @@ CoordinatorSummary coordinate(Communicator& communicator, const PointGrid& grid,
     summary.received += static_cast<std::int64_t>(results.points.size());
     if (!results.points.empty()) deliver(std::move(results.points));
   }
+  summary.cpu_seconds = thread_cpu_seconds() - cpu_start;
   return summary;
 }
 

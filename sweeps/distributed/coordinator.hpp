@@ -47,6 +47,7 @@ struct CoordinatorOptions {
 
 struct CoordinatorSummary {
   std::int64_t received = 0;          // points received from workers
+  double cpu_seconds = 0.0;           // this thread's CPU time: receiving, decoding, scheduling
   std::vector<int> lost_ranks;        // ranks whose final message never came (stop only)
 };
 

@@ -16,7 +16,8 @@ constexpr std::uint32_t kLayout = (sizeof(double) << 24) | (sizeof(long) << 16) 
 
 class Writer {
  public:
-  explicit Writer(MessageTag tag) {
+  explicit Writer(MessageTag tag, std::size_t expected_size = 64) {
+    bytes_.reserve(expected_size);  // one allocation: growing a multi-MB buffer cost more than the encoding
     put(kFormat);
     put(kLayout);
     put(static_cast<std::int32_t>(tag));
@@ -130,8 +131,22 @@ std::vector<std::byte> encode(const Work& m) {
   return w.take();
 }
 
+// An upper bound on the encoded size of a point.
+std::size_t encoded_size_bound(const storage::StoredPoint& p) {
+  std::size_t size = 128 + p.key.size() + p.method.size() + p.params_json.size() + p.outcome.status.size() +
+                     p.outcome.message.size();
+  for (const Cell& cell : p.outcome.cells) {
+    size += 9 + (std::holds_alternative<std::string>(cell) ? 8 + std::get<std::string>(cell).size() : 0);
+  }
+  for (const std::string& signal : p.outcome.trace.signals) size += 8 + signal.size();
+  for (const std::vector<double>& sample : p.outcome.trace.samples) size += 8 + sample.size() * sizeof(double);
+  return size;
+}
+
 std::vector<std::byte> encode(const Results& m) {
-  Writer w(MessageTag::kResults);
+  std::size_t expected = 64;
+  for (const storage::StoredPoint& p : m.points) expected += encoded_size_bound(p);
+  Writer w(MessageTag::kResults, expected);
   w.put(static_cast<std::uint8_t>(m.final ? 1 : 0));
   w.put(static_cast<std::uint64_t>(m.points.size()));
   for (const storage::StoredPoint& p : m.points) {
