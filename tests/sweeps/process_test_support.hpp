@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -48,6 +49,18 @@ inline std::string differences(const std::string& db, const std::string& referen
   return sqlite(db, "ATTACH '" + reference + "' AS ref; SELECT (SELECT count(*) FROM main." + view +
                         "), (SELECT count(*) FROM ref." + view + "), " + minus("main", "ref") + ", " +
                         minus("ref", "main") + ";");
+}
+
+// For commands that start MPI ranks: in the sanitizer build, the ranks run without
+// LeakSanitizer. Open MPI never frees what its initialisation allocates (open-mpi/ompi
+// issues 6242 and 12584), and it unloads the components that allocated it at finalize,
+// so the reports cannot even be attributed. AddressSanitizer's other checks and
+// UndefinedBehaviorSanitizer stay on; ctrlsweep's own code in the ranks is leak-checked
+// by the plain runs and unit tests of the same functions.
+inline std::string mpi_sanitizer_environment() {
+  const char* options = std::getenv("ASAN_OPTIONS");
+  if (options == nullptr) return "";
+  return std::string("ASAN_OPTIONS='") + options + ":detect_leaks=0' ";
 }
 
 class ScratchDirectoryTest : public ::testing::Test {

@@ -63,7 +63,7 @@ TEST_F(SlurmRecipes, MpiJobGivesThePlainRunsResultsAndStopsCleanlyOnUsr1) {
   const std::string spec = write("spec.toml", kSpec);
   const std::string reference = path("reference.db"), db = path("mpi.db");
   ASSERT_EQ(shell(kBinary + " run " + spec + " --db " + reference + " --quiet").code, 0);
-  const std::string job = "CTRLSWEEP=" + kBinary + " SLURM_NTASKS=2 SLURM_CPUS_PER_TASK=1 " + mpirun_environment() +
+  const std::string job = testing_support::mpi_sanitizer_environment() + "CTRLSWEEP=" + kBinary + " SLURM_NTASKS=2 SLURM_CPUS_PER_TASK=1 " + mpirun_environment() +
                           " bash " + kRecipes + "slurm_mpi.sbatch " + spec + " " + db;
   // USR1 to the batch script after 1.5 s, as Slurm's --signal=B:USR1 sends it.
   const Output stopped = shell(job + " & job=$!; sleep 1.5; kill -USR1 $job; wait $job; echo \"exit $?\"");

@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <random>
 #include <fstream>
 #include <thread>
 #include <vector>
@@ -43,11 +44,16 @@ std::string joined(const std::vector<std::string>& args) {
   return line;
 }
 
-std::string mpirun(int ranks, const std::string& args) { return joined(mpirun_arguments(ranks)) + " " + kBinary + " " + args; }
+std::string mpirun(int ranks, const std::string& args) {
+  return testing_support::mpi_sanitizer_environment() + joined(mpirun_arguments(ranks)) + " " + kBinary + " " + args;
+}
 
 pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
   const pid_t child = fork();
   if (child == 0) {
+    if (const char* options = std::getenv("ASAN_OPTIONS")) {  // see mpi_sanitizer_environment()
+      setenv("ASAN_OPTIONS", (std::string(options) + ":detect_leaks=0").c_str(), 1);
+    }
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(fd, 1);
     dup2(fd, 2);
@@ -141,7 +147,6 @@ TEST_F(MpiRun, EveryPointOnceWithTheMetricsOfAOneThreadRun) {
                            "FROM ref.traces)"),
                 "0\n");
       // Where each point was computed: ranks 0..R-1 on this host, and not all on rank 0.
-      const std::string host = shell("hostname").text;
       EXPECT_EQ(sqlite(db, "SELECT count(*) FROM v_points WHERE rank NOT BETWEEN 0 AND " + std::to_string(ranks - 1) +
                                " OR host IS NULL"),
                 "0\n");
@@ -165,6 +170,7 @@ TEST_F(MpiRun, AWorkerKilledOrMpirunSignalledLosesNothingCommittedAndTheSameComm
   const std::string reference = path("reference.db");
   ASSERT_EQ(shell(kBinary + " run " + spec + " --db " + reference + " --quiet").code, 0);
   std::vector<std::string> command = mpirun_arguments(3);
+  std::mt19937 random(std::random_device{}());
   const std::vector<std::string> run = {kBinary, "run", spec, "--db", "", "--threads", "1", "--quiet"};
 
   // SIGKILL to rank 1; SIGINT to mpirun (Open MPI stops the job: SIGTERM then, within
@@ -176,7 +182,11 @@ TEST_F(MpiRun, AWorkerKilledOrMpirunSignalledLosesNothingCommittedAndTheSameComm
     args.insert(args.end(), run.begin(), run.end());
     args[args.size() - 4] = db;
     const pid_t launcher = spawn(args, path("mpirun.log"));
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    // The worker dies at a random moment of the run (1 to 2.5 s of its ~4 s); the
+    // moment is in every failure message.
+    const int delay_ms = sig == SIGKILL ? std::uniform_int_distribution(1000, 2500)(random) : 1500;
+    SCOPED_TRACE("signal " + std::to_string(sig) + " after " + std::to_string(delay_ms) + " ms");
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     if (sig == SIGKILL) {
       const pid_t worker = rank_pid(1, db);
       ASSERT_GT(worker, 0);
@@ -205,7 +215,7 @@ TEST_F(MpiRun, AWorkerKilledOrMpirunSignalledLosesNothingCommittedAndTheSameComm
                          "residual_amplitude, ise, steps FROM ref.v_disturbance)"),
               "0\n");
     // The same command completes it.
-    const Output resumed = shell(joined(args) + " --json");
+    const Output resumed = shell(testing_support::mpi_sanitizer_environment() + joined(args) + " --json");
     ASSERT_EQ(resumed.code, 0) << resumed.text;
     EXPECT_NE(resumed.text.find("\"already_stored\": " + stored.substr(0, stored.size() - 1)), std::string::npos)
         << resumed.text;
@@ -222,8 +232,8 @@ TEST_F(MpiRun, ARankWithAnotherSpecStopsTheRunBeforeTheFileIsCreated) {
   const std::string db = path("never.db");
   // MPMD: rank 0 runs a.toml, rank 1 b.toml.
   const std::vector<std::string> args = mpirun_arguments(1);
-  const Output r = shell(joined(args) + " " + kBinary + " run " + a + " --db " + db + " : -np 1 " + kBinary + " run " +
-                         b + " --db " + db);
+  const Output r = shell(testing_support::mpi_sanitizer_environment() + joined(args) + " " + kBinary + " run " + a +
+                         " --db " + db + " : -np 1 " + kBinary + " run " + b + " --db " + db);
   EXPECT_EQ(r.code, 2) << r.text;
   EXPECT_NE(r.text.find("rank 1 on "), std::string::npos) << r.text;
   EXPECT_NE(r.text.find("loaded another sweep spec than rank 0"), std::string::npos) << r.text;
