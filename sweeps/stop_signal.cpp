@@ -13,8 +13,12 @@ struct sigaction g_previous_int, g_previous_term, g_previous_usr1;
 
 extern "C" void on_stop_signal(int signal_number) {
   if (g_stop.exchange(true)) {
-    std::signal(signal_number, SIG_DFL);
-    std::raise(signal_number);
+    // The same signal twice (Ctrl-C pressed again) means it: die by it. Another signal
+    // (a batch system's TERM after its warning USR1, or both at once) is the same stop.
+    if (g_signal.load() == signal_number) {
+      std::signal(signal_number, SIG_DFL);
+      std::raise(signal_number);
+    }
     return;
   }
   g_signal.store(signal_number);

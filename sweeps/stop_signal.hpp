@@ -2,8 +2,10 @@
 // StopSignal: while alive, SIGINT, SIGTERM and SIGUSR1 set a flag instead of killing the
 // process, so a sweep can finish its in-flight points, commit and exit 130. SIGUSR1 is
 // the one an MPI launcher forwards to every rank (Open MPI's mpirun does) and the one a
-// batch system sends before a job's time limit when asked (Slurm: --signal=USR1@120). A second signal
-// restores the default action and re-raises it (a user pressing Ctrl-C twice means it).
+// batch system sends before a job's time limit when asked (Slurm: --signal=USR1@120). The same signal a
+// second time restores its default action and re-raises it (a user pressing Ctrl-C
+// twice means it); a different one is part of the same stop (Slurm sends TERM to every
+// process after the USR1 a batch script forwarded).
 // A signal handler can only reach process-wide state: the flag is the one global of the
 // program, owned by this class; at most one StopSignal may exist at a time.
 

@@ -65,7 +65,15 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
   std::vector<distributed::RemoteRank> remote;
   std::vector<std::string> hosts{host_name()};
   if (communicator != nullptr && communicator->size() > 1) {
-    remote = distributed::gather_hellos(*communicator, spec, signalled);
+    const distributed::CoordinatorOptions defaults;
+    std::optional<std::vector<distributed::RemoteRank>> hellos =
+        distributed::gather_hellos(*communicator, spec, signalled, defaults.stop_grace_seconds);
+    if (!hellos) {  // stopped before anything was opened: every rank was told to stop
+      summary.interrupted = true;
+      summary.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();
+      return summary;
+    }
+    remote = std::move(*hellos);
     for (const distributed::RemoteRank& r : remote) {
       hosts.push_back(r.host);
       summary.threads += r.threads;
@@ -135,66 +143,69 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
     (void)writer->reclaim(producer);
   };
 
-  std::atomic<bool> coordinator_failed{false};  // rank 0's own threads stop with it
+  std::atomic<bool> coordinator_failed{false};  // a failure of the coordinator or a thread stops the rest
   const auto stop_requested = [&] {
     return signalled() || (writer && writer->failed()) || coordinator_failed.load(std::memory_order_relaxed);
   };
   std::atomic<bool> cut_short{false};
   double evaluate_seconds = 0.0;
   constexpr std::size_t kHandOver = 64;  // points per push to the writer
+  std::exception_ptr local_error;  // the first exception of rank 0's own threads
   const auto compute_locally = [&] {
 #pragma omp parallel num_threads(local_threads) reduction(+ : evaluate_seconds)
     {
-      const std::unique_ptr<ScenarioWorkspace> workspace = scenario.make_workspace();
-      const int thread = omp_get_thread_num();
-      std::vector<storage::StoredPoint> buffer;
-      std::vector<std::int64_t> indices;
-      Clock::time_point last_push = Clock::now();
-      for (;;) {
-        if (stop_requested()) {
-          cut_short.store(true, std::memory_order_relaxed);
-          break;
-        }
-        indices.clear();
-        if (pending.take(2, indices) == 0) break;
-        for (const std::int64_t index : indices) {
-          storage::StoredPoint point = evaluate_grid_point(spec, grid, index, *workspace, options.stop);
-          if (point.outcome.status == "interrupted") {
+      try {
+        const std::unique_ptr<ScenarioWorkspace> workspace = scenario.make_workspace();
+        const int thread = omp_get_thread_num();
+        std::vector<storage::StoredPoint> buffer;
+        std::vector<std::int64_t> indices;
+        Clock::time_point last_push = Clock::now();
+        for (;;) {
+          if (stop_requested()) {
             cut_short.store(true, std::memory_order_relaxed);
-            continue;
+            break;
           }
-          evaluate_seconds += point.wall_seconds;
-          buffer.push_back(std::move(point));
+          indices.clear();
+          if (pending.take(2, indices) == 0) break;
+          for (const std::int64_t index : indices) {
+            storage::StoredPoint point = evaluate_grid_point(spec, grid, index, *workspace, options.stop);
+            if (point.outcome.status == "interrupted") {
+              cut_short.store(true, std::memory_order_relaxed);
+              continue;
+            }
+            evaluate_seconds += point.wall_seconds;
+            buffer.push_back(std::move(point));
+          }
+          if (buffer.size() >= kHandOver || Clock::now() - last_push > std::chrono::milliseconds(200)) {
+            deliver(std::move(buffer), thread);
+            buffer.clear();
+            last_push = Clock::now();
+          }
         }
-        if (buffer.size() >= kHandOver || Clock::now() - last_push > std::chrono::milliseconds(200)) {
-          deliver(std::move(buffer), thread);
-          buffer.clear();
-          last_push = Clock::now();
-        }
+        deliver(std::move(buffer), thread);
+      } catch (...) {  // an exception may not leave the parallel region: stop the others, rethrow after
+#pragma omp critical(ctrlsweep_runner_error)
+        if (!local_error) local_error = std::current_exception();
+        coordinator_failed.store(true);
       }
-      deliver(std::move(buffer), thread);
     }
   };
 
   if (remote.empty()) {
     compute_locally();
+    if (local_error) std::rethrow_exception(local_error);
   } else {
     // Rank 0 computes on its own threads while this thread, the one MPI may be called
     // from, hands work to the other ranks and stores what they send.
-    std::exception_ptr local_error;
-    std::thread local([&] {
-      try {
-        compute_locally();
-      } catch (...) {
-        local_error = std::current_exception();
-      }
-    });
+    std::thread local(compute_locally);
     distributed::CoordinatorSummary coordinated;
+    double remote_seconds = 0.0;  // this thread's own sum: the OpenMP reduction owns evaluate_seconds
     try {
       coordinated = distributed::coordinate(
-          *communicator, grid, pending, remote, {.local_threads = local_threads},
+          *communicator, grid, pending, remote,
+          {.local_threads = local_threads, .result_columns = scenario.result_columns().size()},
           [&](std::vector<storage::StoredPoint>&& points) {
-            for (const storage::StoredPoint& p : points) evaluate_seconds += p.wall_seconds;
+            for (const storage::StoredPoint& p : points) remote_seconds += p.wall_seconds;
             deliver(std::move(points), coordinator_producer);
           },
           stop_requested, [&] { return writer && writer->failed() ? 1 : 130; });
@@ -205,12 +216,12 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
     }
     local.join();
     if (local_error) std::rethrow_exception(local_error);
+    evaluate_seconds += remote_seconds;
     summary.received = coordinated.received;
     summary.coordinator_cpu_seconds = coordinated.cpu_seconds;
-    if (!coordinated.lost_ranks.empty()) {
-      summary.lost_ranks = coordinated.lost_ranks;
-      cut_short.store(true);
-    }
+    summary.abandoned_ranks = coordinated.abandoned_ranks;
+    summary.unresponsive_ranks = coordinated.unresponsive_ranks;
+    if (!summary.abandoned_ranks.empty() || !summary.unresponsive_ranks.empty()) cut_short.store(true);
   }
   reader.reset();
   storage::ResultWriterSummary written;

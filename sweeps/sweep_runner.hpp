@@ -61,7 +61,10 @@ struct RunSummary {
   std::int64_t transactions = 0;
   int rank = 0;                      // this process's MPI rank (0 without MPI)
   int ranks = 1;                     // processes in the run
-  std::vector<int> lost_ranks;       // ranks whose last results never came (MPI stop only)
+  // MPI rank 0: ranks that stopped by themselves with work in hand (their points were
+  // not computed), and ranks that did not answer a stop in time (MPI cannot then be
+  // ended in order: the process exits without it).
+  std::vector<int> abandoned_ranks, unresponsive_ranks;
   std::int64_t received = 0;         // MPI rank 0: points computed by the other ranks
   double coordinator_cpu_seconds = 0.0;  // MPI rank 0: CPU time receiving and scheduling them
 };

@@ -114,9 +114,12 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
     }
     const RunSummary s = run_sweep(spec, o->db, options);
     // Every rank ends MPI in order, after a stop too: a worker that exited first would make
-    // the launcher kill rank 0 while it commits. (After an error no rank gets here: the
-    // launcher stops the job when the failing rank exits.)
-    if (communicator) communicator->finalize();
+    // the launcher kill rank 0 while it commits. Not with a rank that did not answer the
+    // stop (rank 0 then exits without it, and the launcher ends the job), nor after an
+    // error (no rank gets here: the launcher stops the job when the failing rank exits).
+    if (communicator && s.unresponsive_ranks.empty() && !communicator->finalize()) {
+      err << "ctrlsweep: MPI messages were still in flight at the end; exiting without MPI_Finalize\n";
+    }
     if (!rank_zero) {
       if (s.interrupted) exit_code = kExitInterrupted;
       return;
@@ -160,10 +163,14 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
                          s.wall_seconds > 0 ? static_cast<double>(s.computed) / s.wall_seconds : 0.0,
                          s.storage_cpu_seconds, percent(s.storage_cpu_seconds, s.wall_seconds));
       if (s.interrupted) {
-        if (!s.lost_ranks.empty()) {
-          out << fmt::format("rank(s) {} sent no last results before the run stopped; their points in flight were "
-                             "not stored\n",
-                             fmt::join(s.lost_ranks, ", "));
+        if (!s.abandoned_ranks.empty()) {
+          out << fmt::format("rank(s) {} stopped with work in hand (a signal to them alone); their points were not "
+                             "computed\n",
+                             fmt::join(s.abandoned_ranks, ", "));
+        }
+        if (!s.unresponsive_ranks.empty()) {
+          out << fmt::format("rank(s) {} did not answer the stop in time; their points in flight were not stored\n",
+                             fmt::join(s.unresponsive_ranks, ", "));
         }
         out << fmt::format("interrupted: {} of {} points stored; run the same command to resume\n", stored,
                            s.shard_points);

@@ -6,10 +6,12 @@
 #
 # DB must be on a disk rank 0's node can write with working file locks (node-local
 # scratch or a local disk; SQLite's write-ahead log does not work over NFS). Only rank 0
-# opens it. The same command resumes an interrupted or preempted job (--requeue).
+# opens it. The same command resumes an interrupted run.
 #
-# Slurm sends USR1 five minutes before the time limit; the trap forwards it to mpirun,
-# which forwards it to every rank: the run commits what it has and exits 130.
+# Five minutes before the time limit Slurm sends USR1 to this script (--signal=B:...);
+# the trap forwards it to mpirun, which forwards it to every rank: the run commits what
+# it has and exits 130, and the job requeues itself to go on (--requeue). A scancel
+# stops the job without requeueing (committed points stay; run again to go on).
 #
 # Environment: CTRLSWEEP (the program; default `ctrlsweep` on PATH), MPIRUN (default
 # `mpirun`), MPIRUN_ARGS (extra launcher options, e.g. --mca btl_tcp_if_include eth0).
@@ -27,18 +29,27 @@ db=${2:?usage: slurm_mpi.sbatch SPEC DB}
 ctrlsweep=${CTRLSWEEP:-ctrlsweep}
 ranks=${SLURM_NTASKS:?not inside a Slurm allocation (SLURM_NTASKS is not set)}
 threads=${SLURM_CPUS_PER_TASK:-1}
+# Since Slurm 22.05 srun (which mpirun uses to start its daemons) no longer inherits
+# --cpus-per-task from the batch job: without this every rank would get one core.
+export SRUN_CPUS_PER_TASK=$threads
 read -r -a launcher_args <<< "${MPIRUN_ARGS:-}"
 
+warnings=0
+launcher=
+trap 'warnings=$((warnings + 1)); [ -n "$launcher" ] && kill -USR1 "$launcher" 2>/dev/null || true' USR1
 # One rank per task, its threads not pinned by the launcher (OpenMP spreads them).
-"${MPIRUN:-mpirun}" "${launcher_args[@]}" -np "$ranks" --bind-to none \
+"${MPIRUN:-mpirun}" ${launcher_args[@]+"${launcher_args[@]}"} -np "$ranks" --bind-to none \
   "$ctrlsweep" run "$spec" --db "$db" --threads "$threads" --log-interval 60 &
 launcher=$!
-trap 'kill -USR1 "$launcher" 2>/dev/null || true' USR1 TERM
-# `wait` returns early when the trap runs; wait again for the launcher's own exit code.
-status=0
-wait "$launcher" || status=$?
-while kill -0 "$launcher" 2>/dev/null; do
+# `wait` returns early when the trap runs; wait again for the launcher's own exit code
+# (bash keeps it even when the launcher has ended meanwhile).
+while :; do
+  seen=$warnings
   status=0
   wait "$launcher" || status=$?
+  [ "$warnings" != "$seen" ] || break
 done
+if [ "$status" -eq 130 ] && [ "$warnings" -gt 0 ] && [ -n "${SLURM_JOB_ID:-}" ]; then
+  scontrol requeue "$SLURM_JOB_ID"
+fi
 exit "$status"

@@ -7,6 +7,6 @@ out_dir=${2:?usage: submit_shards.sh SPEC OUT_DIR N [sbatch options]}
 count=${3:?usage: submit_shards.sh SPEC OUT_DIR N [sbatch options]}
 shift 3
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-array=$(sbatch --parsable "$@" --array=0-$((count - 1)) "$here/slurm_shards.sbatch" "$spec" "$out_dir")
+array=$(sbatch --parsable "$@" --array=0-$((count - 1)) "$here/slurm_shards.sbatch" "$spec" "$out_dir" "$count")
 merge=$(sbatch --parsable --dependency=afterok:"${array%%;*}" "$here/slurm_merge.sbatch" "$out_dir" "$out_dir/merged.db")
 echo "shards: job $array (array 0-$((count - 1))); merge: job $merge -> $out_dir/merged.db"

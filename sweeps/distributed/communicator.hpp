@@ -35,12 +35,13 @@ class Communicator {
   virtual void send(int destination, MessageTag tag, std::vector<std::byte> bytes) = 0;
   // The next waiting message from any rank, if one has arrived; never blocks.
   virtual std::optional<Message> poll() = 0;
-  // Waits up to `timeout_seconds` for every send to be delivered; false if some is not.
-  virtual bool flush(double timeout_seconds) = 0;
-  // Ends MPI in order (every rank calls it, after its last message; it returns when all
-  // have). A rank that exits without it makes the launcher stop the whole job, which is
-  // what a rank failing with an error wants.
-  virtual void finalize() = 0;
+  // Ends MPI in order: every rank calls it after its last message, and it returns when
+  // all have (a barrier: rank 0 may still be committing). Waits up to 120 s for this
+  // rank's sends and the others, and returns false without ending MPI if they do not
+  // come (a rank gone). A rank that exits without
+  // MPI_Finalize makes the launcher stop the whole job, which is what a rank failing
+  // with an error wants.
+  virtual bool finalize() = 0;
 };
 
 }  // namespace ctrlsweep::distributed

@@ -15,6 +15,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,30 +32,41 @@ struct RemoteRank {
   int threads = 1;
 };
 
-// Waits for every other rank's Hello (stop-aware: empty when a stop came first). Throws
-// InputError when a rank loaded another sweep or runs another engine version.
-std::vector<RemoteRank> gather_hellos(Communicator& communicator, const SweepSpec& spec,
-                                      const std::function<bool()>& stop_requested);
+// Waits for every other rank's Hello. Throws InputError when a rank loaded another sweep
+// or runs another engine version. When a stop comes first, every rank is told to stop
+// (exit 130), their final messages are awaited up to `grace_seconds`, and the result
+// is empty.
+std::optional<std::vector<RemoteRank>> gather_hellos(Communicator& communicator, const SweepSpec& spec,
+                                                     const std::function<bool()>& stop_requested,
+                                                     double grace_seconds);
 
 struct CoordinatorOptions {
   double piece_seconds = 0.5;         // target evaluation time of one piece on one rank
   std::int64_t max_piece_points = 16384;
   int local_threads = 0;              // rank 0's own computing threads (for the balance cap)
-  // How long a stop waits for the workers' last results: below the second Open MPI's
-  // mpirun gives its ranks between SIGTERM and SIGKILL (odls_base_sigkill_timeout).
-  double stop_grace_seconds = 0.5;
+  std::size_t result_columns = 0;     // cells every received point must have
+  // How long a stop waits for the workers' last results (a worker sees the stop between
+  // two pieces, which take about piece_seconds).
+  double stop_grace_seconds = 10.0;
 };
 
 struct CoordinatorSummary {
   std::int64_t received = 0;          // points received from workers
   double cpu_seconds = 0.0;           // this thread's CPU time: receiving, decoding, scheduling
-  std::vector<int> lost_ranks;        // ranks whose final message never came (stop only)
+  // Ranks that stopped (a signal to them alone) while holding work: their points were not
+  // computed, so the run is incomplete, but they ended in order.
+  std::vector<int> abandoned_ranks;
+  // Ranks whose final message did not come within the grace time of a stop: MPI cannot
+  // be ended in order with them, the process must exit without it.
+  std::vector<int> unresponsive_ranks;
 };
 
 // Hands the pending points to the remote ranks and passes each received batch to
 // `deliver` (rank set, ready to store) until no work is left and every rank has sent its
 // final message, or until `stop_requested()`: then every rank is told to stop with
-// `stop_exit_code()` and its last results are awaited up to the grace time.
+// `stop_exit_code()` and its last results are awaited up to the grace time. Every rank
+// gets exactly one Stop, which also answers its final message. A received point must
+// belong to the piece the rank was answering (MessageError otherwise).
 CoordinatorSummary coordinate(Communicator& communicator, const PointGrid& grid, PendingPoints& pending,
                               const std::vector<RemoteRank>& remote, const CoordinatorOptions& options,
                               const std::function<void(std::vector<storage::StoredPoint>&&)>& deliver,

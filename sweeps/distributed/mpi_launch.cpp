@@ -2,12 +2,10 @@
 
 #include <dlfcn.h>
 
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #include <fmt/format.h>
 
@@ -61,16 +59,7 @@ class MpiCommunicator final : public Communicator {
     return message;
   }
 
-  bool flush(double timeout_seconds) override {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_seconds);
-    while (api_->progress() > 0) {
-      if (std::chrono::steady_clock::now() > deadline) return false;
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
-    }
-    return true;
-  }
-
-  void finalize() override { api_->finish(); }
+  bool finalize() override { return api_->finish(120.0) == 0; }
 
  private:
   const struct ctrlsweep_mpi_api* api_;
@@ -80,8 +69,11 @@ class MpiCommunicator final : public Communicator {
 }  // namespace
 
 std::optional<int> launched_world_size() {
-  if (auto size = environment_count("OMPI_COMM_WORLD_SIZE")) return size;
-  return environment_count("PMI_SIZE");
+  if (auto size = environment_count("OMPI_COMM_WORLD_SIZE")) return size;  // Open MPI's mpirun
+  if (auto size = environment_count("PMI_SIZE")) return size;              // MPICH/Hydra, srun --mpi=pmi2
+  // srun --mpi=pmix: PMIx names the rank, Slurm the size of the step.
+  if (std::getenv("PMIX_RANK") != nullptr) return environment_count("SLURM_STEP_NUM_TASKS");
+  return std::nullopt;
 }
 
 std::unique_ptr<Communicator> start_mpi() {

@@ -4,7 +4,8 @@
 // A plain `ctrlsweep run` must start exactly as without MPI: no MPI library is linked
 // into the program. The launcher is recognised from the environment it gives its
 // processes (Open MPI's mpirun: OMPI_COMM_WORLD_SIZE; MPICH/Hydra and Slurm's srun with
-// PMI: PMI_SIZE); only then is the MPI plug-in (libctrlsweep_mpi.so, built when CMake
+// PMI-2: PMI_SIZE; srun with PMIx: PMIX_RANK and SLURM_STEP_NUM_TASKS); only then is the
+// MPI plug-in (libctrlsweep_mpi.so, built when CMake
 // finds MPI) loaded and MPI initialised.
 
 #include <memory>

@@ -11,6 +11,7 @@
 #include <mpi.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "sweeps/distributed/mpi_plugin.h"
 
@@ -122,11 +123,32 @@ static int receive(int source, int tag, void* buffer, size_t bytes, char* error,
   return rc == MPI_SUCCESS ? 0 : fail(rc, error, error_size);
 }
 
-static void finish(void) {
-  while (progress() > 0) {
+/* Waits, sleeping between tests, until `request` completes or the deadline passes. */
+static int wait_until(MPI_Request* request, double deadline) {
+  int done = 0;
+  for (;;) {
+    MPI_Test(request, &done, MPI_STATUS_IGNORE);
+    if (done) return 0;
+    if (MPI_Wtime() > deadline) return -1;
+    struct timespec pause = {0, 200000};
+    nanosleep(&pause, NULL);
   }
+}
+
+static int finish(double timeout_seconds) {
+  const double deadline = MPI_Wtime() + timeout_seconds;
+  while (progress() > 0) {
+    if (MPI_Wtime() > deadline) return -1;
+    struct timespec pause = {0, 200000};
+    nanosleep(&pause, NULL);
+  }
+  /* MPI_Finalize is not a barrier in Open MPI: without one, a worker that exits first
+   * (with 130 after a stop) makes the launcher kill rank 0 while it commits. */
+  MPI_Request barrier;
+  if (MPI_Ibarrier(g_comm, &barrier) != MPI_SUCCESS || wait_until(&barrier, deadline) != 0) return -1;
   MPI_Comm_free(&g_comm);
   MPI_Finalize();
+  return 0;
 }
 
 static const struct ctrlsweep_mpi_api g_api = {

@@ -26,8 +26,10 @@ struct ctrlsweep_mpi_api {
   int (*probe)(int* source, int* tag, size_t* bytes);
   /* Receives the message probe() reported; 0 or -1 with error. */
   int (*receive)(int source, int tag, void* buffer, size_t bytes, char* error, size_t error_size);
-  /* Waits for every send, frees the communicator and calls MPI_Finalize. */
-  void (*finish)(void);
+  /* Waits up to timeout_seconds for every send and for every rank to call it (a
+   * barrier), then frees the communicator and calls MPI_Finalize: 0; or -1, MPI left as
+   * it is, when a send or a rank is still missing. */
+  int (*finish)(double timeout_seconds);
 };
 
 /* The plug-in's one exported symbol. */

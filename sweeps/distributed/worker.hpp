@@ -5,8 +5,9 @@
 // coordinator says stop or a signal arrives. It opens no file: rank 0 alone stores.
 //
 // On a stop signal it finishes no further point, sends the points it completed (the
-// coordinator stores them) and returns interrupted; points cut short are not sent and
-// run again on resume.
+// coordinator stores them) with its final message and returns interrupted; points cut
+// short are not sent and run again on resume. It returns only after the coordinator's
+// Stop, which answers every final message.
 
 #include <atomic>
 #include <cstdint>

@@ -45,8 +45,8 @@ TEST_F(SlurmRecipes, ArrayTasksThenMergeGiveThePlainRunsResults) {
   ASSERT_EQ(shell(kBinary + " run " + spec + " --db " + reference + " --quiet").code, 0);
   for (int task = 0; task < 3; ++task) {
     const Output r = shell("CTRLSWEEP=" + kBinary + " SLURM_ARRAY_TASK_ID=" + std::to_string(task) +
-                           " SLURM_ARRAY_TASK_MAX=2 SLURM_CPUS_PER_TASK=1 bash " + kRecipes + "slurm_shards.sbatch " +
-                           spec + " " + path("shards"));
+                           " SLURM_CPUS_PER_TASK=1 bash " + kRecipes + "slurm_shards.sbatch " + spec + " " +
+                           path("shards") + " 3");
     ASSERT_EQ(r.code, 0) << r.text;
   }
   const Output merge = shell("CTRLSWEEP=" + kBinary + " bash " + kRecipes + "slurm_merge.sbatch " + path("shards") +
@@ -54,7 +54,7 @@ TEST_F(SlurmRecipes, ArrayTasksThenMergeGiveThePlainRunsResults) {
   ASSERT_EQ(merge.code, 0) << merge.text;
   EXPECT_EQ(differences(path("merged.db"), reference, "v_disturbance"), "6000|6000|0|0\n");
   EXPECT_EQ(shell("bash " + kRecipes + "slurm_merge.sbatch " + path("empty") + " " + path("m.db")).code, 2);
-  EXPECT_NE(shell("bash " + kRecipes + "slurm_shards.sbatch " + spec + " " + path("x")).text.find(
+  EXPECT_NE(shell("bash " + kRecipes + "slurm_shards.sbatch " + spec + " " + path("x") + " 3").text.find(
                 "not a Slurm array task"),
             std::string::npos);
 }

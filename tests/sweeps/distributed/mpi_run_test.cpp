@@ -66,6 +66,22 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
   return child;
 }
 
+// The exit code of `child`, or -1 (after killing it) when it has not ended within
+// `seconds`: a run that hangs fails the test instead of blocking it.
+int wait_exit_code_within(pid_t child, double seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  int status = 0;
+  while (waitpid(child, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(child, SIGKILL);
+      waitpid(child, &status, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
 int wait_exit_code(pid_t child) {
   int status = 0;
   waitpid(child, &status, 0);
@@ -222,6 +238,46 @@ TEST_F(MpiRun, AWorkerKilledOrMpirunSignalledLosesNothingCommittedAndTheSameComm
     EXPECT_EQ(differences(db, reference, "v_disturbance"), "7500|7500|0|0\n") << sig;
     EXPECT_EQ(sqlite(db, "SELECT status FROM sweeps"), "finished\n");
   }
+}
+
+// Stops that used to hang the end of MPI: USR1 while pieces of 10^4 transient points
+// (larger than MPI's eager limit) are in flight, and USR1 to one worker alone, which
+// stops with work in hand while the others go on. Both end (no hang: `timeout`), say
+// what was not computed, and the same command completes the sweep.
+TEST_F(MpiRun, StopsWithLargePiecesInFlightOrOfOneRankAloneEndInOrder) {
+  std::string transient = kTransientSpec;
+  transient.replace(transient.find("4000]"), 5, "300000]");
+  const std::string spec = write("transient.toml", transient);
+  const std::string db = path("transient.db");
+  std::vector<std::string> args = mpirun_arguments(3);
+  for (const std::string& a : {kBinary, std::string("run"), spec, std::string("--db"), db, std::string("--threads"),
+                               std::string("1"), std::string("--quiet")}) {
+    args.push_back(a);
+  }
+  {
+    const pid_t launcher = spawn(args, path("usr1.log"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+    kill(launcher, SIGUSR1);
+    EXPECT_EQ(wait_exit_code_within(launcher, 120), 130) << read(path("usr1.log"));
+    EXPECT_EQ(sqlite(db, "SELECT status FROM sweeps"), "interrupted\n");
+  }
+  {
+    const pid_t launcher = spawn(args, path("one.log"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    const pid_t worker = rank_pid(2, db);
+    ASSERT_GT(worker, 0);
+    kill(worker, SIGUSR1);
+    const int code = wait_exit_code_within(launcher, 120);
+    const std::string log = read(path("one.log"));
+    EXPECT_EQ(code, 130) << log;
+    EXPECT_NE(log.find("rank(s) 2 stopped with work in hand"), std::string::npos) << log;
+    EXPECT_EQ(sqlite(db, "SELECT status FROM sweeps"), "interrupted\n");
+  }
+  const Output resumed = shell(testing_support::mpi_sanitizer_environment() + joined(args));
+  ASSERT_EQ(resumed.code, 0) << resumed.text;
+  EXPECT_EQ(sqlite(db, "SELECT count(*), count(DISTINCT point_index), min(status) FROM v_transient"),
+            "300000|300000|ok\n");
+  EXPECT_EQ(sqlite(db, "SELECT status FROM sweeps"), "finished\n");
 }
 
 TEST_F(MpiRun, ARankWithAnotherSpecStopsTheRunBeforeTheFileIsCreated) {
