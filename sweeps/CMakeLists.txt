@@ -34,6 +34,8 @@ if(MPI_C_FOUND)
   set_target_properties(ctrlsweep_mpi PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
     C_VISIBILITY_PRESET hidden)
   add_dependencies(ctrlsweep_sweeps ctrlsweep_mpi)
+  # Installed where the program looks for it: CTRLSWEEP_MPI_PLUGIN_DIR from the bin folder.
+  install(TARGETS ctrlsweep_mpi LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/ctrlsweep)
   set(CTRLSWEEP_HAVE_MPI ON CACHE INTERNAL "the MPI plug-in is built")
 else()
   message(STATUS "MPI not found: ctrlsweep is built without the MPI path (mpirun runs will say so)")
@@ -65,3 +67,4 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CTRLSWEEP_SANITIZE)  # the sanit
 endif()
 ctrlsweep_set_warnings(ctrlsweep)
 set_target_properties(ctrlsweep PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS ctrlsweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
