@@ -30,6 +30,7 @@ add_library(ctrlsweep_engine
   disturbance/exact_linear_run.cpp
   disturbance/scenarios.cpp
   disturbance/oscillation_estimate.cpp
+  closest_name.cpp
   parameter_schema.cpp
   scenario.cpp
   transient_scenario.cpp

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "closest_name.hpp"
 #include "input_error.hpp"
 #include "number_list.hpp"
 
@@ -73,8 +74,8 @@ ParameterValue ParameterSchema::parse(std::string_view key, std::string_view tex
   if (index < 0) {
     std::vector<std::string_view> known;
     for (const auto& s : specs_) known.push_back(s.name);
-    throw InputError(fmt::format("unknown parameter '{}' for scenario {} (known: {})", key,
-                                 scenario, fmt::join(known, ", ")));
+    throw InputError(fmt::format("unknown parameter '{}' for scenario {}{} (known: {})", key, scenario,
+                                 did_you_mean(key, known), fmt::join(known, ", ")));
   }
   const ParameterSpec& spec = specs_[index];
   ParameterValue value;
@@ -84,8 +85,9 @@ ParameterValue ParameterSchema::parse(std::string_view key, std::string_view tex
       bool ok = false;
       for (const auto& c : spec.choices) ok |= c == text;
       if (!ok) {
-        throw InputError(fmt::format("{} = '{}': expected one of {}", key, text,
-                                     fmt::join(spec.choices, ", ")));
+        const std::vector<std::string_view> choices(spec.choices.begin(), spec.choices.end());
+        throw InputError(fmt::format("{} = '{}': expected one of {}{}", key, text, fmt::join(spec.choices, ", "),
+                                     did_you_mean(text, choices)));
       }
       value.text = std::string(text);
       value.canonical = value.text;

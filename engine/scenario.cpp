@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "closest_name.hpp"
 #include "disturbance/sweep_scenarios.hpp"
 #include "input_error.hpp"
 #include "pendubot_scenario.hpp"
@@ -45,7 +46,8 @@ const Scenario& find_scenario(std::string_view name) {
     if (s->name() == name) return *s;
     known.push_back(s->name());
   }
-  throw InputError(fmt::format("unknown scenario '{}' (known: {})", name, fmt::join(known, ", ")));
+  throw InputError(fmt::format("unknown scenario '{}'{} (known: {})", name, did_you_mean(name, known),
+                               fmt::join(known, ", ")));
 }
 
 Cell real_cell(double value) {

@@ -85,6 +85,17 @@ class Scenario {
   // without kp and kq). Cheap: builds the design but simulates nothing.
   virtual void check(const ParameterSet& values) const = 0;
 
+  // Swept parameters that cannot change any result, given the fixed values `base` and
+  // the names of every swept parameter `varying` (e.g. the DIDF dither amplitude l when
+  // kp and kq are designed for each l): one explanation per such parameter, as
+  // (parameter, why). A sweep spec warns about them; nothing fails.
+  virtual std::vector<std::pair<std::string, std::string>> inert_parameters(
+      const ParameterSet& base, const std::vector<std::string_view>& varying) const {
+    (void)base;
+    (void)varying;
+    return {};
+  }
+
   virtual std::unique_ptr<ScenarioWorkspace> make_workspace() const = 0;
   virtual PointOutcome evaluate(const ParameterSet& values, ScenarioWorkspace& workspace,
                                 const EvaluateOptions& options) const = 0;

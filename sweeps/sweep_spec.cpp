@@ -11,6 +11,7 @@
 #include <fmt/ranges.h>
 #include "sweeps/toml.hpp"
 
+#include "engine/closest_name.hpp"
 #include "storage/sweep_name.hpp"
 #include "sweeps/point_grid.hpp"
 
@@ -93,8 +94,8 @@ ParameterValue parse_value(const Context& ctx, const Scenario& scenario, const t
     std::vector<std::string_view> known;
     for (const auto& s : scenario.schema().specs()) known.push_back(s.name);
     ctx.fail(node.source(), qualified,
-             fmt::format("unknown parameter '{}' for scenario {} (known: {})", key, scenario.name(),
-                         fmt::join(known, ", ")));
+             fmt::format("unknown parameter '{}' for scenario {}{} (known: {})", key, scenario.name(),
+                         did_you_mean(key, known), fmt::join(known, ", ")));
   }
   const std::string text = value_text(ctx, node, *spec, qualified);
   try {
@@ -288,7 +289,8 @@ TracePolicy parse_traces(const Context& ctx, const toml::table& table) {
       }
       policy.max_samples = static_cast<int>(node.as_integer()->get());
     } else {
-      ctx.fail(k.source(), qualified, "unknown key (known: keep, max_samples)");
+      ctx.fail(k.source(), qualified,
+               fmt::format("unknown key (known: keep, max_samples){}", did_you_mean(key, {"keep", "max_samples"})));
     }
   }
   return policy;
@@ -364,7 +366,9 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& path) {
   for (auto&& [k, node] : root) {
     const std::string_view key = k.str();
     if (key != "sweep" && key != "fixed" && key != "solver" && key != "grid" && key != "traces") {
-      ctx.fail(k.source(), key, "unknown table (known: sweep, fixed, solver, grid, traces)");
+      ctx.fail(k.source(), key,
+               fmt::format("unknown table (known: sweep, fixed, solver, grid, traces){}",
+                           did_you_mean(key, {"sweep", "fixed", "solver", "grid", "traces"})));
     }
   }
   const toml::table* sweep = optional_table(ctx, root, "sweep");
@@ -373,7 +377,9 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& path) {
   for (auto&& [k, node] : *sweep) {
     const std::string_view key = k.str();
     if (key != "name" && key != "scenario" && key != "methods" && key != "description") {
-      ctx.fail(k.source(), fmt::format("sweep.{}", key), "unknown key (known: name, scenario, methods, description)");
+      ctx.fail(k.source(), fmt::format("sweep.{}", key),
+               fmt::format("unknown key (known: name, scenario, methods, description){}",
+                           did_you_mean(key, {"name", "scenario", "methods", "description"})));
     }
   }
   spec.name = required_string(ctx, *sweep, "name", sweep_line);
@@ -473,6 +479,12 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& path) {
     for (std::int64_t i = 0; i < grid.size(); ++i) check(i);
   } else {
     for (std::size_t m = 0; m < spec.methods.size(); ++m) check(grid.first_of_method(m));
+  }
+  std::vector<std::string_view> varying;
+  for (const SpecAxis& axis : spec.axes) varying.push_back(axis.key);
+  for (const auto& [parameter, why] : scenario.inert_parameters(spec.base, varying)) {
+    const auto axis = std::find_if(spec.axes.begin(), spec.axes.end(), [&](const SpecAxis& a) { return a.key == parameter; });
+    spec.warnings.push_back(fmt::format("{}:{}: grid.{}: {}", path, axis != spec.axes.end() ? axis->line : 0, parameter, why));
   }
   return spec;
 }

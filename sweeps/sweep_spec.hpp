@@ -62,6 +62,8 @@ struct SweepSpec {
   // advance together: a single axis, or a zip group.
   std::vector<std::vector<int>> dimensions;
   TracePolicy traces;
+  // Not errors: e.g. "grid.l: ... changes no result". Printed by `run` and `run --check`.
+  std::vector<std::string> warnings;
 };
 
 inline constexpr std::size_t kMaxSpecBytes = 1 << 20;

@@ -69,7 +69,7 @@ std::vector<ParameterSpec> common_parameters(double w, double amplitude, double 
       choice("design", {"math", "nyquist", "manual"}, "DIDF coefficient design"),
       real("kp", kDerived, "", -kInf, false, "DIDF real coefficient (design = manual)", "designed"),
       real("kq", kDerived, "", -kInf, false, "DIDF imaginary coefficient (design = manual)", "designed"),
-      real("l", 1.0, "", 0.0, true, "DIDF dither amplitude"),
+      real("l", 1.0, "", 0.0, true, "DIDF dither amplitude (changes no result unless design = manual)"),
       choice("injection", {"subtract", "add"}, "DIDF injection: u = v + d - u_d or + u_d"),
       choice("shifter", {"allpass", "derivative"}, "DIDF 90-degree phase shifter H"),
       real("rho", 10.0 * std::numbers::pi, "", 0.0, true, "dither ratio w2 / w0"),

@@ -1,6 +1,9 @@
 #include "sweep_scenarios.hpp"
 
+#include <algorithm>
 #include <cmath>
+
+#include <fmt/format.h>
 
 #include "../downsample.hpp"
 #include "run_recorder.hpp"
@@ -60,6 +63,20 @@ class DisturbanceSweepScenario final : public Scenario {
   void check(const ParameterSet& values) const override {
     const ScenarioRun run = build_scenario_run(scenario_, values);
     (void)detail::make_run_plan(ClosedLoopModel(run.experiment), run.options);  // horizon, window, tolerances
+  }
+  // With designed coefficients kp and kq scale as 1/l^2 (the compensator N(l) (kp + j kq)
+  // is what the design fixes), so the dither amplitude changes no result; only
+  // design = manual keeps kp and kq while l varies.
+  std::vector<std::pair<std::string, std::string>> inert_parameters(
+      const ParameterSet& base, const std::vector<std::string_view>& varying) const override {
+    const auto swept = [&](std::string_view name) {
+      return std::find(varying.begin(), varying.end(), name) != varying.end();
+    };
+    if (!swept("l") || swept("design") || base.choice("design") == "manual") return {};
+    return {{"l", fmt::format("with design = {} kp and kq are designed for each l (they scale as 1/l^2), so the "
+                              "loop and every result are the same at every l; sweep l with design = \"manual\" "
+                              "and fixed kp, kq to study the dither amplitude",
+                              base.choice("design"))}};
   }
   std::unique_ptr<ScenarioWorkspace> make_workspace() const override {
     return std::make_unique<SolverWorkspaceHolder>();

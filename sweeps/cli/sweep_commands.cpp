@@ -87,7 +87,11 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
   cmd->callback([o, &out, &err, &exit_code] {
     const auto [shard_index, shard_count] = parse_shard(o->shard);
     const SweepSpec spec = load_sweep_spec(o->spec);  // validated before the database is touched
+    const auto print_warnings = [&] {
+      for (const std::string& w : spec.warnings) err << "ctrlsweep: warning: " << w << "\n";
+    };
     if (o->check) {
+      print_warnings();
       out << fmt::format("{}: sweep {} ({}), {} methods, {} points: OK\n", o->spec, spec.name, spec.scenario->name(),
                          spec.methods.size(), PointGrid(spec).size());
       return;
@@ -101,6 +105,7 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
       communicator = distributed::start_mpi();
     }
     const bool rank_zero = communicator == nullptr || communicator->rank() == 0;
+    if (rank_zero) print_warnings();
     RunOptions options;
     options.threads = o->threads;
     options.shard_index = shard_index;

@@ -17,6 +17,7 @@ set(engine_tests
   number_list
   parameter_schema
   scenario
+  closest_name
 )
 foreach(name IN LISTS engine_tests)
   ctrlsweep_add_test(NAME ${name}_test SOURCES ${name}_test.cpp LIBS ctrlsweep_engine LABELS engine)

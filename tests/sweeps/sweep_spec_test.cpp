@@ -79,7 +79,10 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, MalformedSpec,
     ::testing::Values(
         BadCase{"l = 1.0", "l = 1.0\nbogus = 3", "spec.toml:9: fixed.bogus: unknown parameter 'bogus' for scenario didf_ex1"},
-        BadCase{"[grid]", "[grids]", "spec.toml:10: grids: unknown table"},
+        BadCase{"[grid]", "[grids]", "spec.toml:10: grids: unknown table (known: sweep, fixed, solver, grid, traces); did you mean 'grid'?"},
+        BadCase{"l = 1.0", "injecton = \"add\"", "spec.toml:8: fixed.injecton: unknown parameter 'injecton' for scenario didf_ex1; did you mean 'injection'?"},
+        BadCase{"scenario = \"didf_ex1\"", "scenario = \"transeint\"", "sweep.scenario: unknown scenario 'transeint'; did you mean 'transient'?"},
+        BadCase{"name = \"ex1\"", "name = \"ex1\"\nmethod = [\"didf\"]", "sweep.method: unknown key (known: name, scenario, methods, description); did you mean 'methods'?"},
         BadCase{"name = \"ex1\"", "name = \"ex1\"\ncolour = 1", "spec.toml:4: sweep.colour: unknown key"},
         BadCase{"l = 1.0", "l = \"one\"", "spec.toml:8: fixed.l: expected a number, got a string"},
         BadCase{"l = 1.0", "injection = 3", "spec.toml:8: fixed.injection: expected one of \"subtract\", \"add\", got an integer"},
@@ -92,6 +95,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"w_d = { linspace = [50.0, 150.0, 3] }", "w_d = [50, -60]", "spec.toml:11: grid.w_d: w_d = -60: must be > 0"},
         BadCase{"scenario = \"didf_ex1\"", "scenario = \"didf_ex3\"", "spec.toml:4: sweep.scenario: unknown scenario 'didf_ex3'"},
         BadCase{"[\"none\", \"didf\"]", "[\"none\", \"dfid\"]", "spec.toml:5: sweep.methods: method = 'dfid': expected one of"},
+        BadCase{"[\"none\", \"didf\"]", "[\"none\", \"ddif\"]", "method = 'ddif': expected one of none, didf, didf_averaged, afc_known, afc_fixed, adaptive_indirect, adaptive_pll; did you mean 'didf'?"},
         BadCase{"[\"none\", \"didf\"]", "[]", "spec.toml:5: sweep.methods: expected a non-empty array"},
         BadCase{"[\"none\", \"didf\"]", "[\"none\", \"none\"]", "spec.toml:5: sweep.methods: 'none' is listed twice"},
         BadCase{"name = \"ex1\"\n", "", "spec.toml:2: sweep.name: required key is missing"},
@@ -122,6 +126,24 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"[grid]", "[\rgrid]", "spec.toml:10: TOML: control character U+000D"},
         BadCase{"l = 1.0", "\xc6\xb5 = 5.0", "spec.toml:8: TOML: a non-ASCII character outside a string or comment"},
         BadCase{"[grid]", "[{grid]", "spec.toml:10: TOML:"}));
+
+// An axis that cannot change a result is a warning, not an error: the DIDF dither
+// amplitude under designed coefficients (they scale as 1/l^2), not under design = manual.
+TEST(SweepSpec, AnAxisADesignCancelsIsWarnedAbout) {
+  const SweepSpec designed = parse_sweep_spec(edited("w_d = { linspace = [50.0, 150.0, 3] }", "l = [0.5, 1, 2]")
+                                                  .replace(std::string(kValid).find("l = 1.0"), 7, "w_d = 100.0"),
+                                              "spec.toml");
+  ASSERT_EQ(designed.warnings.size(), 1u);
+  EXPECT_EQ(designed.warnings[0].rfind("spec.toml:11: grid.l: with design = math kp and kq are designed for each l", 0),
+            0u)
+      << designed.warnings[0];
+  const SweepSpec manual = parse_sweep_spec(
+      edited("w_d = { linspace = [50.0, 150.0, 3] }", "l = [0.5, 1, 2]")
+          .replace(std::string(kValid).find("l = 1.0"), 7, "design = \"manual\"\nkp = -2.0\nkq = -1.0"),
+      "spec.toml");
+  EXPECT_TRUE(manual.warnings.empty());
+  EXPECT_TRUE(parse_sweep_spec(kValid, "spec.toml").warnings.empty());
+}
 
 TEST(SweepSpec, NonAsciiTextInStringsAndCommentsIsFine) {
   EXPECT_EQ(error_of(edited("l = 1.0", "l = 1.0  # \xce\xb8 in rad, \"quoted\" 'too'")), "(no error)");

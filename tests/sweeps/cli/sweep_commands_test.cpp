@@ -69,6 +69,27 @@ TEST_F(SweepCommands, MalformedSpecExitsTwoAndLeavesTheDatabaseUnchanged) {
   EXPECT_EQ(shell(ctrlsweep("run " + path("missing.toml") + " --db " + db)).code, 2);
 }
 
+// An l axis under designed coefficients is warned about by --check and by run, and
+// changes nothing: the run goes on.
+TEST_F(SweepCommands, AnAxisThatChangesNoResultIsWarnedAboutNotRefused) {
+  const std::string spec = write("l.toml", R"([sweep]
+name = "l-axis"
+scenario = "didf_ex1"
+methods = ["didf"]
+[grid]
+l = [0.5, 1.0, 2.0]
+)");
+  const Output check = shell(ctrlsweep("run " + spec + " --check"));
+  EXPECT_EQ(check.code, 0) << check.text;
+  EXPECT_NE(check.text.find("ctrlsweep: warning: " + spec + ":6: grid.l: with design = math"), std::string::npos)
+      << check.text;
+  const Output run = shell(ctrlsweep("run " + spec + " --db " + path("l.db") + " --quiet"));
+  EXPECT_EQ(run.code, 0) << run.text;
+  EXPECT_NE(run.text.find("grid.l: with design = math"), std::string::npos) << run.text;
+  EXPECT_EQ(shell("sqlite3 " + path("l.db") + " 'SELECT count(DISTINCT residual_amplitude) FROM v_disturbance'").text,
+            "1\n");
+}
+
 TEST_F(SweepCommands, KilledAndInterruptedSweepsResumeToTheUninterruptedResult) {
   const std::string spec = write("spec.toml", kSpec);
   const std::string reference = path("reference.db"), db = path("killed.db");
