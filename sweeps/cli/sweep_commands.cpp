@@ -85,6 +85,9 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
   cmd->add_flag("--json", o->json, "print the run summary as JSON");
   (void)db;
   cmd->callback([o, &out, &err, &exit_code] {
+    // First: a stop signal that arrives while a large spec is read (or, under MPI, while
+    // the ranks start) is a stop, not the end of the process.
+    const StopSignal stop;
     const auto [shard_index, shard_count] = parse_shard(o->shard);
     const SweepSpec spec = load_sweep_spec(o->spec);  // validated before the database is touched
     const auto print_warnings = [&] {
@@ -97,7 +100,6 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
       return;
     }
     if (o->db.empty()) throw InputError("run: --db FILE is required (or --check)");
-    const StopSignal stop;
     // Under an MPI launcher with more than one rank, MPI is started (and only then: a
     // plain run loads no MPI library). Only rank 0 prints; the others compute.
     std::unique_ptr<distributed::Communicator> communicator;

@@ -4,12 +4,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -33,6 +35,21 @@ inline Output shell(const std::string& command) {
 // What the stock sqlite3 shell prints for `sql` on `db` (a line per row, '|' between columns).
 inline std::string sqlite(const std::string& db, const std::string& sql) {
   return shell("sqlite3 -batch " + db + " \"" + sql + "\"").text;
+}
+
+// Waits until the results file exists and holds at least one point (the run is under
+// way: its signal handlers are installed), up to `seconds`; false if it never does.
+// Reads without creating the file (a read-only URI).
+inline bool wait_until_points_stored(const std::string& db, double seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (std::filesystem::exists(db)) {
+      const Output count = shell("sqlite3 -batch 'file:" + db + "?mode=ro' 'SELECT count(*) > 0 FROM points'");
+      if (count.code == 0 && count.text == "1\n") return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
 }
 
 // "rows in db|rows in reference|rows of db not in reference|rows of reference not in db"

@@ -65,8 +65,12 @@ TEST_F(SlurmRecipes, MpiJobGivesThePlainRunsResultsAndStopsCleanlyOnUsr1) {
   ASSERT_EQ(shell(kBinary + " run " + spec + " --db " + reference + " --quiet").code, 0);
   const std::string job = testing_support::mpi_sanitizer_environment() + "CTRLSWEEP=" + kBinary + " SLURM_NTASKS=2 SLURM_CPUS_PER_TASK=1 " + mpirun_environment() +
                           " bash " + kRecipes + "slurm_mpi.sbatch " + spec + " " + db;
-  // USR1 to the batch script after 1.5 s, as Slurm's --signal=B:USR1 sends it.
-  const Output stopped = shell(job + " & job=$!; sleep 1.5; kill -USR1 $job; wait $job; echo \"exit $?\"");
+  // USR1 to the batch script, as Slurm's --signal=B:USR1 sends it, half a second after
+  // the first points are stored (the ranks' handlers are installed by then).
+  const std::string started = "[ -f " + db + " ] && [ \"$(sqlite3 -batch 'file:" + db +
+                              "?mode=ro' 'SELECT count(*) > 0 FROM points' 2>/dev/null)\" = 1 ]";
+  const Output stopped = shell(job + " & job=$!; for i in $(seq 600); do " + started +
+                               " && break; sleep 0.1; done; sleep 0.5; kill -USR1 $job; wait $job; echo \"exit $?\"");
   EXPECT_NE(stopped.text.find("exit 130"), std::string::npos) << stopped.text;
   EXPECT_EQ(sqlite(db, "SELECT status FROM sweeps"), "interrupted\n") << stopped.text;
   const Output completed = shell(job);

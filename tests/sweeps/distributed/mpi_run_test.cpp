@@ -109,6 +109,17 @@ pid_t rank_pid(int rank, const std::string& database) {
   return -1;
 }
 
+// Whether process `pid` has its SIGUSR1 handler installed (bit 9 of SigCgt in
+// /proc/PID/status): before that, a USR1 would end it.
+bool catches_usr1(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("SigCgt:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> (SIGUSR1 - 1)) & 1;
+  }
+  return false;
+}
+
 class MpiRun : public testing_support::ScratchDirectoryTest {};
 
 // Disturbance methods whose cost per point differs by ~10x, dithered DIDF among them.
@@ -198,9 +209,10 @@ TEST_F(MpiRun, AWorkerKilledOrMpirunSignalledLosesNothingCommittedAndTheSameComm
     args.insert(args.end(), run.begin(), run.end());
     args[args.size() - 4] = db;
     const pid_t launcher = spawn(args, path("mpirun.log"));
-    // The worker dies at a random moment of the run (1 to 2.5 s of its ~4 s); the
-    // moment is in every failure message.
-    const int delay_ms = sig == SIGKILL ? std::uniform_int_distribution(1000, 2500)(random) : 1500;
+    // Once points are being stored, the worker dies at a random moment (0 to 1.5 s later,
+    // of a ~4 s run); the moment is in every failure message.
+    ASSERT_TRUE(testing_support::wait_until_points_stored(db, 60)) << read(path("mpirun.log"));
+    const int delay_ms = sig == SIGKILL ? std::uniform_int_distribution(0, 1500)(random) : 500;
     SCOPED_TRACE("signal " + std::to_string(sig) + " after " + std::to_string(delay_ms) + " ms");
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     if (sig == SIGKILL) {
@@ -256,16 +268,27 @@ TEST_F(MpiRun, StopsWithLargePiecesInFlightOrOfOneRankAloneEndInOrder) {
   }
   {
     const pid_t launcher = spawn(args, path("usr1.log"));
-    std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+    ASSERT_TRUE(testing_support::wait_until_points_stored(db, 60)) << read(path("usr1.log"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
     kill(launcher, SIGUSR1);
     EXPECT_EQ(wait_exit_code_within(launcher, 120), 130) << read(path("usr1.log"));
     EXPECT_EQ(sqlite(db, "SELECT status FROM sweeps"), "interrupted\n");
   }
   {
+    const std::string before = sqlite(db, "SELECT count(*) FROM points");
     const pid_t launcher = spawn(args, path("one.log"));
-    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-    const pid_t worker = rank_pid(2, db);
+    // Rank 2 is running with its handlers, and the run stores points again: rank 2 then
+    // holds pieces (two per rank while work remains).
+    pid_t worker = -1;
+    for (int i = 0; i < 1200 && (worker <= 0 || !catches_usr1(worker)); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      worker = rank_pid(2, db);
+    }
     ASSERT_GT(worker, 0);
+    ASSERT_TRUE(catches_usr1(worker));
+    for (int i = 0; i < 1200 && sqlite(db, "SELECT count(*) FROM points") == before; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
     kill(worker, SIGUSR1);
     const int code = wait_exit_code_within(launcher, 120);
     const std::string log = read(path("one.log"));
