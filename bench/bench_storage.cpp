@@ -18,6 +18,7 @@
 #include "storage/result_writer.hpp"
 #include "storage/schema.hpp"
 #include "storage/sweep_store.hpp"
+#include "storage/thread_cpu_time.hpp"
 
 namespace ctrlsweep::storage {
 namespace {
@@ -51,11 +52,6 @@ void BM_ResultWriter(benchmark::State& state) {
   for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(path + ext);
 }
 
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 void BM_RawInsertFloor(benchmark::State& state) {
   const int count = static_cast<int>(state.range(0));

@@ -1,7 +1,5 @@
 #include "storage/result_writer.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -12,6 +10,7 @@
 
 #include "storage/schema.hpp"
 #include "storage/sweep_store.hpp"
+#include "storage/thread_cpu_time.hpp"
 
 namespace ctrlsweep::storage {
 namespace {
@@ -22,11 +21,6 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 // One row per point: its identity and its results. A point already stored (a resumed
 // run racing a merge, a shard written twice) is left as it is.

@@ -1,7 +1,5 @@
 #include "sweeps/distributed/coordinator.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +11,7 @@
 #include "engine/engine_version.hpp"
 #include "engine/input_error.hpp"
 #include "sweeps/sweep_identity.hpp"
+#include "storage/thread_cpu_time.hpp"
 
 namespace ctrlsweep::distributed {
 namespace {
@@ -21,11 +20,6 @@ using Clock = std::chrono::steady_clock;
 
 void idle() { std::this_thread::sleep_for(std::chrono::microseconds(500)); }
 
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 }  // namespace
 
