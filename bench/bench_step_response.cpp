@@ -23,7 +23,7 @@ Polynomial bench_polynomial(int family, int order) {
   switch (family) {
     case 0: return cra_polynomial({.order = order, .alpha = 2.45, .tau = 1.0});
     case 1: return cdm_polynomial({.order = order, .tau = 1.0, .gamma = {}});
-    default: {  // Butterworth (maximally flat), unit bandwidth
+    default: {  // Butterworth (maximally flat), unit half-power frequency
       std::vector<std::complex<double>> poles;
       for (int k = 0; k < order; ++k) {
         poles.push_back(std::polar(1.0, 3.14159265358979323846 * (2 * k + order + 1) / (2.0 * order)));

@@ -1,7 +1,9 @@
 #pragma once
 // Frequency-response metrics of a stable transfer function G(s), computed
 // from the exact rational function |G(jw)|^2 = N(w^2) / D(w^2):
-//   bandwidth            first w where |G(jw)| falls 3 dB below |G(0)| (inf if never)
+//   bandwidth            first w where |G(jw)| falls below |G(0)| - 3 dB, i.e. below
+//                        |G(0)| 10^(-3/20) (MATLAB's and python-control's `bandwidth`;
+//                        inf if it never does)
 //   resonant_peak_db     20 log10(max_w |G(jw)| / |G(0)|) (0 when the maximum is at w = 0)
 //   resonant_frequency   where that maximum occurs
 //   monotone_magnitude   d|G(jw)|/dw <= 0 for all w > 0
@@ -27,9 +29,14 @@ struct FrequencyMetrics {
   bool monotone_magnitude = true;
 };
 
+// 10^(-3/10): |G|^2 / |G(0)|^2 at exactly -3 dB.
+inline constexpr double kMinus3DbPowerRatio = 0.5011872336272722;
+
 struct FrequencyMetricsOptions {
-  // |G(j bandwidth)|^2 = level |G(0)|^2: 0.5 is the half-power point (-3.0103 dB).
-  double bandwidth_level = 0.5;
+  // |G(j bandwidth)|^2 = level |G(0)|^2. The default is exactly -3 dB, 10^(-3/10) =
+  // 0.501187..., as MATLAB defines the bandwidth; 0.5 would be the half-power point
+  // (-3.0103 dB), up to 0.3 % higher in frequency.
+  double bandwidth_level = kMinus3DbPowerRatio;
 };
 
 // |p(jw)|^2 as a polynomial in x = w^2.

@@ -14,15 +14,31 @@ namespace {
 
 FrequencyMetrics metrics_of(const TransferFunction& tf) { return frequency_metrics(tf); }
 
+// 10^(3/10): the power ratio of 3 dB, from the definition rather than the engine's constant.
+const double kPower3Db = std::pow(10.0, 0.3);
+
+TEST(FrequencyMetrics, DefaultLevelIsExactlyMinus3Db) {
+  EXPECT_DOUBLE_EQ(FrequencyMetricsOptions{}.bandwidth_level, 1.0 / kPower3Db);
+  EXPECT_DOUBLE_EQ(10.0 * std::log10(FrequencyMetricsOptions{}.bandwidth_level), -3.0);
+}
+
 TEST(FrequencyMetrics, MagnitudeSquaredPolynomial) {
   // |s^2 + 2 s + 5|^2 at s = jw: (5 - w^2)^2 + 4 w^2 = w^4 - 6 w^2 + 25.
   const Polynomial m = magnitude_squared(Polynomial{5.0, 2.0, 1.0});
   EXPECT_EQ(m.coefficients(), (std::vector<double>{25.0, -6.0, 1.0}));
 }
 
-TEST(FrequencyMetrics, FirstOrderBandwidthIsThePole) {
+TEST(FrequencyMetrics, FirstOrderBandwidthAtMinus3Db) {
+  // a^2 / (a^2 + w^2) = 10^(-3/10)  =>  w = a sqrt(10^0.3 - 1) = 0.99763 a (MATLAB:
+  // bandwidth(tf(1, [1 1])) = 0.9976); the half-power point would be a itself.
   const FrequencyMetrics m = metrics_of(TransferFunction(Polynomial{7.0}, Polynomial{7.0, 1.0}));
-  EXPECT_NEAR(m.bandwidth, 7.0, 1e-9);
+  EXPECT_NEAR(m.bandwidth, 7.0 * std::sqrt(kPower3Db - 1.0), 1e-9);
+  EXPECT_NEAR(m.bandwidth, 7.0 * 0.99763, 7.0 * 1e-5);
+
+  FrequencyMetricsOptions half_power;
+  half_power.bandwidth_level = 0.5;
+  EXPECT_NEAR(frequency_metrics(TransferFunction(Polynomial{7.0}, Polynomial{7.0, 1.0}), half_power).bandwidth, 7.0,
+              1e-9);
   EXPECT_TRUE(m.monotone_magnitude);
   EXPECT_NEAR(m.resonant_peak_db, 0.0, 1e-12);
 }
@@ -33,8 +49,9 @@ TEST_P(SecondOrderFrequency, MatchesClosedForms) {
   const double zeta = GetParam(), wn = 3.0;
   const FrequencyMetrics m =
       metrics_of(TransferFunction(Polynomial{wn * wn}, Polynomial{wn * wn, 2 * zeta * wn, 1.0}));
+  // (1 - u^2)^2 + 4 zeta^2 u^2 = 10^0.3 with u = w / wn, solved for u^2.
   const double z2 = zeta * zeta;
-  EXPECT_NEAR(m.bandwidth, wn * std::sqrt(1 - 2 * z2 + std::sqrt(4 * z2 * z2 - 4 * z2 + 2)), 1e-8);
+  EXPECT_NEAR(m.bandwidth, wn * std::sqrt(1 - 2 * z2 + std::sqrt((1 - 2 * z2) * (1 - 2 * z2) + kPower3Db - 1)), 1e-8);
   if (zeta < 1.0 / std::sqrt(2.0)) {
     EXPECT_FALSE(m.monotone_magnitude);
     EXPECT_NEAR(m.resonant_peak_db, -20 * std::log10(2 * zeta * std::sqrt(1 - z2)), 1e-8);
@@ -47,12 +64,13 @@ TEST_P(SecondOrderFrequency, MatchesClosedForms) {
 
 INSTANTIATE_TEST_SUITE_P(Damping, SecondOrderFrequency, ::testing::Values(0.1, 0.3, 0.6, 0.75, 1.2));
 
-TEST(FrequencyMetrics, ExactButterworthIsMonotoneWithUnitBandwidth) {
+TEST(FrequencyMetrics, ExactButterworthIsMonotone) {
+  // |B_n(jw)|^2 = 1 / (1 + w^(2n)): -3 dB at w = (10^0.3 - 1)^(1/(2n)), just below 1.
   std::vector<std::complex<double>> poles;
   for (int k = 0; k < 6; ++k) poles.push_back(std::polar(1.0, std::numbers::pi * (2 * k + 7) / 12.0));
   const FrequencyMetrics m = metrics_of(TransferFunction::all_pole(Polynomial::from_roots(poles)));
   EXPECT_TRUE(m.monotone_magnitude);
-  EXPECT_NEAR(m.bandwidth, 1.0, 1e-9);
+  EXPECT_NEAR(m.bandwidth, std::pow(kPower3Db - 1.0, 1.0 / 12.0), 1e-9);
   EXPECT_NEAR(m.resonant_peak_db, 0.0, 1e-12);
 }
 
@@ -72,11 +90,11 @@ TEST(FrequencyMetrics, RoundedButterworthHasATinyBumpFoundByADenseScan) {
   EXPECT_FALSE(m.monotone_magnitude);
   EXPECT_NEAR(m.resonant_peak_db, 20 * std::log10(peak), 1e-3 * 20 * std::log10(peak));
   EXPECT_NEAR(m.resonant_frequency, where, 1e-3);
-  EXPECT_NEAR(m.bandwidth, 1.0, 1e-4);
+  EXPECT_NEAR(m.bandwidth, std::pow(kPower3Db - 1.0, 1.0 / 12.0), 1e-4);
 }
 
 // Independent of the polynomial algebra: a dense logarithmic scan of |G(jw)| itself, then
-// bisection on the first drop below half power.
+// bisection on the first drop below -3 dB.
 struct ScannedResponse {
   double bandwidth = 0.0, peak_gain = 0.0, peak_frequency = 0.0;
 };
@@ -92,11 +110,11 @@ ScannedResponse scan(const TransferFunction& tf, double w_lo, double w_hi) {
       s.peak_gain = g;
       s.peak_frequency = w;
     }
-    if (std::isinf(s.bandwidth) && g * g < 0.5 * g0 * g0) {
+    if (std::isinf(s.bandwidth) && g * g * kPower3Db < g0 * g0) {
       double lo = previous, hi = w;
       for (int j = 0; j < 100; ++j) {
         const double mid = std::sqrt(lo * hi);
-        (std::pow(std::abs(tf.frequency_response(mid)), 2) < 0.5 * g0 * g0 ? hi : lo) = mid;
+        (std::pow(std::abs(tf.frequency_response(mid)), 2) * kPower3Db < g0 * g0 ? hi : lo) = mid;
       }
       s.bandwidth = std::sqrt(lo * hi);
     }
