@@ -8,6 +8,7 @@ add_library(ctrlsweep_storage
   result_writer.cpp
   read_only_query.cpp
   merge.cpp
+  point_reuse.cpp
 )
 target_include_directories(ctrlsweep_storage PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ctrlsweep_storage PUBLIC ctrlsweep_engine ctrlsweep_sqlite3 Threads::Threads PRIVATE ctrlsweep_fmt)

@@ -119,25 +119,33 @@ CREATE TABLE points (
   return sql;
 }
 
-// v_points over `points` (a table in versions 1-2, a view from version 3 on); from
-// version 5 on with where each point was computed.
-std::string points_view_sql(bool with_origin = false) {
+// The columns that `points` and v_points add to the first ones, by schema version: where
+// each point was computed from version 5 on, which sweep computed a reused point from
+// version 6 on.
+std::string extra_point_columns(int version, std::string_view alias) {
+  std::string columns;
+  if (version >= 5) columns += fmt::format(", {0}host, {0}rank", alias);
+  if (version >= 6) columns += fmt::format(", {}reused_from", alias);
+  return columns;
+}
+
+// v_points over `points` (a table in versions 1-2, a view from version 3 on).
+std::string points_view_sql(int version) {
   return fmt::format(R"sql(
 CREATE VIEW v_points AS
 SELECT s.name AS sweep, s.scenario, p.point_index, p.point_key, p.method,
        json_patch(s.base_params, p.params) AS parameters, p.params AS grid_values{}
 FROM points AS p JOIN sweeps AS s ON s.id = p.sweep_id;
 )sql",
-                     with_origin ? ", p.host, p.rank" : "");
+                     extra_point_columns(version, "p."));
 }
 
-// The `points` view over the three results tables (version 3 on), with the origin
-// columns from version 5 on.
-std::string points_union_view_sql(bool with_origin) {
+// The `points` view over the three results tables (version 3 on).
+std::string points_union_view_sql(int version) {
   std::string sql = "CREATE VIEW points AS ";
   for (std::size_t i = 0; i < std::size(kFamilies); ++i) {
     sql += fmt::format("{}SELECT sweep_id, point_index, point_key, point_method AS method, params{} FROM {}",
-                       i == 0 ? "" : " UNION ALL ", with_origin ? ", host, rank" : "", results_table(kFamilies[i]));
+                       i == 0 ? "" : " UNION ALL ", extra_point_columns(version, ""), results_table(kFamilies[i]));
   }
   return sql + ";\n";
 }
@@ -151,7 +159,7 @@ std::string create_views() {
                                        "ON s.id = r.sweep_id",
                                        results_table(family)));
   }
-  sql += points_view_sql();
+  sql += points_view_sql(2);
   return sql;
 }
 
@@ -199,11 +207,11 @@ DROP TABLE traces;
   for (Family family : kFamilies) sql += fmt::format("DROP TABLE {};\n", results_table(family));
   sql += "DROP TABLE points;\nALTER TABLE traces_v3 RENAME TO traces;\n";
   for (Family family : kFamilies) sql += fmt::format("ALTER TABLE {0}_v3 RENAME TO {0};\n", results_table(family));
-  sql += points_union_view_sql(false);
+  sql += points_union_view_sql(3);
   for (Family family : kFamilies) {
     sql += family_view_sql(family, "r", fmt::format("{} AS r JOIN sweeps AS s ON s.id = r.sweep_id", results_table(family)));
   }
-  sql += points_view_sql();
+  sql += points_view_sql(3);
   return sql;
 }
 
@@ -220,11 +228,21 @@ std::string point_origin() {
     sql += fmt::format("ALTER TABLE {0} ADD COLUMN host TEXT;\nALTER TABLE {0} ADD COLUMN rank INTEGER;\n",
                        results_table(family));
   }
-  return sql + points_union_view_sql(true) + points_view_sql(true);
+  return sql + points_union_view_sql(5) + points_view_sql(5);
+}
+
+// Version 6: a point copied from another sweep of the file instead of computed (same
+// stable key, see sweeps/point_reuse.hpp) names the sweep that computed it; NULL for a
+// point its own sweep computed. Shown by v_points.
+std::string point_reuse() {
+  std::string sql = "DROP VIEW v_points;\nDROP VIEW points;\n";
+  for (Family family : kFamilies) sql += fmt::format("ALTER TABLE {} ADD COLUMN reused_from TEXT;\n", results_table(family));
+  return sql + points_union_view_sql(6) + points_view_sql(6);
 }
 
 std::vector<Migration> migrations() {
-  return {{1, create_tables()}, {2, create_views()}, {3, one_row_per_point()}, {4, run_owner()}, {5, point_origin()}};
+  return {{1, create_tables()}, {2, create_views()}, {3, one_row_per_point()},
+          {4, run_owner()},     {5, point_origin()},  {6, point_reuse()}};
 }
 
 int user_version(const Database& db) { return static_cast<int>(db.scalar_int("PRAGMA user_version")); }

@@ -37,7 +37,7 @@
 
 namespace ctrlsweep::storage {
 
-inline constexpr int kSchemaVersion = 5;
+inline constexpr int kSchemaVersion = 6;
 
 // Read-write, created if missing; WAL, synchronous = NORMAL, foreign keys on, busy
 // timeout; migrated to kSchemaVersion. Throws InputError, with the file unchanged, for a

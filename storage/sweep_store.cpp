@@ -36,7 +36,8 @@ std::int64_t register_sweep(Database& db, const SweepDefinition& d, const RunCon
     if (find.column_text(1) != d.spec_hash) {
       throw InputError(fmt::format(
           "sweep '{}' in {} has a different grid (scenario {}, spec hash {} vs {}): a resumed "
-          "sweep must use the same spec. Give the changed spec another [sweep].name",
+          "sweep must use the same spec. Give the changed spec another [sweep].name: the points it "
+          "shares with this sweep are then copied from it, not recomputed",
           d.name, db.path(), find.column_text(3), find.column_text(1), d.spec_hash));
     }
     Statement update = db.prepare(
@@ -122,13 +123,14 @@ std::vector<SweepProgress> sweep_progress(const Database& db) {
   std::string counts;
   for (Family family : kFamilies) {
     counts += fmt::format(
-        "{}SELECT sweep_id, sum(status = 'ok') AS ok, sum(status <> 'ok') AS failed FROM {} GROUP BY sweep_id",
+        "{}SELECT sweep_id, sum(status = 'ok') AS ok, sum(status <> 'ok') AS failed, count(reused_from) AS reused "
+        "FROM {} GROUP BY sweep_id",
         counts.empty() ? "" : " UNION ALL ", results_table(family));
   }
   Statement s = db.prepare(fmt::format(
       "SELECT s.id, s.name, s.scenario, s.family, s.status, s.host, s.created_at, coalesce(s.updated_at, ''), "
       "coalesce(s.finished_at, ''), s.total_points, coalesce(c.ok, 0), coalesce(c.failed, 0), s.threads, "
-      "s.elapsed_seconds, coalesce(s.owner_pid, 0) FROM sweeps AS s LEFT JOIN ({}) AS c ON c.sweep_id = s.id "
+      "s.elapsed_seconds, coalesce(s.owner_pid, 0), coalesce(c.reused, 0) FROM sweeps AS s LEFT JOIN ({}) AS c ON c.sweep_id = s.id "
       "ORDER BY s.id",
       counts));
   std::vector<SweepProgress> all;
@@ -149,6 +151,7 @@ std::vector<SweepProgress> sweep_progress(const Database& db) {
     p.threads = static_cast<int>(s.column_int(12));
     p.elapsed_seconds = s.column_double(13);
     p.owner_pid = s.column_int(14);
+    p.reused = s.column_int(15);
     all.push_back(p);
   }
   return all;

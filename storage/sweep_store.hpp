@@ -56,11 +56,15 @@ struct SweepProgress {
   std::int64_t id = 0;
   std::string name, scenario, family, status, host, created_at, updated_at, finished_at;
   std::int64_t total = 0, ok = 0, failed = 0;
+  std::int64_t reused = 0;  // of ok: copied from other sweeps, not computed by this one
   int threads = 0;
   double elapsed_seconds = 0.0;
   std::int64_t owner_pid = 0;  // the running process (with host) while status is running; 0 when none
   std::int64_t pending() const { return total - ok - failed; }
-  double rate() const { return elapsed_seconds > 0 ? static_cast<double>(ok + failed) / elapsed_seconds : 0.0; }
+  // Points computed per second of the sweep's runs (reused points cost no computation).
+  double rate() const {
+    return elapsed_seconds > 0 ? static_cast<double>(ok + failed - reused) / elapsed_seconds : 0.0;
+  }
 };
 
 std::vector<SweepProgress> sweep_progress(const Database& db);

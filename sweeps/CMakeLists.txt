@@ -9,6 +9,7 @@ add_library(ctrlsweep_sweeps
   run_owner.cpp
   pending_points.cpp
   point_evaluation.cpp
+  point_reuse.cpp
   sweep_runner.cpp
   distributed/messages.cpp
   distributed/coordinator.cpp

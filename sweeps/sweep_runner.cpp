@@ -20,6 +20,7 @@
 #include "sweeps/pending_points.hpp"
 #include "sweeps/point_evaluation.hpp"
 #include "sweeps/point_grid.hpp"
+#include "sweeps/point_reuse.hpp"
 #include "sweeps/progress_reporter.hpp"
 #include "sweeps/run_owner.hpp"
 #include "sweeps/sweep_identity.hpp"
@@ -104,12 +105,23 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
   const std::int64_t shard_count = options.shard_count, shard = options.shard_index;
   const std::int64_t shard_slots = (grid.size() + shard_count - 1 - shard) / shard_count;
   summary.shard_points = shard_slots;
-  if (db) summary.already_stored = storage::count_stored_points(*db, sweep_id, shard, shard_count);
+  if (db) {
+    summary.already_stored = storage::count_stored_points(*db, sweep_id, shard, shard_count);
+    summary.reused = reuse_stored_points(*db, sweep_id, spec, grid,
+                                         {.shard = shard, .shard_count = shard_count, .threads = local_threads,
+                                          .stop_requested = signalled});
+    if (summary.reused > 0 && options.progress != nullptr) {
+      *options.progress << fmt::format("ctrlsweep: {}: {} points reused from other sweeps of {} (same point key), "
+                                       "not recomputed\n",
+                                       spec.name, summary.reused, database_path)
+                        << std::flush;
+    }
+  }
   // Which points are stored is read slab by slab, through a second connection (the
   // writer owns the first): memory for it does not grow with the grid.
   std::optional<storage::Database> reader;
   if (db) reader.emplace(storage::open_results_database_readonly(database_path));
-  const std::int64_t to_do = summary.shard_points - summary.already_stored;
+  const std::int64_t to_do = summary.shard_points - summary.already_stored - summary.reused;
   PendingPoints pending(reader ? &*reader : nullptr,
                         {.sweep_id = sweep_id, .shard = shard, .shard_count = shard_count, .shard_slots = shard_slots,
                          .pending = to_do});

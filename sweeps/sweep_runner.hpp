@@ -1,6 +1,8 @@
 #pragma once
 // run_sweep(): expands a validated spec into points, skips those the database already
-// holds (so the same command resumes an interrupted sweep), evaluates the rest on
+// holds (so the same command resumes an interrupted sweep), copies those another sweep
+// of the file stored under the same point key (so an extended grid under a new name
+// computes only its new points), evaluates the rest on
 // OpenMP threads (dynamic scheduling, one scenario workspace per thread) and hands the
 // results to the single ResultWriter. Per-point failures are stored with their status
 // and reason and the sweep goes on; a point whose evaluation was cut short by a stop
@@ -49,6 +51,7 @@ struct RunSummary {
   std::int64_t total_points = 0;     // in the whole grid
   std::int64_t shard_points = 0;     // in this shard
   std::int64_t already_stored = 0;   // of this shard, before the run
+  std::int64_t reused = 0;           // copied from other sweeps of the file (point_reuse.hpp)
   std::int64_t computed = 0;         // evaluated and stored by this run
   std::int64_t failed = 0;           // of those, with a status other than ok
   std::int64_t skipped_present = 0;  // computed but already stored by another process

@@ -139,6 +139,7 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
       j["shard"] = o->shard;
       j["shard_points"] = s.shard_points;
       j["already_stored"] = s.already_stored;
+      j["reused"] = s.reused;
       j["stored_by_another_run"] = s.skipped_present;
       j["computed"] = s.computed;
       j["failed"] = s.failed;
@@ -156,12 +157,13 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
       j["transactions"] = s.transactions;
       out << j.dump(2) << "\n";
     } else {
-      const std::int64_t stored = s.already_stored + s.computed;
-      out << fmt::format("sweep {} ({}): {} points{}; {} already stored{}, {} computed ({} failed) in {:.2f} s on {} "
+      const std::int64_t stored = s.already_stored + s.reused + s.computed;
+      out << fmt::format("sweep {} ({}): {} points{}; {} already stored, {} reused from other sweeps{}, {} computed "
+                         "({} failed) in {:.2f} s on {} "
                          "threads{} ({:.0f} points/s); storage {:.3f} s CPU ({} of wall)\n",
                          s.sweep, spec.scenario->name(), s.total_points,
                          shard_count > 1 ? fmt::format(", shard {} has {}", o->shard, s.shard_points) : "",
-                         s.already_stored,
+                         s.already_stored, s.reused,
                          s.skipped_present > 0
                              ? fmt::format(" (and {} stored by another run while this one computed them)", s.skipped_present)
                              : "",
@@ -204,7 +206,8 @@ void build_status_command(CLI::App& status, const CommandContext& context) {
       Json list = Json::array();
       for (const auto& p : all) {
         list.push_back({{"sweep", p.name}, {"scenario", p.scenario}, {"family", p.family}, {"status", displayed_status(p)},
-                        {"total", p.total}, {"done", p.ok}, {"failed", p.failed}, {"pending", p.pending()},
+                        {"total", p.total}, {"done", p.ok}, {"failed", p.failed}, {"reused", p.reused},
+                        {"pending", p.pending()},
                         {"elapsed_seconds", p.elapsed_seconds}, {"rate", p.rate()}, {"threads", p.threads},
                         {"host", p.host}, {"created_at", p.created_at}, {"updated_at", p.updated_at},
                         {"finished_at", p.finished_at.empty() ? Json(nullptr) : Json(p.finished_at)}});
@@ -216,11 +219,11 @@ void build_status_command(CLI::App& status, const CommandContext& context) {
       out << o->db << ": no sweeps\n";
       return;
     }
-    TextTable table({"sweep", "scenario", "status", "done", "failed", "pending", "total", "elapsed", "rate (pt/s)",
-                     "updated (UTC)"});
+    TextTable table({"sweep", "scenario", "status", "done", "failed", "reused", "pending", "total", "elapsed",
+                     "rate (pt/s)", "updated (UTC)"});
     for (const auto& p : all) {
       table.add_row({p.name, p.scenario, displayed_status(p), std::to_string(p.ok), std::to_string(p.failed),
-                     std::to_string(p.pending()), std::to_string(p.total), format_duration(p.elapsed_seconds),
+                     std::to_string(p.reused), std::to_string(p.pending()), std::to_string(p.total), format_duration(p.elapsed_seconds),
                      format_number(p.rate(), 4), p.updated_at});
     }
     out << table.render();

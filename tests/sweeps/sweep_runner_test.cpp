@@ -13,40 +13,10 @@
 #include "storage/merge.hpp"
 #include "storage/schema.hpp"
 #include "sweeps/run_owner.hpp"
+#include "tests/sweeps/runner_test_support.hpp"
 
 namespace ctrlsweep {
 namespace {
-
-std::string fmt_double(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
-}
-
-std::string temp_db(const std::string& name) {
-  const auto path = std::filesystem::temp_directory_path() / ("ctrlsweep_runner_" + name + ".db");
-  for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + ext);
-  return path.string();
-}
-
-// Every stored value of every point (solver wall time excluded), keyed by point key.
-std::map<std::string, std::string> snapshot(const std::string& path, const std::string& view) {
-  storage::Database db = storage::open_results_database_readonly(path);
-  storage::Statement s = db.prepare("SELECT * FROM " + view);
-  std::map<std::string, std::string> rows;
-  while (s.step()) {
-    std::string row, key;
-    for (int c = 0; c < s.columns(); ++c) {
-      const std::string name = s.column_name(c);
-      if (name == "wall_seconds") continue;
-      if (name == "point_key") key = s.column_text(c);
-      // Doubles compared bit for bit through their 17-digit text.
-      row += name + "=" + (s.column_type(c) == 2 ? fmt_double(s.column_double(c)) : s.column_text(c)) + ";";
-    }
-    EXPECT_TRUE(rows.emplace(key, row).second) << "duplicate point " << key;
-  }
-  return rows;
-}
 
 const char* kTransient = R"(
 [sweep]
