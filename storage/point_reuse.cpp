@@ -57,11 +57,28 @@ void StoredPointReuse::close_offers() {
   offers_in_transaction_ = 0;
 }
 
+std::string StoredPointReuse::matches_sql() const {
+  std::string rows;
+  for (const std::int64_t source : sources_) rows += fmt::format("{}{}", rows.empty() ? "" : " OR ", sweep_rows(source, "r"));
+  return fmt::format(
+      "FROM main.{} AS r JOIN temp.reuse_offers AS o ON o.point_key = r.point_key "
+      "JOIN main.sweeps AS s ON s.id = r.sweep_id WHERE ({}) AND r.status = 'ok'",
+      results_table(family_), rows);
+}
+
+std::map<std::int64_t, std::int64_t> StoredPointReuse::count_by_block(std::int64_t block_size) {
+  close_offers();
+  Statement count = db_.prepare(
+      fmt::format("SELECT o.point_index / ?1 AS block, count(DISTINCT o.point_index) {} GROUP BY block", matches_sql()));
+  count.bind(1, block_size);
+  std::map<std::int64_t, std::int64_t> blocks;
+  while (count.step()) blocks[count.column_int(0)] = count.column_int(1);
+  return blocks;
+}
+
 std::int64_t StoredPointReuse::copy() {
   close_offers();
   const std::string table = results_table(family_);
-  std::string rows;
-  for (const std::int64_t source : sources_) rows += fmt::format("{}{}", rows.empty() ? "" : " OR ", sweep_rows(source, "r"));
   // Every column of the results table but those the copy sets itself, in table order.
   std::string columns, source_columns;
   {
@@ -79,11 +96,9 @@ std::int64_t StoredPointReuse::copy() {
   Transaction transaction(db_);
   Statement insert = db_.prepare(fmt::format(
       "INSERT INTO main.{0} (row_id, sweep_id, point_index, params, reused_from{1}) "
-      "SELECT ?1 * {2} + o.point_index, ?1, o.point_index, o.params, coalesce(r.reused_from, s.name){3} "
-      "FROM main.{0} AS r JOIN temp.reuse_offers AS o ON o.point_key = r.point_key "
-      "JOIN main.sweeps AS s ON s.id = r.sweep_id WHERE ({4}) AND r.status = 'ok' "
+      "SELECT ?1 * {2} + o.point_index, ?1, o.point_index, o.params, coalesce(r.reused_from, s.name){3} {4} "
       "ON CONFLICT DO NOTHING",
-      table, columns, kPointsPerSweep, source_columns, rows));
+      table, columns, kPointsPerSweep, source_columns, matches_sql()));
   insert.bind(1, sweep_id_);
   insert.run();
   const std::int64_t copied = db_.changes();

@@ -11,11 +11,14 @@
 // are not part of the key).
 //
 // StoredPointReuse collects the candidate points of a run (offer()), then copies every
-// one that another sweep holds in one write transaction (copy()). Offered points are kept
+// one that another sweep holds in one write transaction (copy()), or counts them
+// (count_by_block(), for `run --check`). Offered points are kept
 // in a temporary table of the connection, not in memory; offering takes no lock on the
 // file. Not copyable; use from one thread.
 
 #include <cstdint>
+#include <map>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -42,9 +45,15 @@ class StoredPointReuse {
   // Copies the offered points that a source sweep stored with status ok (a point stored in
   // the sweep meanwhile, by another process, is left as it is); returns how many.
   std::int64_t copy();
+  // How many of the offered points copy() would copy, per block of `block_size`
+  // consecutive indices (key: index / block_size; blocks without any are left out).
+  // Writes nothing to the file: works on a read-only connection.
+  std::map<std::int64_t, std::int64_t> count_by_block(std::int64_t block_size);
 
  private:
   void close_offers();
+  // "FROM ... WHERE ...": each offered point joined to the source rows that hold its key.
+  std::string matches_sql() const;
   Database& db_;
   std::int64_t sweep_id_;
   Family family_;

@@ -404,7 +404,9 @@ Database open_results_database(const std::string& path) {
   return db;
 }
 
-Database open_results_database_readonly(const std::string& path) {
+int schema_version(const Database& db) { return user_version(db); }
+
+Database open_results_database_readonly(const std::string& path, bool accept_older_schema) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(fmt::format("--db: no such file '{}'", path));
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(fmt::format("--db {}: not a regular file", path));
@@ -434,7 +436,7 @@ Database open_results_database_readonly(const std::string& path) {
   }();
   check_is_ours(db, version);
   if (version == 0) throw InputError(fmt::format("{}: empty database (no sweep has run into it)", path));
-  if (version < kSchemaVersion) {
+  if (version < kSchemaVersion && !accept_older_schema) {
     throw InputError(fmt::format("{}: schema version {} is older than {}; run any `ctrlsweep run` "
                                  "or `merge` on it once to migrate",
                                  path, version, kSchemaVersion));

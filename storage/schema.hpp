@@ -46,8 +46,12 @@ Database open_results_database(const std::string& path);
 
 // Read-only (query, report, status). The file must exist and be a ctrlsweep database
 // of a known version (older versions are readable only after a read-write open migrates
-// them: the message says so).
-Database open_results_database_readonly(const std::string& path);
+// them: the message says so, unless `accept_older_schema`, for a caller that only asks
+// for the version).
+Database open_results_database_readonly(const std::string& path, bool accept_older_schema = false);
+
+// PRAGMA user_version: the schema version of an open results file.
+int schema_version(const Database& db);
 
 // Applies migrations user_version+1 .. target (for tests of the migration path).
 void migrate(Database& db, int target = kSchemaVersion);

@@ -20,26 +20,31 @@ std::string utc_now() {
   return buffer;
 }
 
-std::int64_t register_sweep(Database& db, const SweepDefinition& d, const RunContext& context) {
-  Transaction transaction(db);
+std::optional<std::int64_t> find_compatible_sweep(const Database& db, const SweepDefinition& d) {
   Statement find = db.prepare("SELECT id, spec_hash, engine_version, scenario FROM sweeps WHERE name = ?");
   find.bind(1, d.name);
+  if (!find.step()) return std::nullopt;
+  if (find.column_text(2) != d.engine_version) {
+    throw InputError(fmt::format(
+        "sweep '{}' in {} was computed by engine {}; this is engine {}: its results are not "
+        "comparable. Give the sweep another name or use another database",
+        d.name, db.path(), find.column_text(2), d.engine_version));
+  }
+  if (find.column_text(1) != d.spec_hash) {
+    throw InputError(fmt::format(
+        "sweep '{}' in {} has a different grid (scenario {}, spec hash {} vs {}): a resumed "
+        "sweep must use the same spec. Give the changed spec another [sweep].name: the points it "
+        "shares with this sweep are then copied from it, not recomputed",
+        d.name, db.path(), find.column_text(3), find.column_text(1), d.spec_hash));
+  }
+  return find.column_int(0);
+}
+
+std::int64_t register_sweep(Database& db, const SweepDefinition& d, const RunContext& context) {
+  Transaction transaction(db);
   std::int64_t id = 0;
-  if (find.step()) {
-    id = find.column_int(0);
-    if (find.column_text(2) != d.engine_version) {
-      throw InputError(fmt::format(
-          "sweep '{}' in {} was computed by engine {}; this is engine {}: its results are not "
-          "comparable. Give the sweep another name or use another database",
-          d.name, db.path(), find.column_text(2), d.engine_version));
-    }
-    if (find.column_text(1) != d.spec_hash) {
-      throw InputError(fmt::format(
-          "sweep '{}' in {} has a different grid (scenario {}, spec hash {} vs {}): a resumed "
-          "sweep must use the same spec. Give the changed spec another [sweep].name: the points it "
-          "shares with this sweep are then copied from it, not recomputed",
-          d.name, db.path(), find.column_text(3), find.column_text(1), d.spec_hash));
-    }
+  if (const std::optional<std::int64_t> existing = find_compatible_sweep(db, d)) {
+    id = *existing;
     Statement update = db.prepare(
         "UPDATE sweeps SET status = 'running', host = ?, threads = ?, started_at = ?, updated_at = ?, "
         "spec_text = ?, spec_path = ?, description = ?, owner_pid = ? WHERE id = ?");
@@ -93,10 +98,10 @@ std::vector<std::int64_t> stored_point_indices(const Database& db, std::int64_t 
 }
 
 std::int64_t count_stored_points(const Database& db, std::int64_t sweep_id, std::int64_t shard,
-                                 std::int64_t shard_count) {
+                                 std::int64_t shard_count, std::int64_t first, std::int64_t last) {
+  if (first > last) return 0;
   return db.scalar_int(fmt::format("SELECT sum(n) FROM ({})",
-                                   stored_in_range_sql(sweep_id, 0, kPointsPerSweep - 1, "count(*) AS n", shard,
-                                                       shard_count)));
+                                   stored_in_range_sql(sweep_id, first, last, "count(*) AS n", shard, shard_count)));
 }
 
 double sweep_elapsed_seconds(const Database& db, std::int64_t sweep_id) {

@@ -4,10 +4,12 @@
 // per-sweep progress that `ctrlsweep status` prints.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "storage/database.hpp"
+#include "storage/schema.hpp"
 
 namespace ctrlsweep::storage {
 
@@ -31,6 +33,10 @@ struct RunContext {
   std::int64_t process_id = 0;  // of the run, recorded while it runs (0: not recorded)
 };
 
+// The id of the sweep named definition.name, if the file has one. Throws InputError when
+// that name holds a different grid or engine version (the message says what to do).
+std::optional<std::int64_t> find_compatible_sweep(const Database& db, const SweepDefinition& definition);
+
 // Inserts the sweep, or returns the id of the existing sweep of that name when it has the
 // same spec hash and engine version. Throws InputError (database untouched) when the name
 // is taken by a different grid or engine version.
@@ -42,9 +48,10 @@ std::int64_t register_sweep(Database& db, const SweepDefinition& definition, con
 std::vector<std::int64_t> stored_point_indices(const Database& db, std::int64_t sweep_id, std::int64_t first,
                                                std::int64_t last, std::int64_t shard = 0, std::int64_t shard_count = 1);
 
-// How many points with index % shard_count == shard have a stored result.
+// How many points with index % shard_count == shard in [first, last] have a stored result.
 std::int64_t count_stored_points(const Database& db, std::int64_t sweep_id, std::int64_t shard = 0,
-                                 std::int64_t shard_count = 1);
+                                 std::int64_t shard_count = 1, std::int64_t first = 0,
+                                 std::int64_t last = kPointsPerSweep - 1);
 
 double sweep_elapsed_seconds(const Database& db, std::int64_t sweep_id);
 

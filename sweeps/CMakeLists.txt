@@ -5,11 +5,13 @@ add_library(ctrlsweep_sweeps
   point_key.cpp
   sweep_identity.cpp
   progress_reporter.cpp
+  remaining_time.cpp
   stop_signal.cpp
   run_owner.cpp
   pending_points.cpp
   point_evaluation.cpp
   point_reuse.cpp
+  cost_estimate.cpp
   sweep_runner.cpp
   distributed/messages.cpp
   distributed/coordinator.cpp

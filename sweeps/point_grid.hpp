@@ -28,6 +28,7 @@ class PointGrid {
   explicit PointGrid(const SweepSpec& spec);  // throws SpecError above kMaxGridPoints
 
   std::int64_t size() const { return size_; }
+  std::int64_t points_per_method() const { return per_method_; }
   GridPoint point(std::int64_t index) const;
   // Index of the first point of method m (the methods are the outermost dimension).
   std::int64_t first_of_method(std::size_t m) const { return static_cast<std::int64_t>(m) * per_method_; }
@@ -40,6 +41,13 @@ class PointGrid {
   std::int64_t per_method_ = 1;
   std::int64_t size_ = 0;
 };
+
+// How many indices in [first, last] (0 <= first <= last) are == shard modulo shard_count.
+inline std::int64_t shard_points_in(std::int64_t first, std::int64_t last, std::int64_t shard,
+                                    std::int64_t shard_count) {
+  const auto up_to = [&](std::int64_t x) { return x < shard ? 0 : (x - shard) / shard_count + 1; };  // in [0, x]
+  return up_to(last) - (first == 0 ? 0 : up_to(first - 1));
+}
 
 // A JSON object of name -> value (numbers bare, text quoted) for parameter values.
 std::string parameters_json(const ParameterSchema& schema, const std::vector<const ParameterValue*>& values);

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <vector>
 
 #include "storage/database.hpp"
 #include "sweeps/point_grid.hpp"
@@ -24,5 +25,10 @@ struct PointReuseOptions {
 // Returns how many points were copied. `db` is the run's read-write connection.
 std::int64_t reuse_stored_points(storage::Database& db, std::int64_t sweep_id, const SweepSpec& spec,
                                  const PointGrid& grid, const PointReuseOptions& options);
+
+// How many points of each method (in the spec's order) reuse_stored_points() would copy;
+// writes nothing (a read-only connection will do). `sweep_id` 0: a sweep not in the file.
+std::vector<std::int64_t> count_reusable_points(storage::Database& db, std::int64_t sweep_id, const SweepSpec& spec,
+                                                const PointGrid& grid, const PointReuseOptions& options);
 
 }  // namespace ctrlsweep

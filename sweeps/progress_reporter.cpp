@@ -5,10 +5,18 @@
 
 #include <fmt/format.h>
 
+#include "sweeps/remaining_time.hpp"
+
 namespace ctrlsweep {
 namespace {
 
 double seconds(std::chrono::steady_clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+// Points left over the overall rate so far.
+double plain_eta(std::int64_t done, std::int64_t total, double elapsed) {
+  const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+  return rate > 0 ? static_cast<double>(total - done) / rate : NAN;
+}
 
 }  // namespace
 
@@ -20,12 +28,17 @@ std::string format_duration(double s) {
   return fmt::format("{}:{:02}:{:02}", h, m, sec);
 }
 
+
 std::string ProgressReporter::bar_line(std::int64_t done, std::int64_t total, std::int64_t failed, double elapsed) {
+  return bar_line(done, total, failed, elapsed, plain_eta(done, total, elapsed));
+}
+
+std::string ProgressReporter::bar_line(std::int64_t done, std::int64_t total, std::int64_t failed, double elapsed,
+                                       double eta) {
   constexpr int kWidth = 30;
   const double fraction = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
   const int filled = static_cast<int>(std::floor(fraction * kWidth));
   const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
-  const double eta = rate > 0 ? static_cast<double>(total - done) / rate : NAN;
   std::string line = fmt::format("[{}{}] {:5.1f}%  {}/{}  {:.0f} pt/s  ETA {}", std::string(filled, '#'),
                                  std::string(kWidth - filled, '-'), 100.0 * fraction, done, total, rate,
                                  format_duration(eta));
@@ -37,15 +50,19 @@ ProgressReporter::ProgressReporter(std::ostream& out, std::string sweep, std::in
     : out_(out), sweep_(std::move(sweep)), to_do_(to_do), options_(options),
       started_(std::chrono::steady_clock::now()), last_(started_) {}
 
+double ProgressReporter::eta(std::int64_t done, double elapsed) const {
+  return options_.remaining != nullptr ? options_.remaining->seconds_left(elapsed) : plain_eta(done, to_do_, elapsed);
+}
+
 void ProgressReporter::draw(std::int64_t done, std::int64_t failed, double elapsed) {
   if (options_.terminal) {
-    out_ << "\r" << sweep_ << " " << bar_line(done, to_do_, failed, elapsed) << "\x1b[K" << std::flush;
+    out_ << "\r" << sweep_ << " " << bar_line(done, to_do_, failed, elapsed, eta(done, elapsed)) << "\x1b[K"
+         << std::flush;
   } else {
     const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
     out_ << fmt::format("ctrlsweep: {}: {}/{} points ({:.1f}%), {:.0f} pt/s, elapsed {}, ETA {}, {} failed\n", sweep_,
                         done, to_do_, to_do_ > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(to_do_) : 100.0,
-                        rate, format_duration(elapsed),
-                        format_duration(rate > 0 ? static_cast<double>(to_do_ - done) / rate : NAN), failed)
+                        rate, format_duration(elapsed), format_duration(eta(done, elapsed)), failed)
          << std::flush;
   }
   drawn_ = true;

@@ -70,4 +70,20 @@ std::string grid_json(const SweepSpec& spec) {
   return j.dump();
 }
 
+storage::SweepDefinition sweep_definition(const SweepSpec& spec, std::int64_t total_points) {
+  storage::SweepDefinition definition;
+  definition.name = spec.name;
+  definition.scenario = std::string(spec.scenario->name());
+  definition.family = std::string(to_string(spec.scenario->family()));
+  definition.description = spec.description;
+  definition.spec_path = spec.path;
+  definition.spec_text = spec.text;
+  definition.spec_hash = spec_hash(spec);
+  definition.base_params = base_params_json(spec);
+  definition.grid = grid_json(spec);
+  definition.engine_version = std::string(kEngineVersion);
+  definition.total_points = total_points;
+  return definition;
+}
+
 }  // namespace ctrlsweep

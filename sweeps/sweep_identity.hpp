@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "storage/sweep_store.hpp"
 #include "sweeps/sweep_spec.hpp"
 
 namespace ctrlsweep {
@@ -15,5 +16,7 @@ std::string spec_hash(const SweepSpec& spec);
 std::string base_params_json(const SweepSpec& spec);
 // {"methods": [...], "axes": [{"key": ..., "values": [...]}, ...], "dimensions": [[...]]}
 std::string grid_json(const SweepSpec& spec);
+// What a results file records of the sweep (name, scenario, spec, hash, grid, engine).
+storage::SweepDefinition sweep_definition(const SweepSpec& spec, std::int64_t total_points);
 
 }  // namespace ctrlsweep

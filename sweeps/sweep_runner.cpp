@@ -11,17 +11,18 @@
 
 #include <fmt/format.h>
 
-#include "engine/engine_version.hpp"
 #include "storage/result_writer.hpp"
 #include "storage/schema.hpp"
 #include "storage/sweep_store.hpp"
 #include "sweeps/distributed/coordinator.hpp"
 #include "sweeps/distributed/worker.hpp"
+#include "sweeps/cost_estimate.hpp"
 #include "sweeps/pending_points.hpp"
 #include "sweeps/point_evaluation.hpp"
 #include "sweeps/point_grid.hpp"
 #include "sweeps/point_reuse.hpp"
 #include "sweeps/progress_reporter.hpp"
+#include "sweeps/remaining_time.hpp"
 #include "sweeps/run_owner.hpp"
 #include "sweeps/sweep_identity.hpp"
 
@@ -29,6 +30,9 @@ namespace ctrlsweep {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Points a run must have before its ETA starts from a sample of each method.
+constexpr std::int64_t kSampledEtaPoints = 200;
 
 }  // namespace
 
@@ -86,19 +90,8 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
   double elapsed_before = 0.0;
   if (!options.discard_results) {
     db.emplace(storage::open_results_database(database_path));
-    storage::SweepDefinition definition;
-    definition.name = spec.name;
-    definition.scenario = std::string(scenario.name());
-    definition.family = std::string(to_string(scenario.family()));
-    definition.description = spec.description;
-    definition.spec_path = spec.path;
-    definition.spec_text = spec.text;
-    definition.spec_hash = spec_hash(spec);
-    definition.base_params = base_params_json(spec);
-    definition.grid = grid_json(spec);
-    definition.engine_version = std::string(kEngineVersion);
-    definition.total_points = grid.size();
-    sweep_id = storage::register_sweep(*db, definition, {host_name(), summary.threads, static_cast<std::int64_t>(getpid())});
+    sweep_id = storage::register_sweep(*db, sweep_definition(spec, grid.size()),
+                                       {host_name(), summary.threads, static_cast<std::int64_t>(getpid())});
     elapsed_before = storage::sweep_elapsed_seconds(*db, sweep_id);
   }
 
@@ -128,10 +121,32 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
 
   std::atomic<std::int64_t> computed{0}, failed{0};
   std::unique_ptr<ProgressReporter> progress;
+  std::unique_ptr<RemainingTime> remaining;
   if (options.progress != nullptr) {
+    // The ETA weighs each method's points left by its cost: sampled up front when the
+    // methods are several and the run long enough for the sample (a few points per
+    // method, not stored) to cost little.
+    const std::size_t methods = spec.methods.size();
+    std::vector<std::int64_t> method_to_do(methods);
+    for (std::size_t m = 0; m < methods; ++m) {
+      const std::int64_t first = grid.first_of_method(m), last = first + grid.points_per_method() - 1;
+      method_to_do[m] = shard_points_in(first, last, shard, shard_count) -
+                        (reader ? storage::count_stored_points(*reader, sweep_id, shard, shard_count, first, last) : 0);
+    }
+    std::vector<double> sampled_cost;
+    if (methods > 1 && to_do >= kSampledEtaPoints) {
+      for (const MethodCost& c :
+           estimate_cost(spec, grid, {.seconds_per_method = 0.02, .max_samples_per_method = 4, .measure_storage = false,
+                                      .cancel = options.stop})
+               .methods) {
+        sampled_cost.push_back(c.seconds_per_point);
+      }
+    }
+    remaining = std::make_unique<RemainingTime>(std::move(method_to_do), std::move(sampled_cost));
     progress = std::make_unique<ProgressReporter>(
         *options.progress, spec.name, to_do,
-        ProgressOptions{.terminal = options.progress_terminal, .log_interval = options.log_interval});
+        ProgressOptions{.terminal = options.progress_terminal, .log_interval = options.log_interval,
+                        .remaining = remaining.get()});
   }
   // Producers of the writer: rank 0's computing threads, and the coordinator's thread.
   const int coordinator_producer = local_threads;
@@ -148,6 +163,7 @@ RunSummary run_sweep(const SweepSpec& spec, const std::string& database_path, co
   const auto deliver = [&](std::vector<storage::StoredPoint>&& points, int producer) {
     for (const storage::StoredPoint& p : points) {
       if (p.outcome.status != "ok") failed.fetch_add(1, std::memory_order_relaxed);
+      if (remaining) remaining->record(grid.method_of(p.index), p.wall_seconds);
     }
     computed.fetch_add(static_cast<std::int64_t>(points.size()), std::memory_order_relaxed);
     if (!writer) return;

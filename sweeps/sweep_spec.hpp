@@ -17,6 +17,7 @@
 // repeated values, and the scenario's own consistency check on the points. Each failure
 // is a SpecError whose message starts "FILE:LINE: table.key: ".
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -46,6 +47,12 @@ struct TracePolicy {
   int max_samples = 2000;
   bool keeps(std::int64_t point_index) const {
     return keep == Keep::kAll || (keep == Keep::kFirst && point_index < first);
+  }
+  // How many of the points first_index..last_index are kept.
+  std::int64_t kept_in(std::int64_t first_index, std::int64_t last_index) const {
+    if (last_index < first_index || keep == Keep::kNone) return 0;
+    if (keep == Keep::kAll) return last_index - first_index + 1;
+    return std::max<std::int64_t>(0, std::min(last_index, first - 1) - first_index + 1);
   }
 };
 

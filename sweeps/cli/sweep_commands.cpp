@@ -1,10 +1,15 @@
 // ctrlsweep run, status, query, merge: sweeps into an SQLite results database.
+#include <omp.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <numeric>
+#include <optional>
 #include <ostream>
 #include <string>
 
@@ -23,11 +28,14 @@
 #include "sweeps/cli/json_output.hpp"
 #include "sweeps/cli/number_validators.hpp"
 #include "sweeps/cli/text_table.hpp"
+#include "sweeps/cost_estimate.hpp"
 #include "sweeps/distributed/mpi_launch.hpp"
 #include "sweeps/point_grid.hpp"
+#include "sweeps/point_reuse.hpp"
 #include "sweeps/progress_reporter.hpp"
 #include "sweeps/run_owner.hpp"
 #include "sweeps/stop_signal.hpp"
+#include "sweeps/sweep_identity.hpp"
 #include "sweeps/sweep_runner.hpp"
 #include "sweeps/sweep_spec.hpp"
 
@@ -58,6 +66,99 @@ std::string percent(double part, double whole) {
   return whole > 0 ? fmt::format("{:.1f} %", 100.0 * part / whole) : "-";
 }
 
+// "0.042 s", "12.3 s", "0:04:05" (durations of a minute or more).
+std::string seconds_text(double seconds) {
+  return seconds < 60.0 ? fmt::format("{:.2g} s", seconds) : format_duration(seconds);
+}
+
+// `run --check`: the spec against the results file (when --db names one), then a timed
+// sample of each method's points. Prints, and throws InputError where the run would
+// fail (another grid under the sweep's name).
+void check_run(const SweepSpec& spec, const std::string& spec_path, const std::string& db_path, int shard,
+               int shard_count, int threads, bool estimate, std::ostream& out) {
+  const PointGrid grid(spec);
+  const std::size_t methods = spec.methods.size();
+  std::vector<std::int64_t> to_compute(methods);
+  for (std::size_t m = 0; m < methods; ++m) {
+    const std::int64_t first = grid.first_of_method(m);
+    to_compute[m] = shard_points_in(first, first + grid.points_per_method() - 1, shard, shard_count);
+  }
+  const std::int64_t shard_total = std::accumulate(to_compute.begin(), to_compute.end(), std::int64_t{0});
+  std::string file_line;
+  // A run's fixed cost: starting the program and reading the spec (what this process has
+  // used so far), and opening the results file (schema check or creation, which SQLite
+  // parses) and closing it, timed here on the file itself or on a new schema in memory,
+  // and counted twice (a run opens it for writing and again at the end).
+  rusage used{};
+  getrusage(RUSAGE_SELF, &used);
+  const double program_start = static_cast<double>(used.ru_utime.tv_sec + used.ru_stime.tv_sec) +
+                               1e-6 * static_cast<double>(used.ru_utime.tv_usec + used.ru_stime.tv_usec);
+  const auto file_started = std::chrono::steady_clock::now();
+  std::error_code ec;
+  if (db_path.empty() || !std::filesystem::exists(db_path, ec)) {
+    storage::Database memory(":memory:", storage::Database::Mode::kReadWriteCreate);
+    storage::migrate(memory);
+  }
+  if (!db_path.empty()) {
+    if (!std::filesystem::exists(db_path, ec)) {
+      file_line = fmt::format("{}: no such file yet; the run creates it and computes all {} points{}", db_path,
+                              shard_total, shard_count > 1 ? " of the shard" : "");
+    } else {
+      storage::Database db = storage::open_results_database_readonly(db_path, /*accept_older_schema=*/true);
+      if (const int version = storage::schema_version(db); version < storage::kSchemaVersion) {
+        file_line = fmt::format("{}: schema version {}; the run first migrates it to version {} (stored points are "
+                                "counted once it has)",
+                                db_path, version, storage::kSchemaVersion);
+      } else {
+        // The same identity check as the run's, so a conflict is reported before anything runs.
+        const std::optional<std::int64_t> id = storage::find_compatible_sweep(db, sweep_definition(spec, grid.size()));
+        std::int64_t stored = 0;
+        if (id) {
+          for (std::size_t m = 0; m < methods; ++m) {
+            const std::int64_t first = grid.first_of_method(m);
+            const std::int64_t here =
+                storage::count_stored_points(db, *id, shard, shard_count, first, first + grid.points_per_method() - 1);
+            to_compute[m] -= here;
+            stored += here;
+          }
+        }
+        const std::vector<std::int64_t> reusable = count_reusable_points(
+            db, id.value_or(0), spec, grid, {.shard = shard, .shard_count = shard_count, .threads = threads, .stop_requested = {}});
+        for (std::size_t m = 0; m < methods; ++m) to_compute[m] -= reusable[m];
+        file_line = fmt::format(
+            "{}: {}; {} already stored, {} can be copied from other sweeps of the file, {} to compute", db_path,
+            id ? fmt::format("sweep {} is in the file (same grid: the run resumes it)", spec.name)
+               : fmt::format("sweep {} is new to the file", spec.name),
+            stored, std::accumulate(reusable.begin(), reusable.end(), std::int64_t{0}),
+            std::accumulate(to_compute.begin(), to_compute.end(), std::int64_t{0}));
+      }
+    }
+  }
+  const double startup =
+      program_start + 2.0 * std::chrono::duration<double>(std::chrono::steady_clock::now() - file_started).count();
+  out << fmt::format("{}: sweep {} ({}), {} methods, {} points{}: OK\n", spec_path, spec.name, spec.scenario->name(),
+                     methods, grid.size(), shard_count > 1 ? fmt::format(" ({} in shard {}/{})", shard_total, shard, shard_count) : "");
+  if (!file_line.empty()) out << file_line << "\n";
+  if (!estimate) return;
+  const CostEstimate cost = estimate_cost(spec, grid);
+  TextTable table({"method", "to compute", "sampled", "s/point", "CPU (s)"});
+  for (std::size_t m = 0; m < methods; ++m) {
+    const MethodCost& c = cost.methods[m];
+    table.add_row({c.method, std::to_string(to_compute[m]), std::to_string(c.samples), format_number(c.seconds_per_point, 3),
+                   format_number(static_cast<double>(to_compute[m]) * c.seconds_per_point, 3)});
+  }
+  const double cpu = cost.cpu_seconds(to_compute), storage = cost.storage_seconds(to_compute);
+  const int parallel = parallel_threads(threads);
+  const std::int64_t remaining = std::accumulate(to_compute.begin(), to_compute.end(), std::int64_t{0});
+  const double wall = startup + cost.wall_seconds(threads, to_compute);
+  out << fmt::format("estimate from {} sampled points ({:.2f} s):\n", cost.samples, cost.sampling_seconds)
+      << table.render()
+      << fmt::format("expected wall time on {} thread{}: {} ({} of computation, {} of storage, {} to start and to open "
+                     "and close the file; about {:.0f} points/s)\n",
+                     parallel, parallel == 1 ? "" : "s", seconds_text(wall), seconds_text(cpu), seconds_text(storage),
+                     seconds_text(startup), wall > 0 ? static_cast<double>(remaining) / wall : 0.0);
+}
+
 }  // namespace
 
 void build_run_command(CLI::App& run, const CommandContext& context) {
@@ -68,13 +169,17 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
     std::string spec, db, shard = "0/1";
     int threads = 0;
     double log_interval = 10.0;
-    bool quiet = false, json = false, check = false;
+    bool quiet = false, json = false, check = false, no_estimate = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd = &run;
   cmd->add_option("spec", o->spec, "sweep spec (TOML)")->required();
   CLI::Option* db = cmd->add_option("--db", o->db, "SQLite results database (created if missing)");
-  cmd->add_flag("--check", o->check, "validate the spec and print its size; run nothing, open no database");
+  cmd->add_flag("--check", o->check,
+                "validate the spec, print its size and a cost estimate from a timed sample of each method's points; "
+                "with --db also check it against that file (a different grid under the name, points already stored "
+                "or reusable). Runs no sweep and writes nothing");
+  cmd->add_flag("--no-estimate", o->no_estimate, "with --check: skip the timed sample");
   cmd->add_option("--threads", o->threads, "OpenMP threads, 1 to 1024; 0 (the default): OMP_NUM_THREADS or all cores")
       ->check(CLI::Range(0, 1024));
   cmd->add_option("--shard", o->shard, "compute only the points with index % N == i (i/N)")->capture_default_str();
@@ -95,8 +200,8 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
     };
     if (o->check) {
       print_warnings();
-      out << fmt::format("{}: sweep {} ({}), {} methods, {} points: OK\n", o->spec, spec.name, spec.scenario->name(),
-                         spec.methods.size(), PointGrid(spec).size());
+      check_run(spec, o->spec, o->db, shard_index, shard_count, o->threads > 0 ? o->threads : omp_get_max_threads(),
+                !o->no_estimate, out);
       return;
     }
     if (o->db.empty()) throw InputError("run: --db FILE is required (or --check)");

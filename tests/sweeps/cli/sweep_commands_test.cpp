@@ -90,6 +90,67 @@ l = [0.5, 1.0, 2.0]
             "1\n");
 }
 
+// run --check --db: the file's view of the spec before anything runs (a different grid
+// under the name is the run's own error, exit 2, nothing written), what is stored and
+// what can be copied, and an estimate with a timed sample of every method.
+TEST_F(SweepCommands, CheckAgainstTheDatabaseReportsConflictsStoredAndReusablePoints) {
+  const auto frequency_spec = [&](const std::string& name, int frequencies) {
+    return write(name + ".toml", "[sweep]\nname = \"" + name +
+                                     "\"\nscenario = \"didf_ex1\"\nmethods = [\"none\", \"didf_averaged\"]\n"
+                                     "[solver]\nhorizon = 0.5\n[grid]\nw_d = { linspace = [50.0, 150.0, " +
+                                     std::to_string(frequencies) + "] }\n");
+  };
+  const std::string coarse = frequency_spec("ex1-w21", 21), db = path("check.db");
+  const Output absent = shell(ctrlsweep("run " + coarse + " --check --db " + db));
+  EXPECT_EQ(absent.code, 0) << absent.text;
+  EXPECT_NE(absent.text.find(db + ": no such file yet; the run creates it and computes all 42 points"), std::string::npos)
+      << absent.text;
+  EXPECT_FALSE(fs::exists(db));  // --check writes nothing
+
+  ASSERT_EQ(shell(ctrlsweep("run " + coarse + " --db " + db + " --quiet --shard 0/2")).code, 0);
+  ASSERT_EQ(shell("sqlite3 " + db + " 'PRAGMA wal_checkpoint(TRUNCATE)'").code, 0);
+  const std::string before = read(db);
+  const Output resumed = shell(ctrlsweep("run " + coarse + " --check --db " + db));
+  EXPECT_EQ(resumed.code, 0) << resumed.text;
+  EXPECT_NE(resumed.text.find("sweep ex1-w21 is in the file (same grid: the run resumes it); 21 already stored, "
+                              "0 can be copied from other sweeps of the file, 21 to compute"),
+            std::string::npos)
+      << resumed.text;
+
+  // The same name with another grid: the run's error, reported by --check.
+  std::string changed = read(coarse);
+  changed.replace(changed.find("21] }"), 5, "41] }");
+  const std::string conflicting = write("conflicting.toml", changed);
+  const Output conflict = shell(ctrlsweep("run " + conflicting + " --check --db " + db));
+  EXPECT_EQ(conflict.code, 2) << conflict.text;
+  EXPECT_NE(conflict.text.find("ctrlsweep: error: sweep 'ex1-w21' in " + db + " has a different grid"), std::string::npos)
+      << conflict.text;
+  EXPECT_EQ(conflict.text.find(": OK"), std::string::npos) << conflict.text;
+
+  // Under a new name the extended grid reuses the stored half of the coarse one.
+  const Output extended = shell(ctrlsweep("run " + frequency_spec("ex1-w41", 41) + " --check --db " + db));
+  EXPECT_EQ(extended.code, 0) << extended.text;
+  EXPECT_NE(extended.text.find("sweep ex1-w41 is new to the file; 0 already stored, 21 can be copied from other sweeps "
+                               "of the file, 61 to compute"),
+            std::string::npos)
+      << extended.text;
+  EXPECT_EQ(read(db), before);  // nothing written by any check
+  // The estimate: both methods sampled, their points to compute listed, a wall time.
+  for (const std::string method : {"none", "didf_averaged"}) {
+    EXPECT_TRUE(std::regex_search(extended.text, std::regex("\n" + method + " +[0-9]+ +[1-9][0-9]* +[0-9.e-]+ ")))
+        << method << "\n" << extended.text;
+  }
+  EXPECT_TRUE(std::regex_search(extended.text, std::regex("expected wall time on [0-9]+ threads?: [0-9.e-]+ s")))
+      << extended.text;
+  // And the run does what the check said.
+  const Output run = shell(ctrlsweep("run " + path("ex1-w41.toml") + " --db " + db + " --json --quiet"));
+  ASSERT_EQ(run.code, 0) << run.text;
+  EXPECT_NE(run.text.find("\"reused\": 21"), std::string::npos) << run.text;
+  EXPECT_NE(run.text.find("\"computed\": 61"), std::string::npos) << run.text;
+  const Output status = shell(ctrlsweep("status --db " + db + " --json"));
+  EXPECT_NE(status.text.find("\"reused\": 21"), std::string::npos) << status.text;
+}
+
 TEST_F(SweepCommands, KilledAndInterruptedSweepsResumeToTheUninterruptedResult) {
   const std::string spec = write("spec.toml", kSpec);
   const std::string reference = path("reference.db"), db = path("killed.db");
