@@ -41,6 +41,7 @@ add_subdirectory(engine)
 add_subdirectory(storage)
 add_subdirectory(reports)
 add_subdirectory(sweeps)
+include(cmake/ctrlsweep_package.cmake)
 
 if(CTRLSWEEP_BUILD_TESTS)
   enable_testing()

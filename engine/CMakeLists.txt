@@ -38,8 +38,19 @@ add_library(ctrlsweep_engine
   disturbance/sweep_scenarios.cpp
   number_list.cpp
 )
-target_include_directories(ctrlsweep_engine PUBLIC ${PROJECT_SOURCE_DIR})
+# Installed, the headers sit in include/ctrlsweep/engine: both `#include <ctrlsweep/engine/x.hpp>`
+# and the headers' own "engine/x.hpp" resolve.
+target_include_directories(ctrlsweep_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ctrlsweep>)
 target_link_libraries(ctrlsweep_engine PUBLIC Eigen3::Eigen
   PRIVATE ctrlsweep_fmt ${CTRLSWEEP_SUNDIALS_LIBS})
 target_compile_definitions(ctrlsweep_engine PUBLIC EIGEN_MPL2_ONLY)
 ctrlsweep_set_warnings(ctrlsweep_engine)
+
+# The engine library for other projects: find_package(ctrlsweep) gives ctrlsweep::engine
+# (see cmake/ctrlsweep_package.cmake). Its private dependencies (fmt header-only, the
+# static SUNDIALS modules) travel in the exported link interface.
+set_target_properties(ctrlsweep_engine PROPERTIES EXPORT_NAME engine)
+install(TARGETS ctrlsweep_engine EXPORT ctrlsweepTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ctrlsweep/engine
+        FILES_MATCHING PATTERN "*.hpp")
