@@ -41,7 +41,7 @@ scaling = "ratio"
 k = { linspace = [1.0, 3.0, 20000] }
 )";
 
-// 400 dithered DIDF runs of Example 1 (ARKODE), 1 s horizon each.
+// 400 dithered DIDF runs of Example 1 (the default dopri5 integrator), 1 s horizon each.
 const char* kDisturbance = R"(
 [sweep]
 name = "bench-didf"

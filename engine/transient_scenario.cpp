@@ -81,7 +81,7 @@ std::vector<ResultColumn> transient_columns() {
       {"settling_max", T::kReal, "max y after the rise"},
       {"final_value", T::kReal, "DC gain"},
       {"bandwidth", T::kReal, "-3 dB bandwidth, rad/s"},
-      {"resonant_peak_db", T::kReal, "max |G(jw)| in dB"},
+      {"resonant_peak_db", T::kReal, "max |G(jw)| / |G(0)| in dB"},
       {"monotone_magnitude", T::kInteger, "1 when |G(jw)| decreases monotonically"},
       {"stable", T::kInteger, "1 when every pole has a negative real part"},
       {"max_real_part", T::kReal, "largest pole real part"},
