@@ -28,6 +28,12 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt 9 REQUIRED)
 find_package(SUNDIALS 6 REQUIRED)
+# SUNDIALS 7 changed the error-handler and context API the engine calls.
+if(SUNDIALS_VERSION VERSION_GREATER_EQUAL 7)
+  message(FATAL_ERROR "ctrlsweep needs SUNDIALS 6.x (found ${SUNDIALS_VERSION}): SUNDIALS 7 removed "
+                      "CVodeSetErrHandlerFn/ERKStepSetErrHandlerFn and changed SUNContext_Create. "
+                      "Install SUNDIALS 6 (Debian 12: libsundials-dev) or point CMAKE_PREFIX_PATH at one.")
+endif()
 find_package(SQLite3 3.37 REQUIRED)  # STRICT tables need 3.37
 find_package(tomlplusplus 3 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

@@ -52,6 +52,7 @@ add_library(ctrlsweep_cli
   cli/design_commands.cpp
   cli/analyze_commands.cpp
   cli/commands.cpp
+  cli/completion.cpp
   cli/exit_codes.cpp
   cli/transient_report.cpp
   cli/disturbance_commands.cpp
@@ -71,3 +72,14 @@ endif()
 ctrlsweep_set_warnings(ctrlsweep)
 set_target_properties(ctrlsweep PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 install(TARGETS ctrlsweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The bash completion, generated from the command tree by the program just built.
+install(CODE "
+  set(_completions \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/bash-completion/completions\")
+  file(MAKE_DIRECTORY \"\${_completions}\")
+  execute_process(COMMAND \"$<TARGET_FILE:ctrlsweep>\" completion bash OUTPUT_FILE \"\${_completions}/ctrlsweep\"
+                  RESULT_VARIABLE _completion_rc)
+  if(NOT _completion_rc EQUAL 0)
+    message(FATAL_ERROR \"ctrlsweep completion bash failed: \${_completion_rc}\")
+  endif()
+  message(STATUS \"Installing: \${_completions}/ctrlsweep\")
+")

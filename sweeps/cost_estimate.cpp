@@ -31,7 +31,7 @@ std::int64_t trace_rows(const storage::StoredPoint& p) {
 // The writer's CPU seconds for `points`, stored into a scratch results file.
 double storage_cpu_seconds(const SweepSpec& spec, const PointGrid& grid, std::vector<storage::StoredPoint> points) {
   const std::filesystem::path path = std::filesystem::temp_directory_path() /
-                                     fmt::format("ctrlsweep-estimate-{}-{}.db", getpid(), spec.name);
+                                     fmt::format("ctrlsweep-estimate-{}.db", getpid());
   const auto remove = [&] {
     std::error_code ec;
     for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix, ec);

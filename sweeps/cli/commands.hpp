@@ -10,6 +10,8 @@
 
 #include <iosfwd>
 #include <span>
+#include <string>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 
@@ -43,6 +45,17 @@ void build_status_command(CLI::App& status, const CommandContext& context);
 void build_query_command(CLI::App& query, const CommandContext& context);
 void build_merge_command(CLI::App& merge, const CommandContext& context);
 void build_report_command(CLI::App& report, const CommandContext& context);
+
+void build_completion_command(CLI::App& completion, const CommandContext& context);
+
+// Adds every top-level command to `app` with its whole option tree (for the completion).
+void build_every_command(CLI::App& app, const CommandContext& context);
+
+// The example shown at the end of a command's --help ("" for none); `path` as typed
+// after `ctrlsweep` ("design cra"; "" for the program itself).
+std::string_view command_example(std::string_view path);
+// Sets the footer of `command` and its subcommands from command_example().
+void add_examples(CLI::App& command, const std::string& path);
 
 // `design didf`, defined with the disturbance commands.
 void add_design_didf(CLI::App& design, std::ostream& out);

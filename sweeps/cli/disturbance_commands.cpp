@@ -228,8 +228,8 @@ void build_simulate_command(CLI::App& simulate, const CommandContext& context) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = &simulate;
   cmd->add_option("scenario", o->scenario, "didf_ex1 | didf_ex2")->required();
-  cmd->add_option("--set", o->sets, "parameter override key=value (see `ctrlsweep scenarios`)");
-  cmd->add_option("--trace", o->trace, "write the sampled time series to this CSV file");
+  cmd->add_option("--set", o->sets, "parameter override key=value, repeatable (default: the scenario's defaults, see `ctrlsweep scenarios`)");
+  cmd->add_option("--trace", o->trace, "write the sampled time series to this CSV file (default: none)");
   cmd->add_flag("--json", o->json, "print JSON");
   cmd->callback([o, &out, &exit_code] {
     const DisturbanceScenario& scenario = find_disturbance_scenario(o->scenario);

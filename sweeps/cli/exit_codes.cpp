@@ -7,10 +7,30 @@
 
 #include <CLI/CLI.hpp>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "engine/closest_name.hpp"
 #include "engine/input_error.hpp"
 #include "sweeps/cli/commands.hpp"
 
 namespace ctrlsweep::cli {
+namespace {
+
+// The deepest command a failed parse reached, and its name as typed ("ctrlsweep run").
+std::pair<const CLI::App*, std::string> failed_command(const CLI::App& app) {
+  const CLI::App* at = &app;
+  std::string path = "ctrlsweep";
+  for (;;) {
+    const std::vector<const CLI::App*> parsed = at->get_subcommands([](const CLI::App* sub) { return sub->parsed(); });
+    if (parsed.empty()) break;
+    at = parsed.front();
+    path += " " + at->get_name();
+  }
+  return {at, path};
+}
+
+}  // namespace
 
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
   CLI::App app{"ctrlsweep: batch parameter sweeps for control design (CRA, CDM, DIDF)",
@@ -38,8 +58,12 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     }
     names += names.empty() ? command.name : std::string(", ") + command.name;
   }
+  add_examples(app, "");
   if (!known) {
-    err << "ctrlsweep: error: unknown command '" << requested << "' (commands: " << names << ")\n"
+    std::vector<std::string_view> commands;
+    for (const TopLevelCommand& command : top_level_commands()) commands.emplace_back(command.name);
+    err << "ctrlsweep: error: unknown command '" << requested << "' (commands: " << names << ")"
+        << did_you_mean(requested, commands) << "\n"
         << "Run 'ctrlsweep --help' for what each does.\n";
     return kExitBadInput;
   }
@@ -51,15 +75,26 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
       (void)app.exit(e, out, err);
       return kExitOk;
     }
-    // Usage errors read like every other error of the program, with where to look.
-    err << "ctrlsweep: error: " << e.what() << "\n";
+    // Usage errors read like every other error of the program, with the usage of the
+    // command that refused them and where to look. A word where a subcommand belongs is
+    // named as an unknown command, with the closest one.
+    const auto [command, path] = failed_command(app);
     const std::vector<std::string> unexpected = app.remaining(/*recurse=*/true);
-    if (!unexpected.empty()) {
-      err << "ctrlsweep: unrecognised argument(s):";
-      for (const std::string& arg : unexpected) err << " '" << arg << "'";
-      err << "\n";
+    const std::vector<const CLI::App*> subcommands =
+        command->get_subcommands([](const CLI::App*) { return true; });
+    if (!subcommands.empty() && !unexpected.empty() && unexpected.front().rfind('-', 0) != 0) {
+      std::vector<std::string_view> commands;
+      for (const CLI::App* sub : subcommands) commands.push_back(sub->get_name());
+      err << "ctrlsweep: error: unknown command '" << unexpected.front() << "' for '" << path << "' (commands: "
+          << fmt::format("{}", fmt::join(commands, ", ")) << ")" << did_you_mean(unexpected.front(), commands) << "\n";
+    } else {
+      err << "ctrlsweep: error: " << e.what() << "\n";
     }
-    err << "Run 'ctrlsweep --help' (or 'ctrlsweep COMMAND --help') for the options.\n";
+    if (const auto formatter = std::dynamic_pointer_cast<CLI::Formatter>(command->get_formatter())) {
+      err << formatter->make_usage(command, path);
+    }
+    err << "Run '" << path << " --help' for " << (command == &app ? "the commands" : "every option, its default and an example")
+        << ".\n";
     return kExitBadInput;
   } catch (const InputError& e) {
     err << "ctrlsweep: error: " << e.what() << "\n";

@@ -86,60 +86,76 @@ void check_run(const SweepSpec& spec, const std::string& spec_path, const std::s
   const std::int64_t shard_total = std::accumulate(to_compute.begin(), to_compute.end(), std::int64_t{0});
   std::string file_line;
   // A run's fixed cost: starting the program and reading the spec (what this process has
-  // used so far), and opening the results file (schema check or creation, which SQLite
-  // parses) and closing it, timed here on the file itself or on a new schema in memory,
-  // and counted twice (a run opens it for writing and again at the end).
+  // used so far), and opening the results file (its schema checked, or created, which
+  // SQLite parses), timed here on the file itself or on a new schema in memory and
+  // counted twice (a run opens it for writing and again at the end).
   rusage used{};
   getrusage(RUSAGE_SELF, &used);
   const double program_start = static_cast<double>(used.ru_utime.tv_sec + used.ru_stime.tv_sec) +
                                1e-6 * static_cast<double>(used.ru_utime.tv_usec + used.ru_stime.tv_usec);
-  const auto file_started = std::chrono::steady_clock::now();
+  double open_seconds = 0.0;
+  const auto timed = [&](const auto& open) {
+    const auto started = std::chrono::steady_clock::now();
+    auto opened = open();
+    open_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return opened;
+  };
   std::error_code ec;
-  if (db_path.empty() || !std::filesystem::exists(db_path, ec)) {
-    storage::Database memory(":memory:", storage::Database::Mode::kReadWriteCreate);
-    storage::migrate(memory);
+  const bool exists = !db_path.empty() && std::filesystem::exists(db_path, ec);
+  // An empty file is what a run creates the schema in, as in a new one.
+  const bool empty = exists && std::filesystem::is_regular_file(db_path, ec) && std::filesystem::file_size(db_path, ec) == 0;
+  if (!exists || empty) {
+    (void)timed([] {
+      storage::Database memory(":memory:", storage::Database::Mode::kReadWriteCreate);
+      storage::migrate(memory);
+      return true;
+    });
   }
-  if (!db_path.empty()) {
-    if (!std::filesystem::exists(db_path, ec)) {
-      file_line = fmt::format("{}: no such file yet; the run creates it and computes all {} points{}", db_path,
-                              shard_total, shard_count > 1 ? " of the shard" : "");
+  if (!db_path.empty() && (!exists || empty)) {
+    file_line = fmt::format("{}: {}; the run creates the schema and computes all {} points{}", db_path,
+                            exists ? "an empty file" : "no such file yet", shard_total,
+                            shard_count > 1 ? " of the shard" : "");
+  } else if (!db_path.empty()) {
+    storage::Database db =
+        timed([&] { return storage::open_results_database_readonly(db_path, /*accept_older_schema=*/true); });
+    if (const int version = storage::schema_version(db); version < storage::kSchemaVersion) {
+      file_line = fmt::format("{}: schema version {}; the run first migrates it to version {} (stored points are "
+                              "counted once it has)",
+                              db_path, version, storage::kSchemaVersion);
     } else {
-      storage::Database db = storage::open_results_database_readonly(db_path, /*accept_older_schema=*/true);
-      if (const int version = storage::schema_version(db); version < storage::kSchemaVersion) {
-        file_line = fmt::format("{}: schema version {}; the run first migrates it to version {} (stored points are "
-                                "counted once it has)",
-                                db_path, version, storage::kSchemaVersion);
-      } else {
-        // The same identity check as the run's, so a conflict is reported before anything runs.
-        const std::optional<std::int64_t> id = storage::find_compatible_sweep(db, sweep_definition(spec, grid.size()));
-        std::int64_t stored = 0;
-        if (id) {
-          for (std::size_t m = 0; m < methods; ++m) {
-            const std::int64_t first = grid.first_of_method(m);
-            const std::int64_t here =
-                storage::count_stored_points(db, *id, shard, shard_count, first, first + grid.points_per_method() - 1);
-            to_compute[m] -= here;
-            stored += here;
-          }
+      // The same identity check as the run's, so a conflict is reported before anything runs.
+      const std::optional<std::int64_t> id = storage::find_compatible_sweep(db, sweep_definition(spec, grid.size()));
+      std::int64_t stored = 0;
+      if (id) {
+        for (std::size_t m = 0; m < methods; ++m) {
+          const std::int64_t first = grid.first_of_method(m);
+          const std::int64_t here =
+              storage::count_stored_points(db, *id, shard, shard_count, first, first + grid.points_per_method() - 1);
+          to_compute[m] -= here;
+          stored += here;
         }
-        const std::vector<std::int64_t> reusable = count_reusable_points(
-            db, id.value_or(0), spec, grid, {.shard = shard, .shard_count = shard_count, .threads = threads, .stop_requested = {}});
-        for (std::size_t m = 0; m < methods; ++m) to_compute[m] -= reusable[m];
-        file_line = fmt::format(
-            "{}: {}; {} already stored, {} can be copied from other sweeps of the file, {} to compute", db_path,
-            id ? fmt::format("sweep {} is in the file (same grid: the run resumes it)", spec.name)
-               : fmt::format("sweep {} is new to the file", spec.name),
-            stored, std::accumulate(reusable.begin(), reusable.end(), std::int64_t{0}),
-            std::accumulate(to_compute.begin(), to_compute.end(), std::int64_t{0}));
       }
+      const std::vector<std::int64_t> reusable = count_reusable_points(
+          db, id.value_or(0), spec, grid, {.shard = shard, .shard_count = shard_count, .threads = threads, .stop_requested = {}});
+      for (std::size_t m = 0; m < methods; ++m) to_compute[m] -= reusable[m];
+      file_line = fmt::format(
+          "{}: {}; {} already stored, {} can be copied from other sweeps of the file, {} to compute", db_path,
+          id ? fmt::format("sweep {} is in the file (same grid: the run resumes it)", spec.name)
+             : fmt::format("sweep {} is new to the file", spec.name),
+          stored, std::accumulate(reusable.begin(), reusable.end(), std::int64_t{0}),
+          std::accumulate(to_compute.begin(), to_compute.end(), std::int64_t{0}));
     }
   }
-  const double startup =
-      program_start + 2.0 * std::chrono::duration<double>(std::chrono::steady_clock::now() - file_started).count();
+  const double startup = program_start + 2.0 * open_seconds;
   out << fmt::format("{}: sweep {} ({}), {} methods, {} points{}: OK\n", spec_path, spec.name, spec.scenario->name(),
                      methods, grid.size(), shard_count > 1 ? fmt::format(" ({} in shard {}/{})", shard_total, shard, shard_count) : "");
   if (!file_line.empty()) out << file_line << "\n";
   if (!estimate) return;
+  const std::int64_t remaining = std::accumulate(to_compute.begin(), to_compute.end(), std::int64_t{0});
+  if (remaining == 0) {
+    out << fmt::format("nothing to compute: the run only opens and closes the file ({})\n", seconds_text(startup));
+    return;
+  }
   const CostEstimate cost = estimate_cost(spec, grid);
   TextTable table({"method", "to compute", "sampled", "s/point", "CPU (s)"});
   for (std::size_t m = 0; m < methods; ++m) {
@@ -149,7 +165,6 @@ void check_run(const SweepSpec& spec, const std::string& spec_path, const std::s
   }
   const double cpu = cost.cpu_seconds(to_compute), storage = cost.storage_seconds(to_compute);
   const int parallel = parallel_threads(threads);
-  const std::int64_t remaining = std::accumulate(to_compute.begin(), to_compute.end(), std::int64_t{0});
   const double wall = startup + cost.wall_seconds(threads, to_compute);
   out << fmt::format("estimate from {} sampled points ({:.2f} s):\n", cost.samples, cost.sampling_seconds)
       << table.render()
@@ -174,7 +189,7 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = &run;
   cmd->add_option("spec", o->spec, "sweep spec (TOML)")->required();
-  CLI::Option* db = cmd->add_option("--db", o->db, "SQLite results database (created if missing)");
+  CLI::Option* db = cmd->add_option("--db", o->db, "SQLite results database (created if missing; required unless --check)");
   cmd->add_flag("--check", o->check,
                 "validate the spec, print its size and a cost estimate from a timed sample of each method's points; "
                 "with --db also check it against that file (a different grid under the name, points already stored "

@@ -3,6 +3,10 @@ ctrlsweep_add_test(NAME cli_test SOURCES cli/cli_test.cpp LIBS ctrlsweep_cli LAB
 add_dependencies(cli_test ctrlsweep)
 target_compile_definitions(cli_test PRIVATE CTRLSWEEP_BINARY="$<TARGET_FILE:ctrlsweep>")
 
+ctrlsweep_add_test(NAME completion_test SOURCES cli/completion_test.cpp LABELS cli)
+add_dependencies(completion_test ctrlsweep)
+target_compile_definitions(completion_test PRIVATE CTRLSWEEP_BINARY="$<TARGET_FILE:ctrlsweep>")
+
 ctrlsweep_add_test(NAME sweep_commands_test SOURCES cli/sweep_commands_test.cpp LABELS cli)
 add_dependencies(sweep_commands_test ctrlsweep)
 target_compile_definitions(sweep_commands_test PRIVATE CTRLSWEEP_BINARY="$<TARGET_FILE:ctrlsweep>"

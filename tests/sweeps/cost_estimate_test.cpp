@@ -50,7 +50,7 @@ TEST(CostEstimate, SamplesEveryMethodWithinItsLimits) {
   EXPECT_DOUBLE_EQ(e.storage_seconds({3, 7}), 10 * e.storage_seconds_per_row);
   // The scratch results file is removed.
   for (const auto& entry : std::filesystem::directory_iterator(std::filesystem::temp_directory_path())) {
-    EXPECT_EQ(entry.path().filename().string().rfind("ctrlsweep-estimate-" + std::to_string(getpid()) + "-", 0),
+    EXPECT_EQ(entry.path().filename().string().rfind("ctrlsweep-estimate-" + std::to_string(getpid()) + ".db", 0),
               std::string::npos)
         << entry.path();
   }

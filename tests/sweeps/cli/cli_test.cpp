@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "sweeps/cli/commands.hpp"
 #include "sweeps/cli/exit_codes.hpp"
 
 namespace ctrlsweep::cli {
@@ -159,7 +160,79 @@ TEST_P(CliBadInput, ExitsTwoWithAClearMessage) {
   const CliRun r = run(GetParam().args);
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_NE(r.err.find(GetParam().message), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.rfind("ctrlsweep: error: ", 0), 0u) << r.err;  // every error reads the same
   EXPECT_TRUE(r.out.empty());
+}
+
+// A usage error names the command that refused it, with its usage line and where its
+// help is.
+TEST(Cli, UsageErrorsShowTheUsageOfTheCommandThatRefusedThem) {
+  const CliRun order = run({"design", "cra", "--order", "x"});
+  EXPECT_EQ(order.code, kExitBadInput);
+  EXPECT_NE(order.err.find("\nUsage: ctrlsweep design cra [OPTIONS]"), std::string::npos) << order.err;
+  EXPECT_NE(order.err.find("Run 'ctrlsweep design cra --help' for every option, its default and an example."),
+            std::string::npos)
+      << order.err;
+  const CliRun missing = run({"run"});
+  EXPECT_EQ(missing.code, kExitBadInput);
+  EXPECT_NE(missing.err.find("ctrlsweep: error: spec is required\nUsage: ctrlsweep run [OPTIONS] spec"),
+            std::string::npos)
+      << missing.err;
+  const CliRun none = run({});
+  EXPECT_NE(none.err.find("Run 'ctrlsweep --help' for the commands."), std::string::npos) << none.err;
+  const CliRun extra = run({"status", "--db", "x.db", "--bogus"});
+  EXPECT_EQ(extra.code, kExitBadInput);
+  EXPECT_NE(extra.err.find("--bogus"), std::string::npos) << extra.err;
+  EXPECT_NE(extra.err.find("Usage: ctrlsweep status"), std::string::npos) << extra.err;
+}
+
+// Splits an example line into words (double quotes group; no other shell syntax).
+std::vector<std::string> example_words(std::string_view line) {
+  std::vector<std::string> words;
+  std::string word;
+  bool quoted = false, any = false;
+  for (const char c : line) {
+    if (c == '"') {
+      quoted = !quoted;
+      any = true;
+    } else if (c == ' ' && !quoted) {
+      if (any) words.push_back(word);
+      word.clear();
+      any = false;
+    } else {
+      word += c;
+      any = true;
+    }
+  }
+  if (any) words.push_back(word);
+  return words;
+}
+
+// Every command's help ends with an example of that command; the examples that need
+// no files run as written.
+TEST(Cli, EveryCommandHelpShowsAnExampleAndTheSelfContainedOnesRun) {
+  const std::vector<std::string> paths = {"",         "design",          "design cra",   "design cdm",
+                                          "design scale", "design pendubot", "design didf", "compare",
+                                          "compare cra-cdm", "analyze",     "analyze step", "scenarios",
+                                          "simulate", "run",             "status",       "query",
+                                          "merge",    "report",          "completion"};
+  for (const std::string& path : paths) {
+    std::vector<std::string> args = example_words(path);
+    args.push_back("--help");
+    const CliRun help = run(args);
+    ASSERT_EQ(help.code, 0) << path;
+    const std::string_view example = command_example(path);
+    ASSERT_FALSE(example.empty()) << path;
+    EXPECT_NE(help.out.find("Example:\n  " + std::string(example)), std::string::npos) << path << "\n" << help.out;
+    EXPECT_NE(example.find("ctrlsweep " + path), std::string::npos) << example;
+  }
+  for (const std::string path : {"design cra", "design cdm", "design scale", "design pendubot", "design didf",
+                                 "compare cra-cdm", "analyze step", "scenarios"}) {
+    std::vector<std::string> words = example_words(command_example(path));
+    words.erase(words.begin());  // "ctrlsweep"
+    const CliRun r = run(words);
+    EXPECT_EQ(r.code, 0) << command_example(path) << "\n" << r.err;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -175,7 +248,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{{"design", "cdm", "--order", "4", "--gamma", "2.5,2"}, "needs 3 stability indices"},
         BadInput{{"design", "scale", "--poly", "1,2,1", "--k", "-1"}, "k must be positive"},
         BadInput{{"design", "scale", "--poly", "1,2,1", "--k", "2", "--mode", "time"}, "unknown scaling 'time'"},
-        BadInput{{"design", "frobnicate"}, "frobnicate"},
+        BadInput{{"design", "frobnicate"}, "unknown command 'frobnicate' for 'ctrlsweep design' (commands: cra, cdm"},
+        BadInput{{"design", "crx"}, "unknown command 'crx' for 'ctrlsweep design' (commands: cra, cdm, scale, "
+                                     "pendubot, didf); did you mean 'cra'?"},
         BadInput{{"simulate", "didf_ex2", "--set", "kc=50"}, "unstable_nominal"},
         BadInput{{"simulate", "didf_ex1", "--set", "w_d=-1"}, "w_d = -1: must be > 0"},
         BadInput{{"simulate", "didf_ex1", "--set", "bogus=1"}, "unknown parameter 'bogus'"},
@@ -185,6 +260,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{{"simulate", "nowhere"}, "unknown scenario 'nowhere'"},
         BadInput{{}, "ctrlsweep: error: A subcommand is required"},
         BadInput{{"desing", "cra"}, "ctrlsweep: error: unknown command 'desing' (commands: design, compare"},
+        BadInput{{"desing", "cra"}, "completion); did you mean 'design'?"},
         BadInput{{"design", "cra", "--order", "x"}, "ctrlsweep: error: Could not convert: --order = x"},
         // Hostile numbers and files: bad input (exit 2), not a failure further in.
         BadInput{{"design", "pendubot", "--reference", "inf"}, "'inf' is not a finite number"},

@@ -103,7 +103,7 @@ TEST_F(SweepCommands, CheckAgainstTheDatabaseReportsConflictsStoredAndReusablePo
   const std::string coarse = frequency_spec("ex1-w21", 21), db = path("check.db");
   const Output absent = shell(ctrlsweep("run " + coarse + " --check --db " + db));
   EXPECT_EQ(absent.code, 0) << absent.text;
-  EXPECT_NE(absent.text.find(db + ": no such file yet; the run creates it and computes all 42 points"), std::string::npos)
+  EXPECT_NE(absent.text.find(db + ": no such file yet; the run creates the schema and computes all 42 points"), std::string::npos)
       << absent.text;
   EXPECT_FALSE(fs::exists(db));  // --check writes nothing
 
@@ -149,6 +149,20 @@ TEST_F(SweepCommands, CheckAgainstTheDatabaseReportsConflictsStoredAndReusablePo
   EXPECT_NE(run.text.find("\"computed\": 61"), std::string::npos) << run.text;
   const Output status = shell(ctrlsweep("status --db " + db + " --json"));
   EXPECT_NE(status.text.find("\"reused\": 21"), std::string::npos) << status.text;
+  const Output done = shell(ctrlsweep("run " + path("ex1-w41.toml") + " --check --db " + db));
+  EXPECT_EQ(done.code, 0) << done.text;
+  EXPECT_NE(done.text.find("82 already stored, 0 can be copied from other sweeps of the file, 0 to compute\n"
+                           "nothing to compute"),
+            std::string::npos)
+      << done.text;
+  // An empty file is one the run creates the schema in, as it does in a new one.
+  const std::string empty = write("empty.db", "");
+  const Output fresh = shell(ctrlsweep("run " + coarse + " --check --no-estimate --db " + empty));
+  EXPECT_EQ(fresh.code, 0) << fresh.text;
+  EXPECT_NE(fresh.text.find(empty + ": an empty file; the run creates the schema and computes all 42 points"),
+            std::string::npos)
+      << fresh.text;
+  EXPECT_EQ(shell(ctrlsweep("run " + coarse + " --db " + empty + " --quiet")).code, 0);
 }
 
 TEST_F(SweepCommands, KilledAndInterruptedSweepsResumeToTheUninterruptedResult) {
