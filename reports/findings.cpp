@@ -14,9 +14,16 @@ namespace {
 using storage::Database;
 using storage::Statement;
 
-Finding not_tested(std::string claim, const std::string& spec) {
+// A claim whose conditions no stored point meets: `missing` says which points it needs.
+Finding not_tested(std::string claim, const std::string& missing, const std::string& spec) {
   return {std::move(claim), "not tested",
-          fmt::format("No such sweep in this database; run sweeps/specs/{} into it.", spec)};
+          fmt::format("Not tested: no points with {} in this database; sweeps/specs/{} has them.", missing, spec)};
+}
+
+// A small deviation for people: "0 (exact)", "3.2e-09", "0.0123".
+std::string deviation(double x) {
+  if (x == 0.0) return "0 (exact)";
+  return std::abs(x) < 1e-3 ? fmt::format("{:.1e}", x) : fmt::format("{:.3g}", x);
 }
 
 double value(const Statement& s, int c) { return s.is_null(c) ? NAN : s.column_double(c); }
@@ -30,7 +37,12 @@ Finding theorem1(const Database& db) {
       "scaling = 'pulsatance' AND status = 'ok' ORDER BY base, k");
   std::map<std::string, std::vector<std::array<double, 4>>> by_base;
   while (s.step()) by_base[s.column_text(0)].push_back({value(s, 1), value(s, 2), value(s, 3), value(s, 4)});
-  if (by_base.empty()) return not_tested(claim, "cra_theorem1_family.toml");
+  // The claim compares responses of one polynomial at different k.
+  std::erase_if(by_base, [](const auto& entry) { return entry.second.size() < 2; });
+  if (by_base.empty()) {
+    return not_tested(claim, "pulsatance scaling of one polynomial at two or more k (status ok)",
+                      "cra_theorem1_family.toml");
+  }
   double overshoot_spread = 0.0, time_error = 0.0;
   int points = 0;
   double k_min = INFINITY, k_max = -INFINITY;
@@ -47,9 +59,9 @@ Finding theorem1(const Database& db) {
   }
   const bool holds = overshoot_spread < 1e-6 && time_error < 1e-6;
   return {claim, holds ? "holds" : "fails",
-          fmt::format("{} points on {} polynomial(s), k in [{:.3g}, {:.3g}]: the overshoot varies by at most {:.2e} "
-                      "percentage points and k t_r, k t_s by at most {:.2e} relative.",
-                      points, by_base.size(), k_min, k_max, overshoot_spread, time_error)};
+          fmt::format("{} points on {} polynomial(s), k in [{:.3g}, {:.3g}]: the overshoot varies by at most {} "
+                      "percentage points and k t_r, k t_s by at most {} relative.",
+                      points, by_base.size(), k_min, k_max, deviation(overshoot_spread), deviation(time_error))};
 }
 
 Finding theorem2(const Database& db) {
@@ -67,7 +79,11 @@ Finding theorem2(const Database& db) {
     }
     by_base[s.column_text(0)].push_back({value(s, 1), value(s, 2)});
   }
-  if (by_base.empty()) return not_tested(claim, "cra_theorem2_families.toml");
+  std::erase_if(by_base, [](const auto& entry) { return entry.second.size() < 2; });
+  if (by_base.empty()) {
+    return not_tested(claim, "ratio scaling of one polynomial at two or more k (status ok)",
+                      "cra_theorem2_families.toml");
+  }
   int holding = 0;
   std::vector<std::string> parts;
   for (const auto& [base, rows] : by_base) {
@@ -112,7 +128,9 @@ Finding cra_vs_cdm(const Database& db) {
     rows.push_back(fmt::format("n = {}: OS {:.3g} % vs {:.3g} %, Ts {:.3g} s vs {:.3g} s", order, a.first, c.first,
                                a.second, c.second));
   }
-  if (compared == 0) return not_tested(claim, "cra_vs_cdm_orders.toml");
+  if (compared == 0) {
+    return not_tested(claim, "CRA and CDM designs of the same order (tau = 1, unscaled)", "cra_vs_cdm_orders.toml");
+  }
   return {claim, "measured",
           fmt::format("CRA settles faster at {}/{} orders; the largest overshoot of either is {:.3g} %. Per order "
                       "(CRA vs CDM): {}.",
@@ -131,17 +149,26 @@ Finding pendubot_table(const Database& db) {
                            "AND design IN ('dominant', 'cdm')");
   double worst = 0.0;
   int matched = 0;
+  std::map<std::pair<std::string, std::string>, bool> seen;
   while (s.step()) {
     const auto it = paper.find({s.column_text(0), s.column_text(1)});
     if (it == paper.end()) continue;
     ++matched;
+    seen[it->first] = true;
     for (int i = 0; i < 4; ++i) worst = std::max(worst, std::abs(value(s, 2 + i) - it->second[i]));
   }
-  if (matched == 0) return not_tested(claim, "pendubot_table1.toml");
+  if (matched == 0) {
+    return not_tested(claim, "the TOP or MID linearization under the dominant-pole or CDM design", "pendubot_table1.toml");
+  }
+  std::vector<std::string> missing;
+  for (const auto& [row, gains] : paper) {
+    if (!seen.count(row)) missing.push_back(fmt::format("{} {}", row.first, row.second));
+  }
   return {claim, worst <= 0.011 ? "holds" : "fails",
           fmt::format("{} stored gain vector(s) of these rows differ from the printed ones by at most {:.4f} (the "
-                      "paper prints 2 decimals, some truncated).",
-                      matched, worst)};
+                      "paper prints 2 decimals, some truncated){}.",
+                      matched, worst,
+                      missing.empty() ? "" : fmt::format("; not in the database: {}", fmt::join(missing, ", ")))};
 }
 
 Finding didf_vs_adaptive(const Database& db) {
@@ -155,7 +182,10 @@ Finding didf_vs_adaptive(const Database& db) {
   const auto chosen = db.scalar_text(
       "SELECT sweep FROM v_disturbance WHERE " + where +
       " GROUP BY sweep HAVING min(w_d) <= 50 AND max(w_d) >= 150 AND count(DISTINCT method) > 1 ORDER BY count(*) DESC LIMIT 1");
-  if (!chosen) return not_tested(claim, "didf_ex1_frequency.toml");
+  if (!chosen) {
+    return not_tested(claim, "Example 1 over w_d from 50 to 150 rad/s with two or more methods (subtract, designed)",
+                      "didf_ex1_frequency.toml");
+  }
   Statement s = db.prepare(
       "SELECT sweep, method, count(*), sum(status = 'ok'), avg(CASE WHEN status = 'ok' THEN attenuation_db END), "
       "max(CASE WHEN status = 'ok' THEN attenuation_db END), min(w_d), max(w_d) FROM v_disturbance WHERE sweep = ? AND " +
@@ -198,9 +228,13 @@ Finding injection_sign(const Database& db) {
       "abs(kq + 3) < 1e-9)) GROUP BY injection, round(kp), round(kq) ORDER BY injection DESC, kp DESC");
   std::vector<std::string> parts;
   bool boundary = false, manual_unstable = false, subtract_helps = false;
+  bool have_subtract = false, have_add_designed = false, have_add_manual = false;
   while (s.step()) {
     const std::string injection = s.column_text(0), status = s.column_text(3);
     const double kp = value(s, 1), residual = value(s, 4), baseline = value(s, 5);
+    have_subtract = have_subtract || injection == "subtract";
+    have_add_designed = have_add_designed || (injection == "add" && kp == -2.0);
+    have_add_manual = have_add_manual || (injection == "add" && kp == -100.0);
     if (status == "ok") {
       parts.push_back(fmt::format("{} ({:.0f}, {:.0f}): residual {:.4g} = {:.2f} x baseline", injection, kp, value(s, 2),
                                   residual, residual / baseline));
@@ -211,7 +245,16 @@ Finding injection_sign(const Database& db) {
     if (injection == "add" && kp == -100.0) manual_unstable = status != "ok";
     if (injection == "subtract" && status == "ok" && residual < baseline) subtract_helps = true;
   }
-  if (parts.empty()) return not_tested(claim, "didf_ex1_time_responses.toml");
+  // The claim contrasts the two signs: each of its three parts needs its own points.
+  std::vector<std::string> missing;
+  if (!have_subtract) missing.push_back("injection = subtract");
+  if (!have_add_designed) missing.push_back("injection = add and (kp, kq) = (-2, -1)");
+  if (!have_add_manual) missing.push_back("injection = add and (kp, kq) = (-100, -3)");
+  if (!missing.empty()) {
+    return not_tested(claim,
+                      fmt::format("{} (dithered DIDF, Example 1, w_d = w0 = 100 rad/s, l = 1)", fmt::join(missing, ", nor ")),
+                      "didf_ex1_time_responses.toml");
+  }
   return {claim, boundary && manual_unstable && subtract_helps ? "holds" : "fails",
           fmt::format("Dithered DIDF at w_d = 100 rad/s, 1 s: {}.", fmt::join(parts, "; "))};
 }
@@ -232,7 +275,21 @@ Finding ex2_nominal(const Database& db) {
     if (kc == 50.0) printed_unstable = status == "unstable_nominal";
     if (kc == 5.0) default_stable = status == "ok";
   }
-  if (parts.empty()) return not_tested(claim, "didf_ex2_printed_gain.toml");
+  bool have_printed = false, have_default = false;
+  {
+    Statement gains = db.prepare("SELECT DISTINCT kc FROM v_disturbance WHERE scenario = 'didf_ex2' AND method = 'none'");
+    while (gains.step()) {
+      have_printed = have_printed || value(gains, 0) == 50.0;
+      have_default = have_default || value(gains, 0) == 5.0;
+    }
+  }
+  if (!have_printed || !have_default) {
+    return not_tested(claim,
+                      fmt::format("method none on Example 2 at {}", !have_printed && !have_default ? "kc = 50 and kc = 5"
+                                                                    : !have_printed               ? "the printed kc = 50"
+                                                                                                  : "the default kc = 5"),
+                      "didf_ex2_printed_gain.toml");
+  }
   return {claim, printed_unstable && default_stable ? "holds" : "fails", fmt::format("{}.", fmt::join(parts, "; "))};
 }
 

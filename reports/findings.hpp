@@ -2,7 +2,9 @@
 // The findings section: each claim of the two papers (and two found in reproducing
 // them: the DIDF injection sign and Example 2's printed gain) next to what
 // the database says, with numbers. Every sentence is computed from the stored results;
-// a claim whose sweep is not in the database says which shipped spec would test it.
+// each claim takes as evidence only the points that meet its conditions (the axes and
+// fixed values the claim is about), and a claim no stored point can test says "not
+// tested", which points it needs and which shipped spec has them.
 
 #include <string>
 #include <vector>

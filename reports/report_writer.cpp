@@ -14,6 +14,7 @@
 #include "reports/gnuplot_figure.hpp"
 #include "reports/output_file.hpp"
 #include "reports/paper_references.hpp"
+#include "reports/report_folder.hpp"
 #include "reports/report_data.hpp"
 #include "reports/sweep_figures.hpp"
 #include "reports/text_encoding.hpp"
@@ -82,6 +83,7 @@ ReportSummary write_report(const ReportOptions& options) {
     if (sweeps.empty()) throw InputError(fmt::format("--sweep: no sweep named '{}' in {}", options.sweep, options.database));
   }
   const fs::path dir(options.directory);
+  const std::vector<std::string> previous = previous_report_files(dir);  // refuses a folder that is not a report
   std::error_code ec;
   fs::create_directories(dir / "figures", ec);
   fs::create_directories(dir / "csv", ec);
@@ -115,9 +117,13 @@ ReportSummary write_report(const ReportOptions& options) {
   md << "# ctrlsweep report\n\nDatabase: " << markdown_text(options.database) << ", generated " << generated << ". "
      << sections.size() << " sweep(s), " << summary.figures << " figure(s)"
      << (summary.figures_missing ? fmt::format(", {} figure(s) not rendered", summary.figures_missing) : "") << ".\n\n";
+  // Narrow screens: the page scales to the device, wide tables scroll inside their box
+  // and figures shrink to the width.
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>ctrlsweep report</title>\n"
-          "<style>body{font-family:Helvetica,Arial,sans-serif;max-width:1000px;margin:2em auto;color:#222}"
-          "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:4px 8px;text-align:left}"
+          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+          "<style>body{font-family:Helvetica,Arial,sans-serif;max-width:1000px;margin:2em auto;padding:0 0.5em;color:#222}"
+          "table{border-collapse:collapse;margin:1em 0;display:block;overflow-x:auto;max-width:100%}"
+          "figure svg{max-width:100%;height:auto}td,th{border:1px solid #bbb;padding:4px 8px;text-align:left}"
           "figure{margin:1.5em 0}figcaption{font-size:90%;color:#444}.partial{color:#a00;font-weight:bold}"
           ".verdict{font-weight:bold}.missing{color:#a00}</style></head><body>\n"
        << "<h1>ctrlsweep report</h1>\n<p>Database: <code>" << html_text(options.database) << "</code>, generated "
@@ -193,6 +199,17 @@ ReportSummary write_report(const ReportOptions& options) {
   // complete.
   write_file(summary.html, html.str());
   write_file(summary.markdown, md.str());
+  // What this report wrote, then the earlier report's files it did not write removed.
+  std::vector<std::string> written = {"index.html", "report.md"};
+  for (const SweepSection& s : sections) {
+    written.push_back(s.csv);
+    for (const RenderedFigure& f : s.figures) {
+      written.push_back("figures/" + f.name + ".dat");
+      written.push_back("figures/" + f.name + ".gp");
+      if (!f.svg.empty()) written.push_back("figures/" + f.svg);
+    }
+  }
+  finish_report_folder(dir, written, previous);
   return summary;
 }
 

@@ -18,7 +18,7 @@ namespace ctrlsweep::reports {
 struct ReportOptions {
   std::string database;
   std::string sweep;      // only this sweep ("" = all)
-  std::string directory;  // created if missing
+  std::string directory;  // created if missing; new, empty or an earlier report's (report_folder.hpp)
   std::string gnuplot;    // program; "" = look it up on PATH; "none" = do not render
   // Polled between files (and every few thousand CSV rows); true makes write_report
   // stop, remove its partial file and throw ReportInterrupted. Empty: never stops.

@@ -121,6 +121,63 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
   EXPECT_NE(finding(all, "Theorem 2").evidence.find("3/4"), std::string::npos);
 }
 
+// A database that lacks a claim's evidence says so: only subtract rows cannot test the
+// injection-sign contrast (they once made it print "fails"), one k cannot test a scaling
+// theorem, one gain cannot test Example 2's printed gain.
+TEST_F(ReportTest, ClaimsWithoutTheirEvidenceAreNotTested) {
+  const std::string path = (dir_ / "partial.db").string();
+  RunOptions options;
+  options.threads = 2;
+  run_sweep(parse_sweep_spec(R"([sweep]
+name = "subtract-only"
+scenario = "didf_ex1"
+methods = ["didf"]
+[fixed]
+design = "manual"
+injection = "subtract"
+[grid]
+kp = [-2.0, -100.0]
+kq = [-1.0, -3.0]
+zip = [["kp", "kq"]]
+)", "subtract.toml"), path, options);
+  run_sweep(parse_sweep_spec(R"([sweep]
+name = "one-k"
+scenario = "transient"
+methods = ["scaled"]
+[fixed]
+base = "butterworth6"
+scaling = "pulsatance"
+k = 2.0
+)", "one_k.toml"), path, options);
+  run_sweep(parse_sweep_spec(R"([sweep]
+name = "default-gain"
+scenario = "didf_ex2"
+methods = ["none"]
+)", "ex2.toml"), path, options);
+  const storage::Database db = storage::open_results_database_readonly(path);
+  const std::vector<Finding> all = compute_findings(db);
+  const Finding& sign = finding(all, "DIDF injection sign");
+  EXPECT_EQ(sign.verdict, "not tested") << sign.evidence;
+  EXPECT_NE(sign.evidence.find("Not tested: no points with injection = add and (kp, kq) = (-2, -1), nor injection = "
+                               "add and (kp, kq) = (-100, -3)"),
+            std::string::npos)
+      << sign.evidence;
+  const Finding& theorem = finding(all, "Theorem 1");
+  EXPECT_EQ(theorem.verdict, "not tested") << theorem.evidence;
+  EXPECT_NE(theorem.evidence.find("two or more k"), std::string::npos) << theorem.evidence;
+  const Finding& gain = finding(all, "DIDF Example 2's printed gain");
+  EXPECT_EQ(gain.verdict, "not tested") << gain.evidence;
+  EXPECT_NE(gain.evidence.find("the printed kc = 50"), std::string::npos) << gain.evidence;
+  EXPECT_EQ(finding(all, "Pendubot").verdict, "not tested");
+}
+
+// Deviations read as numbers for people: an exact invariance is "0 (exact)", not 0.00e+00.
+TEST_F(ReportTest, ExactDeviationsReadAsExact) {
+  const storage::Database db = storage::open_results_database_readonly(db_);
+  const Finding& theorem = finding(compute_findings(db), "Theorem 1");
+  EXPECT_EQ(theorem.evidence.find("e+00"), std::string::npos) << theorem.evidence;
+}
+
 TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
   ReportOptions options = report_options(db_, "", (dir_ / "report").string(), "");
   const ReportSummary s = write_report(options);
@@ -223,6 +280,8 @@ TEST_F(ReportTest, CraftedFilesAreRefusedAndEveryLinkPointsToAWrittenFile) {
   // index.html cannot be written (a directory of that name): exit-1 error naming it, and
   // no temporary file left behind.
   const fs::path blocked = dir_ / "blocked";
+  (void)write_report(report_options(crafted.string(), "", blocked.string(), "none"));  // a report folder
+  fs::remove(blocked / "index.html");
   fs::create_directories(blocked / "index.html" / "x");
   try {
     (void)write_report(report_options(crafted.string(), "", blocked.string(), "none"));
@@ -235,6 +294,51 @@ TEST_F(ReportTest, CraftedFilesAreRefusedAndEveryLinkPointsToAWrittenFile) {
   for (const auto& entry : fs::recursive_directory_iterator(blocked)) {
     EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
   }
+}
+
+// --out into an earlier report replaces it: its files that the new report does not
+// write are removed, nothing else is; a folder holding anything but a report is refused
+// untouched; the manifest is read as untrusted.
+TEST_F(ReportTest, ANewReportReplacesTheOldOneAndNothingElse) {
+  const fs::path out = dir_ / "replaced";
+  (void)write_report(report_options(db_, "", out.string(), "none"));
+  const fs::path other_sweep_csv = out / "csv" / "demo-didf-frequency.csv";
+  ASSERT_TRUE(fs::exists(other_sweep_csv));
+  ASSERT_TRUE(fs::exists(out / ".ctrlsweep-report"));
+  std::ofstream(out / "my-notes.txt") << "mine";
+  std::ofstream(out / "figures" / "my-plot.svg") << "<svg/>";  // not listed: not the report's
+  // A hostile manifest entry pointing outside the folder is ignored.
+  std::ofstream(dir_ / "outside.csv") << "keep";
+  std::ofstream(out / ".ctrlsweep-report", std::ios::app) << "../outside.csv\ncsv/../../outside.csv\n";
+  const ReportSummary s = write_report(report_options(db_, "pendubot-table1", out.string(), "none"));
+  EXPECT_EQ(s.sweeps, 1);
+  EXPECT_FALSE(fs::exists(other_sweep_csv));  // the old report's, not written again
+  EXPECT_TRUE(fs::exists(out / "csv" / "pendubot-table1.csv"));
+  EXPECT_TRUE(fs::exists(out / "my-notes.txt"));
+  EXPECT_TRUE(fs::exists(out / "figures" / "my-plot.svg"));
+  EXPECT_TRUE(fs::exists(dir_ / "outside.csv"));
+  for (const auto& entry : fs::directory_iterator(out / "figures")) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_TRUE(name.rfind("pendubot-table1", 0) == 0 || name == "my-plot.svg") << name;
+  }
+
+  // A folder with someone's files in it and no report: refused, nothing written.
+  const fs::path foreign = dir_ / "foreign";
+  fs::create_directories(foreign);
+  std::ofstream(foreign / "thesis.tex") << "\\documentclass{article}";
+  try {
+    (void)write_report(report_options(db_, "", foreign.string(), "none"));
+    FAIL() << "a foreign folder was written into";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds no ctrlsweep report"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(foreign), fs::directory_iterator()), 1);
+  // A report from before the manifest is recognised by its index.html.
+  fs::remove(out / ".ctrlsweep-report");
+  EXPECT_NO_THROW((void)write_report(report_options(db_, "pendubot-table1", out.string(), "none")));
+  // Narrow screens: the page declares its viewport.
+  EXPECT_NE(read(out / "index.html").find("<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"),
+            std::string::npos);
 }
 
 // A stop request ends the report between files: complete files only, no index.html.
