@@ -45,6 +45,8 @@ target_include_directories(ctrlsweep_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_S
 target_link_libraries(ctrlsweep_engine PUBLIC Eigen3::Eigen
   PRIVATE ctrlsweep_fmt ${CTRLSWEEP_SUNDIALS_LIBS})
 target_compile_definitions(ctrlsweep_engine PUBLIC EIGEN_MPL2_ONLY)
+# Its headers need C++20 (std::span, designated initializers): so does every consumer.
+target_compile_features(ctrlsweep_engine PUBLIC cxx_std_20)
 ctrlsweep_set_warnings(ctrlsweep_engine)
 
 # The engine library for other projects: find_package(ctrlsweep) gives ctrlsweep::engine

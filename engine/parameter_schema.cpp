@@ -191,6 +191,7 @@ std::string ParameterSet::canonical() const {
     out += name;
     out += '=';
     out += entries_[i].value.canonical;
+    if (entries_[i].given && schema_->specs()[i].given_is_significant) out += " (given)";
     out += ';';
   }
   return out;

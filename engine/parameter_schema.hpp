@@ -35,6 +35,10 @@ struct ParameterSpec {
   double max = std::numeric_limits<double>::infinity();
   bool min_exclusive = false;
   std::string description;
+  // Whether giving the value, even the default, changes an evaluation (the scenario
+  // checks it against other inputs, as `order` against a given polynomial): the
+  // canonical text, and with it the point key, then says that it was given.
+  bool given_is_significant = false;
 
   bool is_text() const { return kind == Kind::kChoice || kind == Kind::kList || kind == Kind::kComplexList; }
 };

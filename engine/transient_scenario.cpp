@@ -21,6 +21,12 @@ namespace {
 using Kind = ParameterSpec::Kind;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// A given `order` is checked against a given polynomial or pole list; the default is not.
+ParameterSpec given_significant(ParameterSpec s) {
+  s.given_is_significant = true;
+  return s;
+}
+
 ParameterSpec spec(std::string name, Kind kind, double value, std::string text, double min,
                    bool exclusive, double max, std::string description,
                    std::vector<std::string> choices = {}) {
@@ -42,7 +48,7 @@ ParameterSchema transient_schema() {
   return ParameterSchema({
       spec("design", Kind::kChoice, nan, "cra", 0, false, 0, "how P(s) is obtained (the methods axis)",
            {"cra", "cdm", "dominant", "scaled", "poly"}),
-      spec("order", Kind::kInteger, 4, "", 2, false, 20, "degree n of P(s) (cra, cdm, dominant)"),
+      given_significant(spec("order", Kind::kInteger, 4, "", 2, false, 20, "degree n of P(s) (cra, cdm, dominant)")),
       spec("alpha", Kind::kReal, 2.45, "", 0, true, kInf, "CRA alpha_1"),
       spec("tau", Kind::kReal, 1.0, "", 0, true, kInf, "generalized time constant a_1/a_0 (cra, cdm)"),
       spec("gamma", Kind::kList, nan, "", 0, false, 0,

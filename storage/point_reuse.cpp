@@ -5,11 +5,6 @@
 #include "storage/schema.hpp"
 
 namespace ctrlsweep::storage {
-namespace {
-
-constexpr std::int64_t kOffersPerTransaction = 65'536;
-
-}  // namespace
 
 std::vector<std::int64_t> reuse_sources(const Database& db, std::int64_t sweep_id, std::string_view scenario,
                                         std::string_view engine_version) {
@@ -20,69 +15,28 @@ std::vector<std::int64_t> reuse_sources(const Database& db, std::int64_t sweep_i
   return ids;
 }
 
-StoredPointReuse::StoredPointReuse(Database& db, std::int64_t sweep_id, Family family, std::vector<std::int64_t> sources)
-    : db_(db), sweep_id_(sweep_id), family_(family), sources_(std::move(sources)) {
-  // Keyed by point_key first: copy() scans the sources' rows and looks each key up here.
-  db_.execute(
-      "DROP TABLE IF EXISTS temp.reuse_offers;\n"
-      "CREATE TEMP TABLE reuse_offers (point_key TEXT NOT NULL, point_index INTEGER NOT NULL, params TEXT NOT NULL, "
-      "PRIMARY KEY (point_key, point_index)) WITHOUT ROWID;");
-  insert_offer_ = db_.prepare("INSERT OR IGNORE INTO temp.reuse_offers (point_key, point_index, params) VALUES (?, ?, ?)");
-}
-
-StoredPointReuse::~StoredPointReuse() {
-  try {
-    insert_offer_ = Statement();
-    if (offering_) db_.execute("ROLLBACK");
-    db_.execute("DROP TABLE IF EXISTS temp.reuse_offers");
-  } catch (...) {  // a destructor does not throw; the temporary table dies with the connection
+StoredPointReuse::StoredPointReuse(const Database& db, std::int64_t sweep_id, Family family,
+                                   const std::vector<std::int64_t>& sources)
+    : sweep_id_(sweep_id), family_(family) {
+  for (const std::int64_t source : sources) {
+    Statement s = db.prepare(fmt::format("SELECT point_key, row_id FROM main.{} WHERE {} AND status = 'ok'",
+                                         results_table(family_), sweep_rows(source)));
+    while (s.step()) rows_.emplace(s.column_text(0), s.column_int(1));
   }
 }
 
-void StoredPointReuse::offer(std::int64_t point_index, std::string_view key, std::string_view params_json) {
-  // A deferred transaction that writes only the temporary table takes no lock on the file.
-  if (!offering_) {
-    db_.execute("BEGIN");
-    offering_ = true;
-  }
-  insert_offer_.bind(1, key).bind(2, point_index).bind(3, params_json);
-  insert_offer_.run();
-  if (++offers_in_transaction_ >= kOffersPerTransaction) close_offers();
+std::optional<std::int64_t> StoredPointReuse::find(const std::string& key) const {
+  const auto it = rows_.find(key);
+  return it == rows_.end() ? std::nullopt : std::optional<std::int64_t>(it->second);
 }
 
-void StoredPointReuse::close_offers() {
-  if (!offering_) return;
-  db_.execute("COMMIT");
-  offering_ = false;
-  offers_in_transaction_ = 0;
-}
-
-std::string StoredPointReuse::matches_sql() const {
-  std::string rows;
-  for (const std::int64_t source : sources_) rows += fmt::format("{}{}", rows.empty() ? "" : " OR ", sweep_rows(source, "r"));
-  return fmt::format(
-      "FROM main.{} AS r JOIN temp.reuse_offers AS o ON o.point_key = r.point_key "
-      "JOIN main.sweeps AS s ON s.id = r.sweep_id WHERE ({}) AND r.status = 'ok'",
-      results_table(family_), rows);
-}
-
-std::map<std::int64_t, std::int64_t> StoredPointReuse::count_by_block(std::int64_t block_size) {
-  close_offers();
-  Statement count = db_.prepare(
-      fmt::format("SELECT o.point_index / ?1 AS block, count(DISTINCT o.point_index) {} GROUP BY block", matches_sql()));
-  count.bind(1, block_size);
-  std::map<std::int64_t, std::int64_t> blocks;
-  while (count.step()) blocks[count.column_int(0)] = count.column_int(1);
-  return blocks;
-}
-
-std::int64_t StoredPointReuse::copy() {
-  close_offers();
+std::int64_t StoredPointReuse::copy(Database& db, const std::vector<PointCopy>& copies) const {
+  if (copies.empty()) return 0;
   const std::string table = results_table(family_);
   // Every column of the results table but those the copy sets itself, in table order.
   std::string columns, source_columns;
   {
-    Statement info = db_.prepare(fmt::format("PRAGMA main.table_info({})", table));
+    Statement info = db.prepare(fmt::format("PRAGMA main.table_info({})", table));
     while (info.step()) {
       const std::string column = info.column_text(1);
       if (column == "row_id" || column == "sweep_id" || column == "point_index" || column == "params" ||
@@ -93,17 +47,21 @@ std::int64_t StoredPointReuse::copy() {
       source_columns += fmt::format(", r.\"{}\"", column);
     }
   }
-  Transaction transaction(db_);
-  Statement insert = db_.prepare(fmt::format(
+  Transaction transaction(db);
+  Statement insert = db.prepare(fmt::format(
       "INSERT INTO main.{0} (row_id, sweep_id, point_index, params, reused_from{1}) "
-      "SELECT ?1 * {2} + o.point_index, ?1, o.point_index, o.params, coalesce(r.reused_from, s.name){3} {4} "
+      "SELECT ?1 * {2} + ?2, ?1, ?2, ?3, coalesce(r.reused_from, s.name){3} "
+      "FROM main.{0} AS r JOIN main.sweeps AS s ON s.id = r.sweep_id WHERE r.row_id = ?4 "
       "ON CONFLICT DO NOTHING",
-      table, columns, kPointsPerSweep, source_columns, matches_sql()));
-  insert.bind(1, sweep_id_);
-  insert.run();
-  const std::int64_t copied = db_.changes();
+      table, columns, kPointsPerSweep, source_columns));
+  std::int64_t copied = 0;
+  for (const PointCopy& c : copies) {
+    insert.bind(1, sweep_id_).bind(2, c.point_index).bind_static(3, c.params_json).bind(4, c.source_row);
+    insert.run();
+    copied += db.changes();
+  }
+  insert = Statement();
   transaction.commit();
-  db_.execute("DELETE FROM temp.reuse_offers");
   return copied;
 }
 

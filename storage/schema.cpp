@@ -406,6 +406,15 @@ Database open_results_database(const std::string& path) {
 
 int schema_version(const Database& db) { return user_version(db); }
 
+bool has_no_schema(const std::string& path) {
+  try {
+    const Database db(path, Database::Mode::kReadOnly);
+    return user_version(db) == 0 && db.scalar_int("SELECT count(*) FROM sqlite_schema") == 0;
+  } catch (const StorageError&) {
+    return false;
+  }
+}
+
 Database open_results_database_readonly(const std::string& path, bool accept_older_schema) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(fmt::format("--db: no such file '{}'", path));

@@ -50,6 +50,10 @@ Database open_results_database(const std::string& path);
 // for the version).
 Database open_results_database_readonly(const std::string& path, bool accept_older_schema = false);
 
+// True for an SQLite file with no schema object and user_version 0 (a run creates the
+// schema in it); false for anything else, a file that is not SQLite included.
+bool has_no_schema(const std::string& path);
+
 // PRAGMA user_version: the schema version of an open results file.
 int schema_version(const Database& db);
 

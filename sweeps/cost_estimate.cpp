@@ -142,8 +142,12 @@ CostEstimate estimate_cost(const SweepSpec& spec, const PointGrid& grid, const C
     estimate.methods.push_back(cost);
   }
   if (options.measure_storage && sampled_rows > 0 && !cancelled()) {
-    estimate.storage_seconds_per_row =
-        storage_cpu_seconds(spec, grid, std::move(sampled)) / static_cast<double>(sampled_rows);
+    try {
+      estimate.storage_seconds_per_row =
+          storage_cpu_seconds(spec, grid, std::move(sampled)) / static_cast<double>(sampled_rows);
+    } catch (const std::exception&) {  // no usable temporary directory: storage is not estimated
+      estimate.storage_seconds_per_row = 0.0;
+    }
   }
   estimate.sampling_seconds = std::chrono::duration<double>(Clock::now() - started).count();
   return estimate;

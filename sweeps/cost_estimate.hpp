@@ -43,7 +43,9 @@ struct CostEstimate {
   std::vector<MethodCost> methods;  // in the spec's order
   int samples = 0;
   double sampling_seconds = 0.0;    // what the sampling took (storage measurement included)
-  double storage_seconds_per_row = 0.0;  // writer CPU per stored row (point or trace sample); 0 if not measured
+  // Writer CPU per stored row (point or trace sample); 0 if not measured (or the
+  // temporary directory was unusable).
+  double storage_seconds_per_row = 0.0;
 
   // Of `points[m]` points of each method m still to compute (the grid's when empty):
   double cpu_seconds(const std::vector<std::int64_t>& points = {}) const;      // evaluation, one thread

@@ -28,7 +28,7 @@ std::int64_t reuse_stored_points(storage::Database& db, std::int64_t sweep_id, c
 
 // How many points of each method (in the spec's order) reuse_stored_points() would copy;
 // writes nothing (a read-only connection will do). `sweep_id` 0: a sweep not in the file.
-std::vector<std::int64_t> count_reusable_points(storage::Database& db, std::int64_t sweep_id, const SweepSpec& spec,
+std::vector<std::int64_t> count_reusable_points(const storage::Database& db, std::int64_t sweep_id, const SweepSpec& spec,
                                                 const PointGrid& grid, const PointReuseOptions& options);
 
 }  // namespace ctrlsweep

@@ -28,7 +28,7 @@ const std::map<std::string, std::string, std::less<>>& examples() {
       {"analyze step", "ctrlsweep analyze step --den \"1,21,130,218,180\" --num 180 --json"},
       {"scenarios", "ctrlsweep scenarios --json"},
       {"simulate", "ctrlsweep simulate didf_ex1 --set method=afc_fixed --set w_d=110 --trace run.csv"},
-      {"run", "ctrlsweep run sweeps/specs/demo_didf_frequency.toml --check --db out/demo.db   "
+      {"run", "ctrlsweep run sweeps/specs/demo_didf_frequency.toml --check --db demo.db   "
               "(then the same without --check)"},
       {"status", "ctrlsweep status --db out/demo.db"},
       {"query", "ctrlsweep query --db out/demo.db --format csv "
@@ -73,8 +73,10 @@ void build_completion_command(CLI::App& completion, const CommandContext& contex
     CLI::App full{"ctrlsweep", "ctrlsweep"};
     full.set_version_flag("--version", "");
     build_every_command(full, context);
-    std::vector<std::string> scenarios;
-    for (const auto& s : scenario_registry()) scenarios.emplace_back(s->name());
+    std::vector<std::string> scenarios;  // what `simulate` accepts: the disturbance family
+    for (const auto& s : scenario_registry()) {
+      if (s->family() == Family::kDisturbance) scenarios.emplace_back(s->name());
+    }
     context.out << bash_completion_script(full, scenarios);
   });
 }

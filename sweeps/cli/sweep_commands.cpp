@@ -102,8 +102,16 @@ void check_run(const SweepSpec& spec, const std::string& spec_path, const std::s
   };
   std::error_code ec;
   const bool exists = !db_path.empty() && std::filesystem::exists(db_path, ec);
-  // An empty file is what a run creates the schema in, as in a new one.
-  const bool empty = exists && std::filesystem::is_regular_file(db_path, ec) && std::filesystem::file_size(db_path, ec) == 0;
+  if (!db_path.empty() && !exists) {  // the run's own check: it creates the file, not its folder
+    const std::filesystem::path parent = std::filesystem::path(db_path).parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
+      throw InputError(fmt::format("--db {}: no such directory '{}'", db_path, parent.string()));
+    }
+  }
+  // An empty file, or an SQLite file without any table, is what a run creates the schema
+  // in, as in a new one.
+  const bool empty = exists && std::filesystem::is_regular_file(db_path, ec) &&
+                     (std::filesystem::file_size(db_path, ec) == 0 || storage::has_no_schema(db_path));
   if (!exists || empty) {
     (void)timed([] {
       storage::Database memory(":memory:", storage::Database::Mode::kReadWriteCreate);
@@ -147,8 +155,8 @@ void check_run(const SweepSpec& spec, const std::string& spec_path, const std::s
     }
   }
   const double startup = program_start + 2.0 * open_seconds;
-  out << fmt::format("{}: sweep {} ({}), {} methods, {} points{}: OK\n", spec_path, spec.name, spec.scenario->name(),
-                     methods, grid.size(), shard_count > 1 ? fmt::format(" ({} in shard {}/{})", shard_total, shard, shard_count) : "");
+  out << fmt::format("{}: sweep {} ({}), {} method{}, {} points{}: OK\n", spec_path, spec.name, spec.scenario->name(),
+                     methods, methods == 1 ? "" : "s", grid.size(), shard_count > 1 ? fmt::format(" ({} in shard {}/{})", shard_total, shard, shard_count) : "");
   if (!file_line.empty()) out << file_line << "\n";
   if (!estimate) return;
   const std::int64_t remaining = std::accumulate(to_compute.begin(), to_compute.end(), std::int64_t{0});

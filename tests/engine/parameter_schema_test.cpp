@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/input_error.hpp"
+#include "engine/scenario.hpp"
 
 namespace ctrlsweep {
 namespace {
@@ -65,6 +66,28 @@ TEST(ParameterSchema, CanonicalTextIgnoresSpelling) {
   EXPECT_EQ(a.canonical(), "gain=2;gamma=;mode=a;order=4;poles=;");  // name order
   EXPECT_TRUE(a.given("gain"));
   EXPECT_FALSE(a.given("order"));
+}
+
+// Where giving a value, even the default, changes an evaluation (the transient
+// scenario checks a given order against a given polynomial), the canonical text and so
+// the point key say it was given; elsewhere a given default is the default.
+TEST(ParameterSchema, CanonicalTextMarksASignificantGivenValue) {
+  const Scenario* transient = nullptr;
+  const Scenario* disturbance = nullptr;
+  for (const auto& sc : scenario_registry()) {
+    if (sc->name() == "transient") transient = sc.get();
+    if (sc->name() == "didf_ex1") disturbance = sc.get();
+  }
+  ASSERT_NE(transient, nullptr);
+  ASSERT_NE(disturbance, nullptr);
+  ParameterSet given = transient->schema().defaults();
+  given.assign(transient->schema().parse("order", "4", "transient"));
+  const std::string defaults = transient->schema().defaults().canonical();
+  EXPECT_NE(given.canonical(), defaults);
+  EXPECT_NE(given.canonical().find("order=4 (given);"), std::string::npos) << given.canonical();
+  ParameterSet amplitude = disturbance->schema().defaults();
+  amplitude.assign(disturbance->schema().parse("A_d", "1", "didf_ex1"));
+  EXPECT_EQ(amplitude.canonical(), disturbance->schema().defaults().canonical());
 }
 
 TEST(ParameterSchema, ListsRoundTrip) {
