@@ -3,6 +3,7 @@
 add_library(ctrlsweep_reports
   text_encoding.cpp
   output_file.cpp
+  figure_style.cpp
   report_folder.cpp
   gnuplot_figure.cpp
   report_data.cpp

@@ -1,8 +1,10 @@
 #include "reports/design_figures.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <map>
+#include <numbers>
 
 #include <fmt/format.h>
 
@@ -11,6 +13,7 @@
 #include "engine/disturbance/scenarios.hpp"
 #include "engine/number_list.hpp"
 #include "engine/polynomial.hpp"
+#include "reports/text_encoding.hpp"
 
 namespace ctrlsweep::reports {
 namespace {
@@ -54,13 +57,43 @@ std::vector<GnuplotFigure> didf_locus(const storage::Database& db, const SweepIn
   f.title = fmt::format("{}: root locus in l (kp = {:.5g}, kq = {:.5g}, {})", sweep.name, kp, kq, s.column_text(3));
   f.xlabel = "Re s";
   f.ylabel = "Im s";
-  Series ideal{"ideal j (complex coefficients)", "points", {}, 7}, real{"real phase shifter", "points", {}, 6};
+  Series ideal{"ideal j (complex coefficients)", "points", {}, 7, -1}, real{"real phase shifter", "points", {}, 6, -1};
   for (const auto& p : locus.points) {
     for (const auto& r : p.ideal_roots) ideal.rows.push_back({r.real(), r.imag()});
     for (const auto& r : p.real_roots) real.rows.push_back({r.real(), r.imag()});
   }
   f.series = {ideal, real};
+  f.equal_axes = true;
   f.extra = {"set xzeroaxis lt -1", "set yzeroaxis lt -1"};
+  // Where the locus starts and ends in l (its direction), and where it crosses into the
+  // right half-plane (a root on the imaginary axis at the crossing frequency).
+  if (!locus.points.empty()) {
+    // The branch that crosses first is the upper one: its ends, marked with their l.
+    for (const auto* p : {&locus.points.front(), &locus.points.back()}) {
+      if (p->ideal_roots.empty()) continue;
+      const Complex top = *std::max_element(p->ideal_roots.begin(), p->ideal_roots.end(),
+                                            [](const Complex& a, const Complex& b) { return a.imag() < b.imag(); });
+      f.extra.push_back(fmt::format("set label {} at {:.10g},{:.10g} offset char 0.5,0.5 font ',9' tc rgb '#0072B2'",
+                                    gnuplot_string(fmt::format("l={:.3g}", p->l)), top.real(), top.imag()));
+    }
+  }
+  double bound = 0.0;
+  for (const auto& p : locus.points) {
+    for (const auto& r : p.ideal_roots) bound = std::max({bound, std::abs(r.real()), std::abs(r.imag())});
+    for (const auto& r : p.real_roots) bound = std::max({bound, std::abs(r.real()), std::abs(r.imag())});
+  }
+  if (bound > 0.0) {  // square ranges: with equal axes the plot then fills its width
+    f.extra.push_back(fmt::format("set xrange [{:.10g}:{:.10g}]", -1.05 * bound, 1.05 * bound));
+    f.extra.push_back(fmt::format("set yrange [{:.10g}:{:.10g}]", -1.05 * bound, 1.05 * bound));
+  }
+  for (const auto* c : {&locus.ideal_crossing, &locus.real_crossing}) {
+    if (!*c) continue;
+    const bool ideal_one = c == &locus.ideal_crossing;
+    f.extra.push_back(fmt::format(
+        "set label {} at 0,{:.10g} point pt 6 ps 1.5 lc rgb '#D55E00' offset char 1,{} font ',9' tc rgb '#D55E00'",
+        gnuplot_string(fmt::format("{} crossing: l = {:.4g}", ideal_one ? "ideal" : "real", (*c)->l)), (*c)->frequency,
+        ideal_one ? "1" : "-1"));
+  }
   const auto crossing = [](const std::optional<disturbance::StabilityCrossing>& c) {
     return c ? fmt::format("l = {:.4g} at {:.4g} rad/s", c->l, c->frequency) : std::string("none in the range");
   };
@@ -76,22 +109,49 @@ std::vector<GnuplotFigure> didf_locus(const storage::Database& db, const SweepIn
   n.xlabel = "Re";
   n.ylabel = "Im";
   const TransferFunction open = loop.open_loop();
-  Series curve{"G_n(jw), w > 0", "lines", {}, 7};
+  Series curve{"G_n(jw), w > 0", "lines", {}, 7, -1};
   for (double w : logspace(0.01 * w0, 100.0 * w0, 600)) {
     const Complex g = open(Complex(0.0, w));
     if (std::abs(g) < 1e3) curve.rows.push_back({g.real(), g.imag()});
   }
   const double sign = injection == disturbance::Injection::kAdd ? 1.0 : -1.0;
-  Series minus{"-1/N(l), N = 1 +- N_d(l)", "points", {}, 7};
+  Series minus{"-1/N(l), N = 1 +- N_d(l)", "points", {}, 7, -1};
+  std::vector<std::pair<double, Complex>> along;  // (l, -1/N(l))
   for (double l : logspace(l_lo, l_hi, 60)) {
     const Complex nl = 1.0 + sign * Complex(kp, kq) * l * l;
     const Complex m = -1.0 / nl;
-    if (std::abs(m) < 1e3) minus.rows.push_back({m.real(), m.imag()});
+    if (std::abs(m) >= 1e3) continue;
+    minus.rows.push_back({m.real(), m.imag()});
+    along.emplace_back(l, m);
   }
   const Complex at_w0 = open(Complex(0.0, w0));
-  Series design{fmt::format("G_n(j w0), w0 = {:.4g}", w0), "points", {{at_w0.real(), at_w0.imag()}}, 5};
+  Series design{fmt::format("G_n(j w0), w0 = {:.4g}", w0), "points", {{at_w0.real(), at_w0.imag()}}, 5, -1};
   n.series = {curve, minus, design};
+  n.equal_axes = true;
   n.extra = {"set xzeroaxis lt -1", "set yzeroaxis lt -1"};
+  // The region the condition lives in: -1/N(l), G_n(j w0) and -1, with equal axes; the
+  // rest of G_n's curve (towards -j infinity for an integrating loop) runs off it.
+  double x_lo = std::min(-1.0, at_w0.real()), x_hi = std::max(-1.0, at_w0.real());
+  double y_lo = std::min(0.0, at_w0.imag()), y_hi = std::max(0.0, at_w0.imag());
+  for (const auto& [l, m] : along) {
+    x_lo = std::min(x_lo, m.real()), x_hi = std::max(x_hi, m.real());
+    y_lo = std::min(y_lo, m.imag()), y_hi = std::max(y_hi, m.imag());
+  }
+  const double extent = 0.75 * std::max({x_hi - x_lo, y_hi - y_lo, 0.5});
+  const double cx = 0.5 * (x_lo + x_hi), cy = 0.5 * (y_lo + y_hi);
+  n.extra.push_back(fmt::format("set xrange [{:.10g}:{:.10g}]", cx - extent, cx + extent));
+  n.extra.push_back(fmt::format("set yrange [{:.10g}:{:.10g}]", cy - extent, cy + extent));
+  n.extra.push_back("set object circle at -1,0 size char 0.4 fs solid fc rgb '#000000' front");
+  // Labelled in l where the labels do not crowd each other.
+  Complex last_label(INFINITY, INFINITY);
+  for (std::size_t i = 0; i < along.size(); ++i) {
+    const auto& [l, m] = along[i];
+    if (std::abs(m - last_label) < 0.15 * extent && i + 1 != along.size()) continue;
+    if (std::abs(m - last_label) < 0.05 * extent) continue;
+    last_label = m;
+    n.extra.push_back(fmt::format("set label {} at {:.10g},{:.10g} offset char 0.6,0.4 font ',9' tc rgb '#D55E00'",
+                                  gnuplot_string(fmt::format("l={:.3g}", l)), m.real(), m.imag()));
+  }
   n.caption = fmt::format(
       "The describing-function oscillation condition is G_n(jw) = -1/N(l); the design puts -1/N at G_n(j w0) = "
       "{:.4g} {:+.4g}j.",
@@ -103,7 +163,11 @@ std::vector<GnuplotFigure> didf_locus(const storage::Database& db, const SweepIn
 // Pole map, |G(jw)| and coefficient diagram of the stored polynomials (at most kMaxCurves).
 std::vector<GnuplotFigure> polynomial_figures(const storage::Database& db, const SweepInfo& sweep) {
   const std::string label_sql =
-      sweep.family == "pendubot" ? "linearization || ' ' || design" : "design || ' ' || base || ' n=' || \"order\" || ' k=' || round(k, 3)";
+      sweep.family == "pendubot"
+          ? "linearization || ' ' || design"
+          // What tells the polynomials apart: the base only when there is one, k only when scaled.
+          : "design || CASE WHEN base <> 'none' THEN ' ' || base ELSE '' END || ' n=' || \"order\" || "
+            "CASE WHEN abs(k - 1) > 1e-12 THEN ' k=' || round(k, 3) ELSE '' END";
   storage::Statement s = db.prepare(fmt::format(
       "SELECT {}, polynomial FROM {} WHERE sweep = ? AND polynomial IS NOT NULL AND status = 'ok' GROUP BY polynomial "
       "ORDER BY min(point_index)",
@@ -125,12 +189,19 @@ std::vector<GnuplotFigure> polynomial_figures(const storage::Database& db, const
   poles.title = fmt::format("{}: closed-loop poles", sweep.name);
   poles.xlabel = "Re s";
   poles.ylabel = "Im s";
-  poles.extra = {"set xzeroaxis lt -1", "set yzeroaxis lt -1"};
+  poles.equal_axes = true;
+  poles.extra = {"set xzeroaxis lt -1", "set yzeroaxis lt -1 lw 1.5"};
   freq.name = figure_stem(sweep.name, "frequency-response");
-  freq.title = fmt::format("{}: |G(jw)|, G = a_0 / P(s)", sweep.name);
+  freq.title = fmt::format("{}: Bode magnitude of G = a_0 / P(s)", sweep.name);
   freq.xlabel = "w (rad/s)";
   freq.ylabel = "|G(jw)| (dB)";
   freq.log_x = true;
+  GnuplotFigure phase;
+  phase.name = figure_stem(sweep.name, "frequency-response-phase");
+  phase.title = fmt::format("{}: Bode phase of G = a_0 / P(s)", sweep.name);
+  phase.xlabel = "w (rad/s)";
+  phase.ylabel = "arg G(jw) (deg)";
+  phase.log_x = true;
   cdm.name = figure_stem(sweep.name, "coefficient-diagram");
   cdm.title = fmt::format("{}: coefficient diagram", sweep.name);
   cdm.xlabel = "i (power of s)";
@@ -144,26 +215,75 @@ std::vector<GnuplotFigure> polynomial_figures(const storage::Database& db, const
   }
   for (std::size_t i = 0; i < polys.size(); ++i) {
     const auto& [label, p] = polys[i];
-    Series pole{label, "points", {}, static_cast<int>(1 + i % 12)};
+    Series pole{label, "points", {}, static_cast<int>(1 + i % 12), -1};
     for (const auto& r : roots[i]) pole.rows.push_back({r.real(), r.imag()});
     poles.series.push_back(pole);
-    Series mag{label, "lines", {}, 7};
+    // Over the system's own decades: a decade below the slowest pole to one above the fastest.
+    Series mag{label, "lines", {}, 7, -1}, arg{label, "lines", {}, 7, -1};
     const double a0 = p.coefficient(0);
-    for (double w : logspace(0.01 * std::max(w_lo, 1e-6), 100.0 * std::max(w_hi, 1e-6), 400)) {
-      mag.rows.push_back({w, 20.0 * std::log10(std::abs(a0 / p.evaluate(Complex(0.0, w))))});
+    double previous = NAN;
+    for (double w : logspace(0.1 * std::max(w_lo, 1e-6), 10.0 * std::max(w_hi, 1e-6), 400)) {
+      const Complex g = a0 / p.evaluate(Complex(0.0, w));
+      mag.rows.push_back({w, 20.0 * std::log10(std::abs(g))});
+      // Continuous phase: whole turns added where the principal value jumps.
+      double a = std::arg(g) * 180.0 / std::numbers::pi;
+      if (!std::isnan(previous)) {
+        while (a - previous > 180.0) a -= 360.0;
+        while (a - previous < -180.0) a += 360.0;
+      }
+      previous = a;
+      arg.rows.push_back({w, a});
     }
     freq.series.push_back(mag);
-    Series coefficients{label, "linespoints", {}, 7};
+    phase.series.push_back(arg);
+    Series coefficients{label, "linespoints", {}, 7, -1};
     for (int k = 0; k <= p.degree(); ++k) coefficients.rows.push_back({static_cast<double>(k), std::log10(std::abs(p.coefficient(k)))});
     cdm.series.push_back(coefficients);
   }
-  freq.extra = {"set yrange [-60:*]"};
+  freq.extra = {"set yrange [-80:*]"};
+  phase.extra = {"set ytics 90"};
+  // A damping-ratio and natural-frequency grid: rays of constant zeta, arcs of constant
+  // w_n (equal axes keep them round), drawn behind the poles.
+  // The view holds 90 % of the poles: one far design does not squash the others into the
+  // origin; the caption counts those beyond it.
+  std::vector<double> magnitudes;
+  for (const auto& rs : roots) {
+    for (const auto& r : rs) magnitudes.push_back(std::abs(r));
+  }
+  std::sort(magnitudes.begin(), magnitudes.end());
+  const double reach =
+      magnitudes.empty() ? 0.0 : 1.05 * magnitudes[static_cast<std::size_t>(0.9 * static_cast<double>(magnitudes.size() - 1))];
+  const auto beyond = static_cast<std::size_t>(
+      std::count_if(magnitudes.begin(), magnitudes.end(), [&](double m) { return m > 1.2 * reach; }));
+  if (reach > 0.0) {
+    for (const double zeta : {0.2, 0.4, 0.6, 0.8}) {
+      const double x = -zeta * reach, y = std::sqrt(1.0 - zeta * zeta) * reach;
+      for (const double side : {1.0, -1.0}) {
+        poles.extra.push_back(fmt::format("set arrow from 0,0 to {:.10g},{:.10g} nohead back lc rgb '#bbbbbb' dt 3", x,
+                                          side * y));
+      }
+      poles.extra.push_back(fmt::format("set label {} at {:.10g},{:.10g} font ',8' tc rgb '#888888' back",
+                                        gnuplot_string(fmt::format("zeta={:.1f}", zeta)), 0.6 * x, 0.6 * y));
+    }
+    const double step = std::pow(10.0, std::floor(std::log10(reach)));
+    for (double wn = step; wn <= reach * 1.0001; wn += step) {
+      poles.extra.push_back(fmt::format(
+          "set object circle at 0,0 size {:.10g} arc [90:270] fs empty border lc rgb '#dddddd' dt 3 back", wn));
+    }
+    poles.extra.push_back(fmt::format("set xrange [{:.10g}:{:.10g}]", -1.2 * reach, 0.2 * reach));
+    poles.extra.push_back(fmt::format("set yrange [{:.10g}:{:.10g}]", -0.7 * reach, 0.7 * reach));
+  }
   const std::string shown = fmt::format("{} of the sweep's {} distinct stable polynomial(s)", polys.size(), n);
-  poles.caption = "Roots of the stored closed-loop polynomials (" + shown + ").";
-  freq.caption = "Magnitude of G = a_0/P(jw) (" + shown + "); a monotone curve has no resonant peak.";
+  poles.caption = "Roots of the stored closed-loop polynomials (" + shown + "), equal axes, with rays of constant "
+                  "damping ratio zeta and arcs of constant natural frequency" +
+                  (beyond > 0 ? fmt::format("; {} pole(s) beyond |s| = {:.3g} lie outside the view", beyond, 1.2 * reach)
+                              : std::string()) + ".";
+  freq.caption = "Magnitude of G = a_0/P(jw) (" + shown + ") from a decade below the slowest pole to a decade above "
+                 "the fastest; a monotone curve has no resonant peak.";
+  phase.caption = "Phase of G = a_0/P(jw), unwrapped (" + shown + "); an n-th order all-pole G ends at -90 n degrees.";
   cdm.caption = "Coefficient diagram (log10 a_i against i, as in CDM): the curvature of each line is set by the "
                 "stability indices / characteristic ratios (" + shown + ").";
-  figures = {poles, freq, cdm};
+  figures = {poles, freq, phase, cdm};
   return figures;
 }
 

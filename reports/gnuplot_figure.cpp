@@ -13,6 +13,7 @@
 
 #include <fmt/format.h>
 
+#include "reports/figure_style.hpp"
 #include "reports/output_file.hpp"
 #include "reports/text_encoding.hpp"
 
@@ -113,30 +114,66 @@ RenderedFigure render(const GnuplotFigure& f, const std::string& directory, cons
     OutputFile file(gp);
     std::ostream& g = file.stream();
     g << "# " << printable_text(f.title) << "\n# Data: " << dat.filename().string() << " (one block per series, in plot order)\n";
-    g << "set terminal svg size 760,480 dynamic enhanced font 'Helvetica,12' background rgb 'white'\n";
+    // Wide enough that the plot keeps most of the width beside an outside legend; an
+    // equal-axes figure (s-plane, Nyquist) is square with its legend below.
+    g << "set terminal svg size " << (f.equal_axes ? "680,640" : "860,480")
+      << " dynamic enhanced font 'Helvetica,12' background rgb 'white'\n";
     g << "set output " << gnuplot_string(f.name + ".svg") << "\n";
     g << "set title " << gnuplot_string(f.title) << " noenhanced\n";
     g << "set xlabel " << gnuplot_string(f.xlabel) << " noenhanced\nset ylabel " << gnuplot_string(f.ylabel) << " noenhanced\n";
-    g << "set grid\nset key outside right top noenhanced\n";
+    g << "set grid lc rgb '#dddddd'\n"
+      << (f.equal_axes ? "set key below horizontal Left reverse noenhanced samplen 3 maxcols 3\n"
+                       : "set key outside right top vertical Left reverse noenhanced samplen 3\n");
     if (f.log_x) g << "set logscale x\n";
     if (f.log_y) g << "set logscale y\n";
     if (f.equal_axes) g << "set size ratio -1\n";
     for (const auto& e : f.extra) g << e << "\n";
     const std::string data = gnuplot_string(dat.filename().string());
     bool image = false;
-    for (const auto& s : f.series) image |= s.style == "image";
-    if (image) g << "set cblabel " << gnuplot_string(f.zlabel) << " noenhanced\nset palette rgb 33,13,10\n";
+    for (const auto& s : f.series) image |= s.style == "image" || s.style == "cells";
+    // A perceptual palette (viridis' control points), its label clear of the tick labels.
+    if (image) {
+      g << "set cblabel " << gnuplot_string(f.zlabel) << " noenhanced offset char 1.5,0\n"
+        << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n";
+    }
+    // Colour and dash per series (figure_style.hpp); beyond the legend's capacity the
+    // rest are drawn untitled and summarised in one entry.
+    std::size_t titled = 0, always = 0;
+    for (const auto& s : f.series) {
+      titled += s.style != "image" && s.style != "cells";
+      always += s.style != "image" && s.style != "cells" && s.always_in_legend;
+    }
+    const bool capped = titled > kMaxLegendEntries;
+    const std::size_t room = kMaxLegendEntries - 1 > always ? kMaxLegendEntries - 1 - always : 0;
+    std::size_t listed = 0;
     g << "plot ";
+    std::size_t line = 0;
     for (std::size_t s = 0; s < f.series.size(); ++s) {
       const Series& series = f.series[s];
       g << (s ? ", \\\n     " : "") << data << " index " << s;
       if (series.style == "image") {
         g << " using 1:2:3 with image title " << gnuplot_string(series.title);
-      } else {
-        g << " using 1:2 with " << series.style;
-        if (series.style != "lines") g << " pt " << series.point_type << " ps 0.6";
-        g << " lw 1.5 title " << gnuplot_string(series.title);
+        continue;
       }
+      if (series.style == "cells") {  // x y z x_lo x_hi y_lo y_hi: one filled box per grid point
+        g << " using 1:2:4:5:6:7:3 with boxxyerror fs solid 1.0 noborder lc palette notitle";
+        continue;
+      }
+      const std::size_t k = series.style_index >= 0 ? static_cast<std::size_t>(series.style_index) : line;
+      g << " using 1:2 with " << series.style << " lc rgb '" << series_colour(k) << "' dt " << series_dash(k);
+      if (series.style != "lines") g << " pt " << series.point_type << " ps 0.6";
+      g << " lw 1.5 ";
+      if (capped && !series.always_in_legend && listed >= room) {
+        g << "notitle";
+      } else {
+        g << "title " << gnuplot_string(legend_title(series.title));
+        listed += !series.always_in_legend;
+      }
+      ++line;
+    }
+    if (capped) {
+      g << ", \\\n     keyentry with lines lc rgb 'white' title "
+        << gnuplot_string(fmt::format("+ {} more series (in the .dat)", titled - always - listed));
     }
     g << "\n";
     file.commit();

@@ -15,10 +15,15 @@ namespace ctrlsweep::reports {
 
 struct Series {
   std::string title;
-  // "lines", "points", "linespoints", "image" (x, y, z rows of a regular grid)
+  // "lines", "points", "linespoints", "image" (x, y, z rows of a regular grid), "cells"
+  // (x, y, z, x_lo, x_hi, y_lo, y_hi rows: a box per grid point, coloured by z)
   std::string style = "lines";
   std::vector<std::vector<double>> rows;  // x, y (, z)
   int point_type = 7;
+  // Which colour and dash (figure_style.hpp) it gets; -1: its position among the line series.
+  int style_index = -1;
+  // Always in the legend, even when it is capped (e.g. the crosses of failed points).
+  bool always_in_legend = false;
 };
 
 struct GnuplotFigure {

@@ -28,7 +28,7 @@ bool is_report_file(const std::string& entry) {
   if (parts != 2 || p.is_absolute()) return false;
   const std::string folder = p.begin()->string(), name = p.filename().string(), ext = p.extension().string();
   if (name.empty() || name[0] == '.' || name.find_first_of("/\\") != std::string::npos) return false;
-  if (folder == "figures") return ext == ".svg" || ext == ".dat" || ext == ".gp";
+  if (folder == "figures") return ext == ".svg" || ext == ".dat" || ext == ".gp" || ext == ".log";
   return folder == "csv" && ext == ".csv";
 }
 

@@ -6,7 +6,7 @@
 // report into the folder replaces the old one: the new files are written, then the old
 // report's files that the new one did not write are removed, and nothing else is. A
 // report written before the list existed is recognised by its index.html, and its own
-// kinds of files (figures/*.svg|.dat|.gp, csv/*.csv, index.html, report.md) are what it
+// kinds of files (figures/*.svg|.dat|.gp|.log, csv/*.csv, index.html, report.md) are what it
 // wrote. The list is read as untrusted: an entry outside those places is ignored.
 
 #include <filesystem>

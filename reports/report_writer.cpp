@@ -204,9 +204,13 @@ ReportSummary write_report(const ReportOptions& options) {
   for (const SweepSection& s : sections) {
     written.push_back(s.csv);
     for (const RenderedFigure& f : s.figures) {
-      written.push_back("figures/" + f.name + ".dat");
-      written.push_back("figures/" + f.name + ".gp");
-      if (!f.svg.empty()) written.push_back("figures/" + f.svg);
+      // The SVG and gnuplot's log too when rendering failed: what gnuplot left is the report's.
+      for (const char* extension : {".dat", ".gp", ".svg", ".log"}) {
+        if (std::string(extension) == ".dat" || std::string(extension) == ".gp" ||
+            fs::exists(dir / "figures" / (f.name + extension))) {
+          written.push_back("figures/" + f.name + extension);
+        }
+      }
     }
   }
   finish_report_folder(dir, written, previous);

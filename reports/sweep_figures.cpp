@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "reports/figure_style.hpp"
 #include "storage/schema.hpp"
 
 namespace ctrlsweep::reports {
@@ -25,8 +26,8 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
                              const std::pair<std::string, std::string>& label, const std::string& axis) {
   GnuplotFigure f;
   f.name = figure_stem(sweep.name, label.first + "-vs-" + axis);
-  f.title = fmt::format("{}: {} vs {}", sweep.name, label.first, axis);
-  f.xlabel = axis;
+  f.title = fmt::format("{}: {} vs {}", sweep.name, label.second, axis);
+  f.xlabel = axis_label(sweep.scenario, axis);
   f.ylabel = label.second;
   // Series: the method and every other axis, unless that makes too many.
   std::vector<std::string> others;
@@ -61,6 +62,7 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
       ++failure_counts[p.status];
       s.style = "points";
       s.point_type = 2;
+      s.always_in_legend = true;
       s.rows.push_back({x, top});
       continue;
     }
@@ -71,13 +73,23 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
     s.rows.push_back({x, y});
   }
   const bool aggregate = !with_others && points.size() > kMaxScatter;
-  for (auto& [g, s] : series) {
+  // Numeric order of the legend ("tau=3.16" before "tau=10"), methods first.
+  std::vector<std::string> order;
+  for (const auto& entry : series) order.push_back(entry.first);
+  std::sort(order.begin(), order.end(), [](const std::string& a, const std::string& b) { return natural_less(a, b); });
+  int group_index = 0;
+  for (const std::string& g : order) {
+    Series& s = series[g];
     std::sort(s.rows.begin(), s.rows.end());
     if (!aggregate) {
       f.series.push_back(s);
       continue;
     }
-    Series mean{g + ": mean", "linespoints", {}, 7}, low{g + ": min", "lines", {}, 7}, high{g + ": max", "lines", {}, 7};
+    // Mean and range of one method share its colour: solid mean, dashed bounds.
+    const int colour = group_index++;
+    Series mean{g + ": mean", "linespoints", {}, 7, colour},
+        low{g + ": min", "lines", {}, 7, colour + static_cast<int>(kSeriesColourCount)},
+        high{g + ": max", "lines", {}, 7, colour + static_cast<int>(kSeriesColourCount)};
     for (std::size_t i = 0; i < s.rows.size();) {
       std::size_t j = i;
       double sum = 0.0, lo = INFINITY, hi = -INFINITY;
@@ -103,7 +115,7 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
     }
   }
   for (auto& [status, s] : failures) {
-    s.title = fmt::format("{}: {} point(s), drawn at the top", status, failure_counts[status]);
+    s.title = fmt::format("{}: {} point(s), at the top", status, failure_counts[status]);
     f.series.push_back(s);
   }
   const auto values = sweep.grid["axes"];
@@ -112,7 +124,12 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
     if (a["key"] != axis) continue;
     for (const auto& v : a["values"]) lo = std::min(lo, v.get<double>()), hi = std::max(hi, v.get<double>());
   }
-  f.log_x = lo > 0 && hi / lo > 50;
+  std::vector<double> axis_values;
+  for (const auto& a : values) {
+    if (a["key"] != axis) continue;
+    for (const auto& v : a["values"]) axis_values.push_back(v.get<double>());
+  }
+  f.log_x = log_spaced(axis_values) || (lo > 0 && hi / lo > 50);
   // What this run shows: the extremes of the metric, where they occur.
   const PointRow* best = nullptr;
   const PointRow* worst = nullptr;
@@ -139,23 +156,57 @@ GnuplotFigure heat_map(const SweepInfo& sweep, const std::vector<PointRow>& poin
                        const std::string& y_axis) {
   GnuplotFigure f;
   f.name = figure_stem(sweep.name, label.first + "-map-" + method);
-  f.title = fmt::format("{}: {} over ({}, {}), {}", sweep.name, label.first, x_axis, y_axis, method);
-  f.xlabel = x_axis;
-  f.ylabel = y_axis;
+  f.title = fmt::format("{}: {} over ({}, {}), {}", sweep.name, label.second, x_axis, y_axis, method);
+  f.xlabel = axis_label(sweep.scenario, x_axis);
+  f.ylabel = axis_label(sweep.scenario, y_axis);
   f.zlabel = label.second;
+  // One cell per grid point, its edges halfway to the neighbouring values (geometric
+  // halfway on a log-spaced axis), so an uneven grid is drawn as it is.
+  const auto values_of = [&](const std::string& key) {
+    std::vector<double> v;
+    for (const auto& a : sweep.grid["axes"]) {
+      if (a["key"] != key) continue;
+      for (const auto& x : a["values"]) v.push_back(x.get<double>());
+    }
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    return v;
+  };
+  const std::vector<double> xs = values_of(x_axis), ys = values_of(y_axis);
+  f.log_x = log_spaced(xs);
+  f.log_y = log_spaced(ys);
+  const auto edges = [](const std::vector<double>& v, double x, bool log) {
+    const auto it = std::lower_bound(v.begin(), v.end(), x);
+    const std::size_t i = static_cast<std::size_t>(it - v.begin());
+    const auto mid = [&](double a, double b) { return log ? std::sqrt(a * b) : 0.5 * (a + b); };
+    if (v.size() < 2 || i >= v.size()) return std::pair<double, double>{x - 0.5, x + 0.5};
+    const double lo = i > 0 ? mid(v[i - 1], v[i]) : (log ? v[0] * v[0] / mid(v[0], v[1]) : v[0] - (mid(v[0], v[1]) - v[0]));
+    const double hi = i + 1 < v.size() ? mid(v[i], v[i + 1])
+                                       : (log ? v[i] * v[i] / mid(v[i - 1], v[i]) : v[i] + (v[i] - mid(v[i - 1], v[i])));
+    return std::pair<double, double>{lo, hi};
+  };
   Series s;
   s.title = method;
-  s.style = "image";
+  s.style = "cells";
   Series failed;
   failed.style = "points";
   failed.point_type = 2;
+  failed.always_in_legend = true;
   for (const auto& p : points) {
     if (p.method != method) continue;
     const double x = axis_value(p, x_axis), y = axis_value(p, y_axis);
-    s.rows.push_back({x, y, p.status == "ok" ? p.metrics[0] : NAN});
+    const auto [x_lo, x_hi] = edges(xs, x, f.log_x);
+    const auto [y_lo, y_hi] = edges(ys, y, f.log_y);
+    s.rows.push_back({x, y, p.status == "ok" ? p.metrics[0] : NAN, x_lo, x_hi, y_lo, y_hi});
     if (p.status != "ok") failed.rows.push_back({x, y});
   }
   std::sort(s.rows.begin(), s.rows.end());
+  if (!xs.empty() && !ys.empty()) {
+    f.extra.push_back(fmt::format("set xrange [{:.10g}:{:.10g}]", edges(xs, xs.front(), f.log_x).first,
+                                  edges(xs, xs.back(), f.log_x).second));
+    f.extra.push_back(fmt::format("set yrange [{:.10g}:{:.10g}]", edges(ys, ys.front(), f.log_y).first,
+                                  edges(ys, ys.back(), f.log_y).second));
+  }
   f.series.push_back(s);
   if (!failed.rows.empty()) {
     failed.title = fmt::format("failed: {} point(s)", failed.rows.size());
@@ -183,7 +234,9 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
       storage::results_table(parse_family(sweep.family))));
   s.bind(1, sweep.id);
   const std::vector<std::string> group_keys = sweep.text_axes();
-  std::vector<std::string> label_keys = {std::string(sweep.grid["method_parameter"])};
+  // Labels name what varies: the method only when the sweep has several.
+  std::vector<std::string> label_keys;
+  if (sweep.grid["methods"].size() > 1) label_keys.push_back(std::string(sweep.grid["method_parameter"]));
   for (const auto& a : sweep.grid["axes"]) {
     if (std::find(group_keys.begin(), group_keys.end(), a["key"].get<std::string>()) == group_keys.end()) {
       label_keys.push_back(a["key"]);
@@ -202,9 +255,12 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
   for (auto& [signal, curves] : by_signal) {
     std::map<std::string, std::vector<Curve*>> groups;
     for (auto& [point, curve] : curves) {
-      // A signal a method does not have (w_hat without adaptation) is all NaN: leave it out.
+      // A signal a method does not have is left out: all NaN, or, for the frequency
+      // estimate, held at its initial value by a method that estimates no frequency.
       const bool any = std::any_of(curve.rows.begin(), curve.rows.end(), [](const auto& r) { return std::isfinite(r[1]); });
-      if (any) groups[curve.group].push_back(&curve);
+      const bool constant = std::all_of(curve.rows.begin(), curve.rows.end(),
+                                        [&](const auto& r) { return r[1] == curve.rows.front()[1]; });
+      if (any && !(signal == "w_hat" && constant)) groups[curve.group].push_back(&curve);
     }
     if (groups.size() > kMaxGroups) {
       std::vector<Curve*> all;
@@ -216,20 +272,42 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
       f.name = figure_stem(sweep.name, "trace-" + signal + (groups.size() > 1 ? "-" + group : ""));
       f.title = fmt::format("{}: {}(t){}", sweep.name, signal, group.empty() ? "" : " (" + group + ")");
       f.xlabel = "t (s)";
-      f.ylabel = signal;
+      f.ylabel = signal_label(sweep.family, signal);
+      std::sort(members.begin(), members.end(),
+                [](const Curve* a, const Curve* b) { return natural_less(a->label, b->label); });
       // At most kMaxCurves, evenly spread (first and last kept).
       const std::size_t n = members.size(), shown = std::min(n, kMaxCurves);
       double peak = 0.0, peak_t = 0.0;
       std::string peak_of;
+      std::vector<double> all_values;
+      std::vector<std::vector<std::vector<double>>> shown_rows;
       for (std::size_t k = 0; k < shown; ++k) {
         const Curve& c = *members[shown == 1 ? 0 : k * (n - 1) / (shown - 1)];
         for (const auto& row : c.rows) {
           if (std::isfinite(row[1]) && std::abs(row[1]) > peak) peak = std::abs(row[1]), peak_t = row[0], peak_of = c.label;
+          all_values.push_back(row[1]);
         }
-        f.series.push_back(Series{c.label, "lines", c.rows, 7});
+        shown_rows.push_back(c.rows);
+        f.series.push_back(Series{c.label, "lines", c.rows, 7, -1});
       }
-      f.caption = fmt::format("Stored time series of {}{} ({} of {} point(s)); the largest |{}| is {:.4g} at t = {:.4g} s ({}).",
-                              signal, group.empty() ? "" : " for " + group, shown, n, signal, peak, peak_t, peak_of);
+      // The range of the settled behaviour: a start-up spike of one sample does not set
+      // the scale, and the time axis ends once every curve has settled.
+      const TraceRange range = trace_range(all_values);
+      f.extra.push_back(fmt::format("set yrange [{:.10g}:{:.10g}]", range.low, range.high));
+      double t_end = 0.0;
+      for (const auto& rows : shown_rows) {
+        if (!rows.empty()) t_end = std::max(t_end, rows.back()[0]);
+      }
+      const double settled = settled_time(shown_rows);
+      if (t_end > 0.0 && settled < 0.8 * t_end) f.extra.push_back(fmt::format("set xrange [0:{:.10g}]", 1.25 * settled));
+      f.caption = fmt::format("Stored time series of {}{} ({} of {} point(s)); the largest |{}| is {:.4g} at t = {:.4g} s ({}){}{}.",
+                              signal, group.empty() ? "" : " for " + group, shown, n, signal, peak, peak_t, peak_of,
+                              range.clipped ? "; the vertical range shows the settled behaviour and clips that peak" : "",
+                              t_end > 0.0 && settled < 0.8 * t_end
+                                  ? fmt::format("; shown to t = {:.3g} s, after which every curve stays within 2 % of "
+                                                "its final value (stored to {:.3g} s)",
+                                                1.25 * settled, t_end)
+                                  : "");
       figures.push_back(std::move(f));
     }
   }

@@ -61,6 +61,17 @@ class ReportTest : public ::testing::Test {
                              "cra_vs_cdm_orders"}) {
       run_sweep(load_sweep_spec(spec_path(spec)), db_, options);
     }
+    // A tau x order family of 24 step responses (a crowded figure and a log-spaced map).
+    run_sweep(parse_sweep_spec(R"([sweep]
+name = "tau-order"
+scenario = "transient"
+methods = ["cra"]
+[grid]
+order = [3, 4, 5, 6, 7, 8]
+tau = { logspace = [0.0, 1.0, 4] }
+[traces]
+keep = "all"
+)", "tau_order.toml"), db_, options);
     // A partial sweep: one shard of two.
     options.shard_count = 2;
     run_sweep(load_sweep_spec(spec_path("pendubot_k_scaling")), db_, options);
@@ -181,7 +192,7 @@ TEST_F(ReportTest, ExactDeviationsReadAsExact) {
 TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
   ReportOptions options = report_options(db_, "", (dir_ / "report").string(), "");
   const ReportSummary s = write_report(options);
-  EXPECT_EQ(s.sweeps, 14);
+  EXPECT_EQ(s.sweeps, 15);
   EXPECT_GT(s.figures, 15);
   EXPECT_EQ(s.figures_missing, 0);
   const std::string html = read(s.html);
@@ -231,7 +242,7 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 106);
   // Failed points are drawn, not dropped: the injection figure lists the diverged runs.
   const std::string gp = read(dir_ / "report" / "figures" / "didf-ex1-time-responses-attenuation_db-vs-kp.gp");
-  EXPECT_NE(gp.find("diverged: 2 point(s)"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("diverged: 2 point(s), at the top"), std::string::npos) << gp;
 }
 
 TEST_F(ReportTest, WithoutGnuplotTablesRemainAndMissingFiguresAreExplained) {
@@ -378,6 +389,32 @@ TEST_F(ReportTest, LoadsInHeadlessChromiumWithEveryFigureDrawn) {
   ASSERT_EQ(std::system(("chromium " + flags + " --screenshot=" + screenshot.string() + " '" + url + "' > /dev/null 2>&1").c_str()), 0);
   ASSERT_TRUE(fs::exists(screenshot));
   EXPECT_GT(fs::file_size(screenshot), 50'000u);  // a page of tables and plots, not a blank one
+  // One figure of each kind, screenshot on its own into the test output for a reader.
+  const fs::path shots = fs::path(CTRLSWEEP_BINARY_DIR) / "report_figures";
+  fs::remove_all(shots);
+  fs::create_directories(shots);
+  const std::vector<std::pair<std::string, std::string>> kinds = {
+      {"pole-map", "demo-cra-cdm-orders-pole-map"},
+      {"nyquist", "didf-ex2-l-study-nyquist"},
+      {"root-locus", "didf-ex2-l-study-root-locus-l"},
+      {"bode-magnitude", "cra-theorem2-families-frequency-response"},
+      {"bode-phase", "cra-theorem2-families-frequency-response-phase"},
+      {"step-family", "tau-order-trace-y"},
+      {"heat-map", "tau-order-overshoot_pct-map-cra"},
+      {"trace", "pendubot-table1-trace-u-linearization_top"},
+  };
+  for (const auto& [kind, figure] : kinds) {
+    const fs::path svg = out / "figures" / (figure + ".svg");
+    ASSERT_TRUE(fs::exists(svg)) << kind << ": " << svg;
+    const fs::path png = shots / (kind + ".png");
+    const std::string size = kind == "pole-map" || kind == "nyquist" || kind == "root-locus" ? "700,660" : "880,500";
+    ASSERT_EQ(std::system(("chromium " + flags + " --window-size=" + size + " --screenshot=" + png.string() + " 'file://" +
+                           fs::absolute(svg).string() + "' > /dev/null 2>&1")
+                              .c_str()),
+              0)
+        << kind;
+    EXPECT_GT(fs::file_size(png), 10'000u) << kind;
+  }
 }
 
 }  // namespace

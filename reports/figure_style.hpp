@@ -1,0 +1,60 @@
+#pragma once
+// The conventions every report figure follows, in one place:
+//   - colours from the Okabe-Ito palette (distinguishable with the common colour-vision
+//     deficiencies; its yellow is left out, it does not read on white), cycled, and a
+//     dash pattern per cycle, so no two series of one figure share colour and style;
+//   - a legend of at most kMaxLegendEntries entries outside the plot, titles cut to
+//     kMaxLegendTitle characters, the rest summarised in one entry;
+//   - series in natural order: "tau=3.16" before "tau=10", "k=2" before "k=10";
+//   - axis labels with their unit, from the scenario's parameter schema and the signals'
+//     physical units;
+//   - a perceptual (viridis-like) palette for maps, its label clear of the ticks.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace ctrlsweep::reports {
+
+inline constexpr std::size_t kMaxLegendEntries = 10;
+inline constexpr std::size_t kMaxLegendTitle = 40;
+
+// Okabe & Ito (2008), without yellow: blue, vermillion, bluish green, reddish purple,
+// orange, sky blue, black.
+inline constexpr const char* kSeriesColours[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
+                                                 "#E69F00", "#56B4E9", "#000000"};
+inline constexpr std::size_t kSeriesColourCount = std::size(kSeriesColours);
+
+// The colour and gnuplot dash type (1 solid, 2.. dashed) of series `index`.
+std::string series_colour(std::size_t index);
+int series_dash(std::size_t index);
+
+// a < b with runs of digits (a decimal number, with sign and exponent) compared by value.
+bool natural_less(std::string_view a, std::string_view b);
+
+// "w_d (rad/s)" from the scenario's schema; the key alone when it has no unit or the
+// scenario is unknown.
+std::string axis_label(std::string_view scenario, std::string_view key);
+// A trace signal with its unit: "theta1 (rad)", "u (N m)", "w_hat (rad/s)", "y".
+std::string signal_label(std::string_view family, std::string_view signal);
+
+// A legend title no longer than kMaxLegendTitle characters.
+std::string legend_title(std::string_view title);
+
+// True when the values (at least 3, all positive) are evenly spaced on a log scale over
+// more than a decade: a logspace axis.
+bool log_spaced(std::vector<double> values);
+
+// The y range that shows a trace's settled behaviour: the values' 1st..99th percentile
+// band, widened by 10 %; `clipped` is true when some values lie outside it.
+struct TraceRange {
+  double low = 0.0, high = 1.0;
+  bool clipped = false;
+};
+TraceRange trace_range(const std::vector<double>& values);
+
+// The time after which every curve stays within 2 % of its range around its final
+// value; the figure's time axis ends a little after it.
+double settled_time(const std::vector<std::vector<std::vector<double>>>& curves);
+
+}  // namespace ctrlsweep::reports
