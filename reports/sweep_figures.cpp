@@ -225,7 +225,19 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
   struct Curve {
     std::string label, group;
     std::vector<std::vector<double>> rows;
+    double k = NAN;  // the point's k, when k is an axis
   };
+  // Theorem 1 predicts y'(t) = y(k t) under pulsatance scaling: such a family is also drawn
+  // against k t, where the claim is that the curves coincide.
+  bool pulsatance_family = false;
+  if (sweep.family == "transient") {
+    bool k_axis = false;
+    for (const auto& a : sweep.grid["axes"]) k_axis = k_axis || a["key"] == "k";
+    storage::Statement scaling = db.prepare(
+        "SELECT count(*) = sum(scaling = 'pulsatance') AND count(*) > 0 FROM v_transient WHERE sweep = ?");
+    scaling.bind(1, sweep.name);
+    pulsatance_family = k_axis && scaling.step() && scaling.column_int(0) == 1;
+  }
   std::map<std::string, std::map<std::int64_t, Curve>> by_signal;  // signal -> point -> curve
   storage::Statement s = db.prepare(fmt::format(
       "SELECT t.point_index, t.signal, t.t, t.value, p.params FROM traces AS t JOIN {} AS p "
@@ -248,6 +260,7 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
       const nlohmann::json grid = nlohmann::json::parse(s.column_text(4));
       curve.label = grid_label(grid, label_keys);
       curve.group = grid_label(grid, group_keys);
+      if (grid.contains("k") && grid["k"].is_number()) curve.k = grid["k"].get<double>();
     }
     curve.rows.push_back({s.column_double(2), s.is_null(3) ? NAN : s.column_double(3)});
   }
@@ -308,7 +321,31 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
                                                 "its final value (stored to {:.3g} s)",
                                                 1.25 * settled, t_end)
                                   : "");
-      figures.push_back(std::move(f));
+      if (pulsatance_family && signal == "y") {
+        GnuplotFigure normalised = f;
+        normalised.name = figure_stem(sweep.name, "trace-" + signal + "-normalised-time" + (groups.size() > 1 ? "-" + group : ""));
+        normalised.title = fmt::format("{}: y against k t{}", sweep.name, group.empty() ? "" : " (" + group + ")");
+        normalised.xlabel = "k t (s)";
+        normalised.extra = {f.extra.front()};  // the same vertical range, its own time range
+        double kt_settled = 0.0;
+        std::vector<std::vector<std::vector<double>>> scaled_rows;
+        for (std::size_t k = 0; k < shown; ++k) {
+          const Curve& c = *members[shown == 1 ? 0 : k * (n - 1) / (shown - 1)];
+          Series& series = normalised.series[k];
+          for (auto& row : series.rows) row[0] *= std::isfinite(c.k) ? c.k : 1.0;
+          scaled_rows.push_back(series.rows);
+        }
+        kt_settled = settled_time(scaled_rows);
+        normalised.extra.push_back(fmt::format("set xrange [0:{:.10g}]", 1.25 * kt_settled));
+        normalised.caption = fmt::format(
+            "The same responses against k t: Theorem 1 (pulsatance scaling a'_i = k^(n-i) a_i) predicts y'(t) = "
+            "y(k t), so the curves should lie on one another ({} of {} point(s)).",
+            shown, n);
+        figures.push_back(std::move(f));
+        figures.push_back(std::move(normalised));
+      } else {
+        figures.push_back(std::move(f));
+      }
     }
   }
   return figures;
