@@ -193,8 +193,7 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
   ReportOptions options = report_options(db_, "", (dir_ / "report").string(), "");
   const ReportSummary s = write_report(options);
   EXPECT_EQ(s.sweeps, 15);
-  // Theorem 1's family also against k t, where the claim says the curves coincide: the
-  // stored y(t) of k = 2 at t is the k = 1 curve at 2 t, so their normalised rows agree.
+  // Theorem 1's family is also drawn against k t, where the claim says the curves coincide.
   EXPECT_TRUE(fs::exists(dir_ / "report" / "figures" / "cra-theorem1-family-trace-y-normalised-time.gp"));
   EXPECT_GT(s.figures, 15);
   EXPECT_EQ(s.figures_missing, 0);
