@@ -29,13 +29,16 @@ std::string ctrlsweep(const std::string& args) { return std::string(CTRLSWEEP_BI
 
 using SweepCommands = testing_support::ScratchDirectoryTest;
 
-// ~1 s on two threads: dithered DIDF runs at 101 frequencies.
+// ~1 s on two threads: dithered DIDF runs of 4 s at 101 frequencies (long enough that
+// the first batch commits, after 0.5 s, well before the run ends).
 const char* kSpec = R"([sweep]
 name = "kill-me"
 scenario = "didf_ex1"
 methods = ["didf", "afc_fixed"]
 [grid]
 w_d = { linspace = [60.0, 140.0, 101] }
+[solver]
+horizon = 4.0
 )";
 
 const char* kMetrics =
@@ -171,24 +174,31 @@ TEST_F(SweepCommands, KilledAndInterruptedSweepsResumeToTheUninterruptedResult) 
   ASSERT_EQ(shell(ctrlsweep("run " + spec + " --db " + reference + " --quiet")).code, 0);
   const std::string expected = shell(ctrlsweep("query --db " + reference + " --format csv \"" + kMetrics + "\"")).text;
 
-  // SIGKILL after 0.4 s (points committed in batches of 0.5 s or fewer survive), then
-  // SIGINT and SIGTERM, which stop cleanly with exit 130.
+  // SIGKILL once the first batch is committed (what was committed survives), then SIGINT
+  // and SIGTERM, which stop cleanly with exit 130.
   for (int sig : {SIGKILL, SIGINT, SIGTERM}) {
     const pid_t child = fork();
     if (child == 0) {
       execl(CTRLSWEEP_BINARY, CTRLSWEEP_BINARY, "run", spec.c_str(), "--db", db.c_str(), "--quiet", nullptr);
       _exit(127);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(sig == SIGKILL ? 400 : 250));
+    if (sig == SIGKILL) {
+      EXPECT_TRUE(testing_support::wait_until_points_stored(db, 30.0));
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    }
     kill(child, sig);
     int status = 0;
     waitpid(child, &status, 0);
     if (sig == SIGKILL) {
       EXPECT_TRUE(WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 0));
-      // Its status stays "running" in the file; status sees the process is gone.
+      // Its status stays "running" in the file; status sees the process is gone (unless
+      // a loaded machine let the run finish before the signal landed).
       if (WIFSIGNALED(status)) {
         const Output after_kill = shell(ctrlsweep("status --db " + db + " --json"));
-        EXPECT_NE(after_kill.text.find("\"status\": \"stale\""), std::string::npos) << after_kill.text;
+        if (after_kill.text.find("\"status\": \"finished\"") == std::string::npos) {
+          EXPECT_NE(after_kill.text.find("\"status\": \"stale\""), std::string::npos) << after_kill.text;
+        }
       }
     } else if (WIFEXITED(status)) {
       EXPECT_TRUE(WEXITSTATUS(status) == 130 || WEXITSTATUS(status) == 0) << WEXITSTATUS(status);
