@@ -185,7 +185,8 @@ methods = ["none"]
 // Deviations read as numbers for people: an exact invariance is "0 (exact)", not 0.00e+00.
 TEST_F(ReportTest, ExactDeviationsReadAsExact) {
   const storage::Database db = storage::open_results_database_readonly(db_);
-  const Finding& theorem = finding(compute_findings(db), "Theorem 1");
+  const std::vector<Finding> all = compute_findings(db);  // finding() refers into it
+  const Finding& theorem = finding(all, "Theorem 1");
   EXPECT_EQ(theorem.evidence.find("e+00"), std::string::npos) << theorem.evidence;
 }
 
