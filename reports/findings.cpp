@@ -115,7 +115,8 @@ Finding cra_vs_cdm(const Database& db) {
       "AND status = 'ok' AND abs(tau - 1) < 1e-9 AND scaling = 'ratio' AND abs(k - 1) < 1e-12 GROUP BY 1, 2 ORDER BY 1, 2");
   std::map<int, std::map<std::string, std::pair<double, double>>> by_order;
   while (s.step()) by_order[static_cast<int>(s.column_int(0))][s.column_text(1)] = {value(s, 2), value(s, 3)};
-  std::vector<std::string> rows;
+  std::vector<std::vector<std::string>> table = {
+      {"order", "CRA overshoot (%)", "CDM overshoot (%)", "CRA settling time (s)", "CDM settling time (s)", "settles faster"}};
   int cra_faster = 0, compared = 0;
   double max_overshoot = 0.0;
   for (const auto& [order, designs] : by_order) {
@@ -125,16 +126,18 @@ Finding cra_vs_cdm(const Database& db) {
     ++compared;
     cra_faster += a.second < c.second;
     max_overshoot = std::max({max_overshoot, a.first, c.first});
-    rows.push_back(fmt::format("n = {}: OS {:.3g} % vs {:.3g} %, Ts {:.3g} s vs {:.3g} s", order, a.first, c.first,
-                               a.second, c.second));
+    table.push_back({std::to_string(order), fmt::format("{:.3g}", a.first), fmt::format("{:.3g}", c.first),
+                     fmt::format("{:.3g}", a.second), fmt::format("{:.3g}", c.second),
+                     a.second < c.second ? "CRA" : c.second < a.second ? "CDM" : "equal"});
   }
   if (compared == 0) {
     return not_tested(claim, "CRA and CDM designs of the same order (tau = 1, unscaled)", "cra_vs_cdm_orders.toml");
   }
   return {claim, "measured",
-          fmt::format("CRA settles faster at {}/{} orders; the largest overshoot of either is {:.3g} %. Per order "
-                      "(CRA vs CDM): {}.",
-                      cra_faster, compared, max_overshoot, fmt::join(rows, "; "))};
+          fmt::format("CRA settles faster at {}/{} orders; the largest overshoot of either is {:.3g} % (per order in "
+                      "the table).",
+                      cra_faster, compared, max_overshoot),
+          std::move(table)};
 }
 
 Finding pendubot_table(const Database& db) {

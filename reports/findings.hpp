@@ -17,6 +17,9 @@ struct Finding {
   std::string claim;     // what the paper (or spec) states
   std::string verdict;   // holds | fails | mixed | not tested
   std::string evidence;  // what the data says, with numbers
+  // Evidence that reads better as a table (e.g. one row per order): a header row, then
+  // the rows; empty when the sentence says it all.
+  std::vector<std::vector<std::string>> table = {};
 };
 
 std::vector<Finding> compute_findings(const storage::Database& db);

@@ -125,7 +125,7 @@ ReportSummary write_report(const ReportOptions& options) {
           "table{border-collapse:collapse;margin:1em 0;display:block;overflow-x:auto;max-width:100%}"
           "figure svg{max-width:100%;height:auto}td,th{border:1px solid #bbb;padding:4px 8px;text-align:left}"
           "figure{margin:1.5em 0}figcaption{font-size:90%;color:#444}.partial{color:#a00;font-weight:bold}"
-          ".verdict{font-weight:bold}.missing{color:#a00}</style></head><body>\n"
+          "table.evidence{margin:0.5em 0 0;font-size:90%}.verdict{font-weight:bold}.missing{color:#a00}</style></head><body>\n"
        << "<h1>ctrlsweep report</h1>\n<p>Database: <code>" << html_text(options.database) << "</code>, generated "
        << generated << ". " << sections.size() << " sweep(s), " << summary.figures << " figure(s)"
        << (summary.figures_missing ? fmt::format(", {} figure(s) not rendered", summary.figures_missing) : "")
@@ -137,9 +137,34 @@ ReportSummary write_report(const ReportOptions& options) {
     md << "| " << markdown_text(f.claim) << " | **" << markdown_text(f.verdict) << "** | " << markdown_text(f.evidence)
        << " |\n";
     html << "<tr><td>" << html_text(f.claim) << "</td><td class=\"verdict\">" << html_text(f.verdict) << "</td><td>"
-         << html_text(f.evidence) << "</td></tr>\n";
+         << html_text(f.evidence);
+    if (!f.table.empty()) {
+      html << "<table class=\"evidence\">";
+      for (std::size_t r = 0; r < f.table.size(); ++r) {
+        html << "<tr>";
+        for (const std::string& cell : f.table[r]) html << (r ? "<td>" : "<th>") << html_text(cell) << (r ? "</td>" : "</th>");
+        html << "</tr>";
+      }
+      html << "</table>";
+    }
+    html << "</td></tr>\n";
   }
   html << "</table>\n";
+  // Markdown has no table inside a table cell: a finding's own table follows the list.
+  for (const Finding& f : findings) {
+    if (f.table.empty()) continue;
+    md << "\n" << markdown_text(f.claim) << "\n\n";
+    for (std::size_t r = 0; r < f.table.size(); ++r) {
+      md << "|";
+      for (const std::string& cell : f.table[r]) md << " " << markdown_text(cell) << " |";
+      md << "\n";
+      if (r == 0) {
+        md << "|";
+        for (std::size_t c = 0; c < f.table[r].size(); ++c) md << " --- |";
+        md << "\n";
+      }
+    }
+  }
   md << "\n## Sweeps\n\n| sweep | scenario | status | stored | ok | failed | total |\n| --- | --- | --- | --- | --- | --- | --- |\n";
   html << "<h2>Sweeps</h2>\n<table><tr><th>sweep</th><th>scenario</th><th>status</th><th>ok</th><th>failed</th>"
           "<th>total</th></tr>\n";

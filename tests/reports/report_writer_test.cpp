@@ -109,6 +109,13 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
     EXPECT_EQ(finding(all, "CRA (alpha").verdict, "measured");
     EXPECT_NE(finding(all, "CRA (alpha").evidence.find("CRA settles faster at 7/8 orders"), std::string::npos)
         << finding(all, "CRA (alpha").evidence;
+    // Per order as a table: a header and one row per order, the last column agreeing
+    // with the sentence.
+    const auto& table = finding(all, "CRA (alpha").table;
+    ASSERT_EQ(table.size(), 9u);
+    EXPECT_EQ(table[0].front(), "order");
+    EXPECT_EQ(std::count_if(table.begin() + 1, table.end(), [](const auto& row) { return row.back() == "CRA"; }), 7);
+    for (std::size_t r = 1; r < table.size(); ++r) EXPECT_EQ(table[r].size(), table[0].size());
   }
   // Change the data: the sentences follow.
   const std::string copy = (dir_ / "edited.db").string();
@@ -201,6 +208,10 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
   const std::string html = read(s.html);
   const std::string md = read(s.markdown);
   EXPECT_NE(html.find("<h2 id=\"findings\">Findings</h2>"), std::string::npos);
+  // A tabular finding is a table in both: inside its cell in HTML, after the list in Markdown.
+  EXPECT_NE(html.find("<table class=\"evidence\"><tr><th>order</th><th>CRA overshoot (%)</th>"), std::string::npos);
+  EXPECT_NE(md.find("| order | CRA overshoot \\(%\\) | CDM overshoot \\(%\\) |"), std::string::npos);
+  EXPECT_NE(md.find("| --- | --- | --- | --- | --- | --- |\n| 3 |"), std::string::npos);
   EXPECT_NE(html.find("PARTIAL"), std::string::npos);  // pendubot-k-scaling: one shard of two
   EXPECT_NE(md.find("pendubot-k-scaling | pendubot | incomplete (partial) | 25 | 25 | 0 | 50"), std::string::npos);
   for (const char* stem : {"demo-didf-frequency-attenuation_db-vs-w_d", "pendubot-table1-trace-theta1-linearization_top",
