@@ -96,6 +96,16 @@ class Scenario {
     return {};
   }
 
+  // Whether a point whose method_parameter() is `method` reads `parameter` at all (the
+  // DIDF coefficients mean nothing to `none`, CRA's alpha nothing to CDM): a report's
+  // legends and series leave out what a method does not use. True for any name the
+  // scenario does not know.
+  virtual bool uses_parameter(std::string_view method, std::string_view parameter) const {
+    (void)method;
+    (void)parameter;
+    return true;
+  }
+
   virtual std::unique_ptr<ScenarioWorkspace> make_workspace() const = 0;
   virtual PointOutcome evaluate(const ParameterSet& values, ScenarioWorkspace& workspace,
                                 const EvaluateOptions& options) const = 0;

@@ -178,6 +178,17 @@ class TransientScenario final : public Scenario {
   std::string_view method_parameter() const override { return "design"; }
   const std::vector<ResultColumn>& result_columns() const override { return columns_; }
   void check(const ParameterSet& values) const override { (void)build_design(values); }
+  // As build_design reads them; order, scaling and k belong to every design.
+  bool uses_parameter(std::string_view design, std::string_view parameter) const override {
+    if (parameter == "alpha") return design == "cra";
+    if (parameter == "tau") return design == "cra" || design == "cdm";
+    if (parameter == "gamma") return design == "cdm";
+    if (parameter == "poles") return design == "dominant";
+    if (parameter == "base") return design == "scaled";
+    if (parameter == "den") return design == "scaled" || design == "poly";
+    if (parameter == "num") return design == "poly";
+    return true;
+  }
   std::unique_ptr<ScenarioWorkspace> make_workspace() const override {
     return std::make_unique<ScenarioWorkspace>();
   }

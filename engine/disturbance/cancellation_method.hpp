@@ -69,6 +69,10 @@ Method parse_method(std::string_view name);  // InputError naming the value othe
 std::string_view to_string(Method method);
 bool is_didf(Method method);
 bool is_adaptive(Method method);
+// Whether `method` reads the scenario parameter `parameter` (w0, the DIDF settings, the
+// adaptation gains); true for every parameter that is not one method's own (the
+// disturbance, the loop, the numerics).
+bool method_uses_parameter(Method method, std::string_view parameter);
 
 // Method parameters. NaN means "derive the default" as documented above.
 struct CancellationSettings {

@@ -78,6 +78,12 @@ class DisturbanceSweepScenario final : public Scenario {
                               "and fixed kp, kq to study the dither amplitude",
                               base.choice("design"))}};
   }
+  bool uses_parameter(std::string_view method, std::string_view parameter) const override {
+    for (const Method m : kAllMethods) {
+      if (to_string(m) == method) return method_uses_parameter(m, parameter);
+    }
+    return true;
+  }
   std::unique_ptr<ScenarioWorkspace> make_workspace() const override {
     return std::make_unique<SolverWorkspaceHolder>();
   }

@@ -140,5 +140,80 @@ TEST(DisturbanceScenario, UncompensatedResidualIsTheAnalyticBaseline) {
   EXPECT_NEAR(didf.real("kq"), -1.0, 1e-12);
 }
 
+// What uses_parameter says a method does not read changes none of its results (or is
+// refused as input): the reports leave such parameters out of that method's labels.
+TEST(Scenarios, AParameterAMethodDoesNotUseChangesNoResult) {
+  const auto metrics_of = [](const Scenario& scenario, const std::vector<std::pair<std::string, std::string>>& sets,
+                             bool& refused) {
+    std::vector<Cell> metrics;
+    refused = false;
+    try {
+      const ParameterSet values = scenario.schema().resolve(sets, std::string(scenario.name()));
+      scenario.check(values);
+      const auto workspace = scenario.make_workspace();
+      const PointOutcome out = scenario.evaluate(values, *workspace, EvaluateOptions{});
+      // The metric columns: those that do not echo a parameter.
+      for (std::size_t i = 0; i < out.cells.size(); ++i) {
+        if (scenario.schema().find(scenario.result_columns()[i].name) == nullptr) metrics.push_back(out.cells[i]);
+      }
+      metrics.emplace_back(out.status);
+    } catch (const InputError&) {
+      refused = true;
+    }
+    return metrics;
+  };
+  struct Case {
+    std::string scenario, method;
+    std::vector<std::pair<std::string, std::string>> base;
+    std::vector<std::pair<std::string, std::string>> changes;
+  };
+  const std::vector<std::pair<std::string, std::string>> disturbance_changes = {
+      {"w0", "90"},      {"design", "nyquist"}, {"l", "2"},         {"injection", "add"}, {"shifter", "derivative"},
+      {"rho", "20"},     {"theta2", "0.5"},     {"tau_a", "0.05"},  {"g", "100"},         {"lambda", "50"},
+      {"forgetting", "5"}, {"g1", "50"},        {"g2", "-5"},       {"a", "2"},           {"b", "3"}};
+  const std::vector<std::pair<std::string, std::string>> transient_changes = {
+      {"alpha", "2.2"}, {"tau", "2"}, {"gamma", "2.5,2,2"}, {"poles", "-1+1j,-1-1j,-5,-6"},
+      {"base", "ex1_4th"}, {"den", "1,4,6,4,1"}, {"num", "1"}};
+  std::vector<Case> cases;
+  for (const char* m : {"none", "didf", "didf_averaged", "afc_known", "afc_fixed", "adaptive_indirect", "adaptive_pll"}) {
+    cases.push_back({"didf_ex1", m, {{"method", m}, {"horizon", "0.3"}}, disturbance_changes});
+    cases.push_back({"didf_ex1", m, {{"method", m}, {"horizon", "0.3"}, {"design", "manual"}, {"kp", "-2"}, {"kq", "-1"}},
+                     {{"kp", "-3"}, {"kq", "-0.5"}}});
+  }
+  for (const char* d : {"cra", "cdm", "dominant", "scaled", "poly"}) {
+    std::vector<std::pair<std::string, std::string>> base = {{"design", d}};
+    if (std::string(d) == "scaled") base.emplace_back("base", "butterworth6");
+    if (std::string(d) == "poly") base.emplace_back("den", "1,3,3,1");
+    cases.push_back({"transient", d, base, transient_changes});
+  }
+  int unused = 0;
+  for (const Case& c : cases) {
+    const Scenario& scenario = find_scenario(c.scenario);
+    bool refused = false;
+    const std::vector<Cell> reference = metrics_of(scenario, c.base, refused);
+    ASSERT_FALSE(refused) << c.scenario << " " << c.method;
+    for (const auto& change : c.changes) {
+      if (scenario.uses_parameter(c.method, change.first)) continue;
+      ++unused;
+      std::vector<std::pair<std::string, std::string>> sets = c.base;
+      sets.push_back(change);
+      const std::vector<Cell> changed = metrics_of(scenario, sets, refused);
+      if (!refused) {
+        EXPECT_EQ(changed, reference) << c.scenario << " " << c.method << ": " << change.first;
+      }
+    }
+  }
+  EXPECT_GT(unused, 60);
+  // And what a method reads does change something: rho for the dithered DIDF, alpha for CRA.
+  bool refused = false;
+  EXPECT_NE(metrics_of(find_scenario("didf_ex1"), {{"method", "didf"}, {"horizon", "0.3"}}, refused),
+            metrics_of(find_scenario("didf_ex1"), {{"method", "didf"}, {"horizon", "0.3"}, {"rho", "20"}}, refused));
+  EXPECT_NE(metrics_of(find_scenario("transient"), {{"design", "cra"}}, refused),
+            metrics_of(find_scenario("transient"), {{"design", "cra"}, {"alpha", "2.2"}}, refused));
+  EXPECT_TRUE(find_scenario("transient").uses_parameter("cra", "alpha"));
+  EXPECT_FALSE(find_scenario("didf_ex1").uses_parameter("none", "kp"));
+  EXPECT_TRUE(find_scenario("didf_ex1").uses_parameter("none", "w_d"));
+}
+
 }  // namespace
 }  // namespace ctrlsweep
