@@ -7,6 +7,7 @@ add_library(ctrlsweep_reports
   report_folder.cpp
   gnuplot_figure.cpp
   report_data.cpp
+  series_filter.cpp
   sweep_figures.cpp
   design_figures.cpp
   paper_references.cpp

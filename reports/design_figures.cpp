@@ -5,6 +5,7 @@
 #include <complex>
 #include <map>
 #include <numbers>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -14,6 +15,7 @@
 #include "engine/number_list.hpp"
 #include "engine/polynomial.hpp"
 #include "reports/text_encoding.hpp"
+#include "storage/schema.hpp"
 
 namespace ctrlsweep::reports {
 namespace {
@@ -160,50 +162,65 @@ std::vector<GnuplotFigure> didf_locus(const storage::Database& db, const SweepIn
   return figures;
 }
 
-// Pole map, |G(jw)| and coefficient diagram of the stored polynomials (at most kMaxCurves).
-std::vector<GnuplotFigure> polynomial_figures(const storage::Database& db, const SweepInfo& sweep) {
-  const std::string label_sql =
-      sweep.family == "pendubot"
-          ? "linearization || ' ' || design"
-          // What tells the polynomials apart: the base only when there is one, k only when scaled.
-          : "design || CASE WHEN base <> 'none' THEN ' ' || base ELSE '' END || ' n=' || \"order\" || "
-            "CASE WHEN abs(k - 1) > 1e-12 THEN ' k=' || round(k, 3) ELSE '' END";
-  storage::Statement s = db.prepare(fmt::format(
-      "SELECT {}, polynomial FROM {} WHERE sweep = ? AND polynomial IS NOT NULL AND status = 'ok' GROUP BY polynomial "
-      "ORDER BY min(point_index)",
-      label_sql, sweep.view));
-  s.bind(1, sweep.name);
-  std::vector<std::pair<std::string, std::string>> all;
-  while (s.step()) all.emplace_back(s.column_text(0), s.column_text(1));
-  // At most kMaxCurves, evenly spread over the sweep (first and last included).
+// Pole map, Bode magnitude and phase, and coefficient diagram of one family of stored
+// polynomials (label, polynomial; at most kMaxCurves, evenly spread over it). `suffix`
+// names the family's figures apart ("-base_butterworth6"), `family` titles them.
+std::vector<GnuplotFigure> polynomial_family_figures(const SweepInfo& sweep,
+                                                     const std::vector<std::pair<std::string, std::string>>& all,
+                                                     const std::string& suffix, const std::string& family) {
   std::vector<std::pair<std::string, Polynomial>> polys;
   const std::size_t n = all.size(), shown_count = std::min(n, kMaxCurves);
   for (std::size_t i = 0; i < shown_count; ++i) {
     const std::size_t at = shown_count == 1 ? 0 : i * (n - 1) / (shown_count - 1);
     polys.emplace_back(all[at].first, Polynomial::from_highest_first(parse_number_list(all[at].second, "polynomial")));
   }
+  // Words every label shares ("scaled butterworth6 n=6" in one base's family) say nothing
+  // the title does not: the legend keeps what differs ("k=1.5").
+  if (polys.size() > 1) {
+    const auto words = [](const std::string& label) {
+      std::vector<std::string> w;
+      for (std::size_t start = 0; start < label.size();) {
+        const std::size_t end = std::min(label.find(' ', start), label.size());
+        if (end > start) w.push_back(label.substr(start, end - start));
+        start = end + 1;
+      }
+      return w;
+    };
+    std::vector<std::string> common = words(polys.front().first);
+    for (const auto& [label, p] : polys) {
+      const std::vector<std::string> w = words(label);
+      std::erase_if(common, [&](const std::string& c) { return std::find(w.begin(), w.end(), c) == w.end(); });
+    }
+    for (auto& [label, p] : polys) {
+      std::string kept;
+      for (const std::string& w : words(label)) {
+        if (std::find(common.begin(), common.end(), w) == common.end()) kept += (kept.empty() ? "" : " ") + w;
+      }
+      if (!kept.empty()) label = kept;
+    }
+  }
   std::vector<GnuplotFigure> figures;
   if (polys.empty()) return figures;
   GnuplotFigure poles, freq, cdm;
-  poles.name = figure_stem(sweep.name, "pole-map");
-  poles.title = fmt::format("{}: closed-loop poles", sweep.name);
+  poles.name = figure_stem(sweep.name, "pole-map" + suffix);
+  poles.title = fmt::format("{}: closed-loop poles{}", sweep.name, family);
   poles.xlabel = "Re s";
   poles.ylabel = "Im s";
   poles.equal_axes = true;
   poles.extra = {"set xzeroaxis lt -1", "set yzeroaxis lt -1 lw 1.5"};
-  freq.name = figure_stem(sweep.name, "frequency-response");
-  freq.title = fmt::format("{}: Bode magnitude of G = a_0 / P(s)", sweep.name);
+  freq.name = figure_stem(sweep.name, "frequency-response" + suffix);
+  freq.title = fmt::format("{}: Bode magnitude of G = a_0 / P(s){}", sweep.name, family);
   freq.xlabel = "w (rad/s)";
   freq.ylabel = "|G(jw)| (dB)";
   freq.log_x = true;
   GnuplotFigure phase;
-  phase.name = figure_stem(sweep.name, "frequency-response-phase");
-  phase.title = fmt::format("{}: Bode phase of G = a_0 / P(s)", sweep.name);
+  phase.name = figure_stem(sweep.name, "frequency-response-phase" + suffix);
+  phase.title = fmt::format("{}: Bode phase of G = a_0 / P(s){}", sweep.name, family);
   phase.xlabel = "w (rad/s)";
   phase.ylabel = "arg G(jw) (deg)";
   phase.log_x = true;
-  cdm.name = figure_stem(sweep.name, "coefficient-diagram");
-  cdm.title = fmt::format("{}: coefficient diagram", sweep.name);
+  cdm.name = figure_stem(sweep.name, "coefficient-diagram" + suffix);
+  cdm.title = fmt::format("{}: coefficient diagram{}", sweep.name, family);
   cdm.xlabel = "i (power of s)";
   cdm.ylabel = "log10 a_i";
   cdm.extra = {"set xtics 1"};
@@ -257,13 +274,16 @@ std::vector<GnuplotFigure> polynomial_figures(const storage::Database& db, const
       std::count_if(magnitudes.begin(), magnitudes.end(), [&](double m) { return m > 1.2 * reach; }));
   if (reach > 0.0) {
     for (const double zeta : {0.2, 0.4, 0.6, 0.8}) {
-      const double x = -zeta * reach, y = std::sqrt(1.0 - zeta * zeta) * reach;
+      // To the edge of the view ([-1.2, 0.2] x [-0.7, 0.7] reach): arrows are not clipped.
+      const double s_zeta = std::sqrt(1.0 - zeta * zeta), length = reach * std::min(1.2 / zeta, 0.7 / s_zeta);
+      const double x = -zeta * length, y = s_zeta * length;
       for (const double side : {1.0, -1.0}) {
         poles.extra.push_back(fmt::format("set arrow from 0,0 to {:.10g},{:.10g} nohead back lc rgb '#bbbbbb' dt 3", x,
                                           side * y));
       }
       poles.extra.push_back(fmt::format("set label {} at {:.10g},{:.10g} font ',8' tc rgb '#888888' back",
-                                        gnuplot_string(fmt::format("zeta={:.1f}", zeta)), 0.6 * x, 0.6 * y));
+                                        gnuplot_string(fmt::format("zeta={:.1f}", zeta)), -0.6 * zeta * reach,
+                                        0.6 * s_zeta * reach));
     }
     const double step = std::pow(10.0, std::floor(std::log10(reach)));
     for (double wn = step; wn <= reach * 1.0001; wn += step) {
@@ -273,7 +293,7 @@ std::vector<GnuplotFigure> polynomial_figures(const storage::Database& db, const
     poles.extra.push_back(fmt::format("set xrange [{:.10g}:{:.10g}]", -1.2 * reach, 0.2 * reach));
     poles.extra.push_back(fmt::format("set yrange [{:.10g}:{:.10g}]", -0.7 * reach, 0.7 * reach));
   }
-  const std::string shown = fmt::format("{} of the sweep's {} distinct stable polynomial(s)", polys.size(), n);
+  const std::string shown = fmt::format("{} of {} distinct stable polynomial(s){}", polys.size(), n, family.empty() ? " of the sweep" : " of this base");
   poles.caption = "Roots of the stored closed-loop polynomials (" + shown + "), equal axes, with rays of constant "
                   "damping ratio zeta and arcs of constant natural frequency" +
                   (beyond > 0 ? fmt::format("; {} pole(s) beyond |s| = {:.3g} lie outside the view", beyond, 1.2 * reach)
@@ -287,11 +307,52 @@ std::vector<GnuplotFigure> polynomial_figures(const storage::Database& db, const
   return figures;
 }
 
+// The polynomial figures of a sweep: one set per base polynomial when a transient sweep
+// scales several (the CRA paper's examples are unrelated polynomials whose poles lie
+// decades apart; drawn together, one flattens the others), else one set.
+std::vector<GnuplotFigure> polynomial_figures(const storage::Database& db, const SweepInfo& sweep,
+                                               const SeriesFilter& filter) {
+  const std::string label_sql =
+      sweep.family == "pendubot"
+          ? "linearization || ' ' || design"
+          // What tells the polynomials apart: the base only when there is one, k only when scaled.
+          : "design || CASE WHEN base <> 'none' THEN ' ' || base ELSE '' END || ' n=' || \"order\" || "
+            "CASE WHEN abs(k - 1) > 1e-12 OR design = 'scaled' THEN ' k=' || round(k, 3) ELSE '' END";
+  const std::string base_sql = sweep.family == "transient" ? "base" : "'none'";
+  storage::Statement s = db.prepare(fmt::format(
+      "SELECT {}, polynomial, {}, params FROM {} AS r WHERE {} AND polynomial IS NOT NULL AND status = 'ok' "
+      "ORDER BY r.row_id",
+      label_sql, base_sql, storage::results_table(parse_family(sweep.family)), storage::sweep_rows(sweep.id, "r")));
+  // Each distinct polynomial once, at its first point the filter keeps.
+  std::map<std::string, std::vector<std::pair<std::string, std::string>>> by_base;
+  std::vector<std::pair<std::string, std::string>> all;
+  std::set<std::string> seen;
+  while (s.step()) {
+    if (!filter.empty() && !filter.keeps(nlohmann::json::parse(s.column_text(3)))) continue;
+    if (!seen.insert(s.column_text(1)).second) continue;
+    all.emplace_back(s.column_text(0), s.column_text(1));
+    by_base[s.column_text(2)].push_back(all.back());
+  }
+  std::vector<GnuplotFigure> figures;
+  if (all.empty()) return figures;
+  constexpr std::size_t kMaxBaseFamilies = 8;
+  if (by_base.size() < 2 || by_base.size() > kMaxBaseFamilies || by_base.count("none")) {
+    return polynomial_family_figures(sweep, all, "", "");
+  }
+  for (const auto& [base, members] : by_base) {
+    for (auto& f : polynomial_family_figures(sweep, members, "-base_" + file_stem(base), " (base " + base + ")")) {
+      figures.push_back(std::move(f));
+    }
+  }
+  return figures;
+}
+
 }  // namespace
 
-std::vector<GnuplotFigure> design_figures(const storage::Database& db, const SweepInfo& sweep) {
+std::vector<GnuplotFigure> design_figures(const storage::Database& db, const SweepInfo& sweep,
+                                          const SeriesFilter& filter) {
   if (sweep.family == "disturbance") return didf_locus(db, sweep);
-  return polynomial_figures(db, sweep);
+  return polynomial_figures(db, sweep, filter);
 }
 
 }  // namespace ctrlsweep::reports

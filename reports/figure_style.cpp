@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include <fmt/format.h>
+
 #include "engine/scenario.hpp"
 
 namespace ctrlsweep::reports {
@@ -24,7 +26,117 @@ bool number_at(std::string_view text, std::size_t i, double& value, std::size_t&
 }  // namespace
 
 std::string series_colour(std::size_t index) { return kSeriesColours[index % kSeriesColourCount]; }
-int series_dash(std::size_t index) { return static_cast<int>(index / kSeriesColourCount % 5) + 1; }
+
+std::string series_dash(std::size_t index) {
+  static constexpr const char* kDashes[kDashCount] = {"1", "2", "3", "4", "5", "(16,6)", "(2,6)", "(12,4,2,4,2,4)"};
+  return kDashes[index / kSeriesColourCount % kDashCount];
+}
+
+int style_index(std::size_t colour, std::size_t dash) {
+  return static_cast<int>(dash % kDashCount * kSeriesColourCount + colour % kSeriesColourCount);
+}
+
+std::string ramp_colour(double t) {
+  // Viridis control points at 0, 0.25, 0.5, 0.75 (its yellow at 1 left out).
+  static constexpr double kStops[4][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}};
+  const double x = std::clamp(t, 0.0, 1.0) * 3.0;
+  const auto i = static_cast<std::size_t>(std::min(x, 2.999));
+  const double u = x - static_cast<double>(i);
+  int rgb[3];
+  for (int c = 0; c < 3; ++c) rgb[c] = static_cast<int>(std::lround(kStops[i][c] + u * (kStops[i + 1][c] - kStops[i][c])));
+  return fmt::format("#{:02X}{:02X}{:02X}", rgb[0], rgb[1], rgb[2]);
+}
+
+int series_point_type(std::size_t index) {
+  // gnuplot: 7 filled circle, 4 open square, 9 filled triangle, 12 open diamond,
+  // 5 filled square, 8 open triangle, 13 filled diamond, 6 open circle.
+  static constexpr int kTypes[] = {7, 4, 9, 12, 5, 8, 13, 6};
+  return kTypes[index % std::size(kTypes)];
+}
+
+double point_size(int point_type) {
+  const bool open = point_type == 4 || point_type == 6 || point_type == 8 || point_type == 12;
+  return open ? 1.0 : 0.6;
+}
+
+bool apply_factored_style(GnuplotFigure& figure, const std::vector<std::pair<std::string, std::string>>& factors) {
+  std::vector<std::string> firsts, seconds;
+  std::size_t factored = 0;
+  for (std::size_t i = 0; i < figure.series.size(); ++i) {
+    if (figure.series[i].always_in_legend) continue;
+    if (factored >= factors.size()) return false;
+    firsts.push_back(factors[factored].first);
+    seconds.push_back(factors[factored].second);
+    ++factored;
+  }
+  if (factored != factors.size()) return false;
+  const auto distinct = [](std::vector<std::string> v) {
+    std::sort(v.begin(), v.end(), [](const std::string& a, const std::string& b) { return natural_less(a, b); });
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    return v;
+  };
+  const std::vector<std::string> dash_values = distinct(firsts), colour_values = distinct(seconds);
+  // Many values of one numeric key ("l=0.1" ... "l=10"): a ramp in their order.
+  const auto one_numeric_key = [&] {
+    const std::size_t eq = colour_values.back().find('=');
+    if (eq == std::string::npos) return false;
+    const std::string key = colour_values.back().substr(0, eq + 1);
+    return std::all_of(colour_values.begin(), colour_values.end(), [&](const std::string& v) {
+      if (v.empty()) return true;  // a method that reads none of the axes: black
+      char* end = nullptr;
+      const std::string number = v.substr(std::min(v.size(), key.size()));
+      (void)std::strtod(number.c_str(), &end);
+      return v.rfind(key, 0) == 0 && !number.empty() && end == number.c_str() + number.size();
+    });
+  };
+  const bool ramp = colour_values.size() > kSeriesColourCount && one_numeric_key();
+  if (dash_values.size() < 2 || colour_values.size() < 2 || dash_values.size() > kDashCount ||
+      (colour_values.size() > kSeriesColourCount && !ramp)) {
+    return false;
+  }
+  const std::size_t first_value = colour_values.front().empty() ? 1 : 0;  // "" sorts first
+  const auto ramp_at = [&](std::size_t c) {
+    if (c < first_value) return std::string("#000000");
+    return ramp_colour(static_cast<double>(c - first_value) /
+                       static_cast<double>(std::max<std::size_t>(1, colour_values.size() - 1 - first_value)));
+  };
+  const auto position = [](const std::vector<std::string>& values, const std::string& v) {
+    return static_cast<std::size_t>(std::find(values.begin(), values.end(), v) - values.begin());
+  };
+  bool markers = false;
+  std::size_t k = 0;
+  for (Series& s : figure.series) {
+    if (s.always_in_legend) continue;
+    const std::size_t dash = position(dash_values, firsts[k]), colour = position(colour_values, seconds[k]);
+    s.style_index = style_index(ramp ? 0 : colour, dash);
+    s.colour = ramp ? ramp_at(colour) : "";
+    s.point_type = series_point_type(dash);
+    markers |= s.style != "lines";
+    ++k;
+  }
+  figure.legend.clear();
+  // A first value whose series have no second one (a method reading none of those axes)
+  // shows its own colour; the others a neutral grey, their colours being the second factor's.
+  const std::size_t no_second = position(colour_values, "");
+  for (std::size_t d = 0; d < dash_values.size(); ++d) {
+    bool only_unlabelled = no_second < colour_values.size();
+    for (std::size_t i = 0; i < firsts.size(); ++i) {
+      if (firsts[i] == dash_values[d] && !seconds[i].empty()) only_unlabelled = false;
+    }
+    const std::string own = ramp ? ramp_at(no_second) : series_colour(no_second);
+    figure.legend.push_back({dash_values[d], only_unlabelled ? own : "#555555",
+                             series_dash(static_cast<std::size_t>(style_index(0, d))), markers ? series_point_type(d) : 0});
+  }
+  // A ramp's legend samples it: six values, first and last included.
+  const std::size_t samples = ramp ? 6 : colour_values.size();
+  for (std::size_t sample = 0; sample < samples; ++sample) {
+    const std::size_t c =
+        ramp ? first_value + sample * (colour_values.size() - 1 - first_value) / (samples - 1) : sample;
+    if (colour_values[c].empty()) continue;
+    figure.legend.push_back({colour_values[c], ramp ? ramp_at(c) : series_colour(c), "1", 0});
+  }
+  return true;
+}
 
 bool natural_less(std::string_view a, std::string_view b) {
   std::size_t i = 0, j = 0;
@@ -52,6 +164,19 @@ std::string axis_label(std::string_view scenario, std::string_view key) {
     }
   }
   return std::string(key);
+}
+
+std::vector<std::string> keys_used_by(std::string_view scenario, std::string_view method,
+                                      const std::vector<std::string>& keys) {
+  for (const auto& s : scenario_registry()) {
+    if (s->name() != scenario) continue;
+    std::vector<std::string> used;
+    for (const std::string& key : keys) {
+      if (s->uses_parameter(method, key)) used.push_back(key);
+    }
+    return used;
+  }
+  return keys;
 }
 
 std::string signal_label(std::string_view family, std::string_view signal) {

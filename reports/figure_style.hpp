@@ -14,6 +14,8 @@
 #include <string_view>
 #include <vector>
 
+#include "reports/gnuplot_figure.hpp"
+
 namespace ctrlsweep::reports {
 
 inline constexpr std::size_t kMaxLegendEntries = 10;
@@ -25,9 +27,37 @@ inline constexpr const char* kSeriesColours[] = {"#0072B2", "#D55E00", "#009E73"
                                                  "#E69F00", "#56B4E9", "#000000"};
 inline constexpr std::size_t kSeriesColourCount = std::size(kSeriesColours);
 
-// The colour and gnuplot dash type (1 solid, 2.. dashed) of series `index`.
+// Dash patterns: solid, gnuplot's four predefined ones, then three of our own. The colour
+// cycles fastest, so the styles of indices below kSeriesColourCount * kDashCount differ.
+inline constexpr std::size_t kDashCount = 8;
+
+// The colour and gnuplot dash type ("1" solid, "2".."5", or a pattern "(a,b,...)") of
+// series `index`.
 std::string series_colour(std::size_t index);
-int series_dash(std::size_t index);
+std::string series_dash(std::size_t index);
+// The style index of colour `colour` with dash `dash`: series_colour(style_index(c, d))
+// is colour c and series_dash(...) dash d, for c < kSeriesColourCount, d < kDashCount.
+int style_index(std::size_t colour, std::size_t dash);
+// A sequential colour at position 0 <= t <= 1 (viridis, its light yellow end left out so
+// every colour reads on white): for a family over an ordered parameter.
+std::string ramp_colour(double t);
+
+// Markers for series told apart by their points (one per method): filled circle, open
+// square, filled triangle, open diamond, ...; the open ones larger, so that a series
+// drawn over another one leaves it visible.
+int series_point_type(std::size_t index);
+double point_size(int point_type);
+
+// Styles series that differ in two factors, e.g. the method and a grid value: dash and
+// marker per value of the first, colour per value of the second, and a legend naming
+// each value once (so 4 x 6 series need 10 entries, not 24). `factors[i]` is series i's
+// (first, second) value; "" as a second value means none (the method uses none of those
+// parameters) and gets no colour entry. Series marked always_in_legend keep their own
+// entry and need no factors. Returns false and changes nothing when either factor has a
+// single value or more values than there are dashes, or more second values than colours
+// and they are not numbers of one key (then a sequential ramp, ramp_colour, colours them
+// in order and the legend samples it: first, last and evenly between).
+bool apply_factored_style(GnuplotFigure& figure, const std::vector<std::pair<std::string, std::string>>& factors);
 
 // a < b with runs of digits (a decimal number, with sign and exponent) compared by value.
 bool natural_less(std::string_view a, std::string_view b);
@@ -35,6 +65,12 @@ bool natural_less(std::string_view a, std::string_view b);
 // "w_d (rad/s)" from the scenario's schema; the key alone when it has no unit or the
 // scenario is unknown.
 std::string axis_label(std::string_view scenario, std::string_view key);
+// The keys (in order) that points of `method` read: the DIDF coefficients are left out
+// of `none`'s labels, CRA's alpha out of CDM's (Scenario::uses_parameter). All of them
+// when the scenario is unknown.
+std::vector<std::string> keys_used_by(std::string_view scenario, std::string_view method,
+                                      const std::vector<std::string>& keys);
+
 // A trace signal with its unit: "theta1 (rad)", "u (N m)", "w_hat (rad/s)", "y".
 std::string signal_label(std::string_view family, std::string_view signal);
 

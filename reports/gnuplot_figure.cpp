@@ -5,11 +5,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <ostream>
 
 #include <fmt/format.h>
 
@@ -52,6 +54,83 @@ std::string number(double x) {
   return fmt::format("{:.10g}", x);
 }
 
+// One plot command with its settings: title, labels, key, scales, the extra commands,
+// then each series (data blocks from `first_block` on) in its colour and dash
+// (figure_style.hpp); beyond the legend's capacity the rest are drawn untitled and
+// summarised in one entry, or the figure's own legend is listed instead.
+void write_plot(std::ostream& g, const GnuplotFigure& f, const std::string& data, std::size_t first_block) {
+  g << "set title " << gnuplot_string(f.title) << " noenhanced\n";
+  g << "set xlabel " << gnuplot_string(f.xlabel) << " noenhanced\nset ylabel " << gnuplot_string(f.ylabel) << " noenhanced\n";
+  // Beside the plot, unless the titles are long enough to take more than half the width
+  // there (gnuplot reserves ~8.4 px a character at 12 pt): then below, as for equal axes.
+  std::size_t longest = 0;
+  for (const Series& s : f.series) {
+    if (f.legend.empty() || s.always_in_legend) longest = std::max(longest, legend_title(s.title).size());
+  }
+  for (const LegendEntry& e : f.legend) longest = std::max(longest, legend_title(e.title).size());
+  constexpr std::size_t kMaxTitleBeside = 28;
+  g << (f.equal_axes ? "set key below horizontal Left reverse noenhanced samplen 3 maxcols 3\n"
+        : longest > kMaxTitleBeside ? "set key below horizontal Left reverse noenhanced samplen 3 maxcols 2\n"
+                                    : "set key outside right top vertical Left reverse noenhanced samplen 3\n");
+  if (f.log_x) g << "set logscale x\n";
+  if (f.log_y) g << "set logscale y\n";
+  if (f.equal_axes) g << "set size ratio -1\n";
+  for (const auto& e : f.extra) g << e << "\n";
+  bool image = false;
+  for (const auto& s : f.series) image |= s.style == "image" || s.style == "cells";
+  // A perceptual palette (viridis' control points), its label clear of the tick labels.
+  if (image) {
+    g << "set cblabel " << gnuplot_string(f.zlabel) << " noenhanced offset char 1.5,0\n"
+      << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n";
+  }
+  std::size_t titled = 0, always = 0;
+  for (const auto& s : f.series) {
+    titled += s.style != "image" && s.style != "cells";
+    always += s.style != "image" && s.style != "cells" && s.always_in_legend;
+  }
+  const bool own_legend = !f.legend.empty();
+  const bool capped = !own_legend && titled > kMaxLegendEntries;
+  const std::size_t room = kMaxLegendEntries - 1 > always ? kMaxLegendEntries - 1 - always : 0;
+  std::size_t listed = 0;
+  g << "plot ";
+  std::size_t line = 0;
+  for (std::size_t s = 0; s < f.series.size(); ++s) {
+    const Series& series = f.series[s];
+    g << (s ? ", \\\n     " : "") << data << " index " << first_block + s;
+    if (series.style == "image") {
+      g << " using 1:2:3 with image title " << gnuplot_string(series.title);
+      continue;
+    }
+    if (series.style == "cells") {  // x y z x_lo x_hi y_lo y_hi: one filled box per grid point
+      g << " using 1:2:4:5:6:7:3 with boxxyerror fs solid 1.0 noborder lc palette notitle";
+      continue;
+    }
+    const std::size_t k = series.style_index >= 0 ? static_cast<std::size_t>(series.style_index) : line;
+    g << " using 1:2 with " << series.style << " lc rgb '" << (series.colour.empty() ? series_colour(k) : series.colour)
+      << "' dt " << series_dash(k);
+    if (series.style != "lines") g << " pt " << series.point_type << " ps " << point_size(series.point_type);
+    g << " lw 1.5 ";
+    if ((own_legend || capped) && !series.always_in_legend && (own_legend || listed >= room)) {
+      g << "notitle";
+    } else {
+      g << "title " << gnuplot_string(legend_title(series.title));
+      listed += !series.always_in_legend;
+    }
+    ++line;
+  }
+  for (const LegendEntry& e : f.legend) {
+    g << ", \\\n     keyentry with " << (e.point_type ? "linespoints" : "lines") << " lc rgb '" << e.colour << "' dt "
+      << e.dash;
+    if (e.point_type) g << " pt " << e.point_type << " ps " << point_size(e.point_type);
+    g << " lw 1.5 title " << gnuplot_string(legend_title(e.title));
+  }
+  if (capped) {
+    g << ", \\\n     keyentry with lines lc rgb 'white' title "
+      << gnuplot_string(fmt::format("+ {} more series (in the .dat)", titled - always - listed));
+  }
+  g << "\n";
+}
+
 }  // namespace
 
 std::string file_stem(std::string_view text) {
@@ -92,21 +171,42 @@ RenderedFigure render(const GnuplotFigure& f, const std::string& directory, cons
   RenderedFigure out{f.name, "", "", f.caption, f.title};
   const fs::path dat = fs::path(directory) / (f.name + ".dat");
   const fs::path gp = fs::path(directory) / (f.name + ".gp");
+  // A figure of small multiples plots its panels in turn; every panel's series are
+  // blocks of the one .dat, in order.
+  std::vector<const GnuplotFigure*> plots;
+  if (f.panels.empty()) {
+    plots.push_back(&f);
+  } else {
+    for (const GnuplotFigure& panel : f.panels) plots.push_back(&panel);
+  }
+  // Small multiples: two panels a row, 300 px each, under the title and the figure's
+  // legend (three entries a row, a band of its own).
+  const std::size_t columns = std::min<std::size_t>(2, plots.size()), rows = (plots.size() + columns - 1) / columns;
+  const std::size_t legend_rows = f.panels.empty() ? 0 : (f.legend.size() + 2) / 3;
+  const double height = 75.0 + 300.0 * static_cast<double>(rows) + 20.0 * static_cast<double>(legend_rows);
+  std::vector<GnuplotFigure> panels = f.panels;
+  if (!panels.empty()) {
+    for (GnuplotFigure& p : panels) p.extra.push_back("unset key");
+    plots.clear();
+    for (const GnuplotFigure& p : panels) plots.push_back(&p);
+  }
   {
     OutputFile file(dat);
     std::ostream& d = file.stream();
-    for (std::size_t s = 0; s < f.series.size(); ++s) {
-      d << "# " << printable_text(f.series[s].title) << "\n";
-      double previous_x = NAN;
-      for (const auto& row : f.series[s].rows) {
-        // An image block needs a blank line between scan lines (each new x).
-        if (f.series[s].style == "image" && !std::isnan(previous_x) && row[0] != previous_x) d << "\n";
-        previous_x = row[0];
-        for (std::size_t c = 0; c < row.size(); ++c) d << (c ? " " : "") << number(row[c]);
-        d << "\n";
+    for (const GnuplotFigure* plot : plots) {
+      for (const Series& series : plot->series) {
+        d << "# " << printable_text(series.title) << "\n";
+        double previous_x = NAN;
+        for (const auto& row : series.rows) {
+          // An image block needs a blank line between scan lines (each new x).
+          if (series.style == "image" && !std::isnan(previous_x) && row[0] != previous_x) d << "\n";
+          previous_x = row[0];
+          for (std::size_t c = 0; c < row.size(); ++c) d << (c ? " " : "") << number(row[c]);
+          d << "\n";
+        }
+        if (series.rows.empty()) d << "NaN NaN\n";  // gnuplot needs one row per block
+        d << "\n\n";
       }
-      if (f.series[s].rows.empty()) d << "NaN NaN\n";  // gnuplot needs one row per block
-      d << "\n\n";
     }
     file.commit();
   }
@@ -116,66 +216,40 @@ RenderedFigure render(const GnuplotFigure& f, const std::string& directory, cons
     g << "# " << printable_text(f.title) << "\n# Data: " << dat.filename().string() << " (one block per series, in plot order)\n";
     // Wide enough that the plot keeps most of the width beside an outside legend; an
     // equal-axes figure (s-plane, Nyquist) is square with its legend below.
-    g << "set terminal svg size " << (f.equal_axes ? "680,640" : "860,480")
+    g << "set terminal svg size "
+      << (f.panels.empty() ? (f.equal_axes ? "680,640" : "860,480") : fmt::format("860,{:.0f}", height))
       << " dynamic enhanced font 'Helvetica,12' background rgb 'white'\n";
     g << "set output " << gnuplot_string(f.name + ".svg") << "\n";
-    g << "set title " << gnuplot_string(f.title) << " noenhanced\n";
-    g << "set xlabel " << gnuplot_string(f.xlabel) << " noenhanced\nset ylabel " << gnuplot_string(f.ylabel) << " noenhanced\n";
-    g << "set grid lc rgb '#dddddd'\n"
-      << (f.equal_axes ? "set key below horizontal Left reverse noenhanced samplen 3 maxcols 3\n"
-                       : "set key outside right top vertical Left reverse noenhanced samplen 3\n");
-    if (f.log_x) g << "set logscale x\n";
-    if (f.log_y) g << "set logscale y\n";
-    if (f.equal_axes) g << "set size ratio -1\n";
-    for (const auto& e : f.extra) g << e << "\n";
-    const std::string data = gnuplot_string(dat.filename().string());
-    bool image = false;
-    for (const auto& s : f.series) image |= s.style == "image" || s.style == "cells";
-    // A perceptual palette (viridis' control points), its label clear of the tick labels.
-    if (image) {
-      g << "set cblabel " << gnuplot_string(f.zlabel) << " noenhanced offset char 1.5,0\n"
-        << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n";
+    g << "set grid lc rgb '#dddddd'\n";
+    if (!f.panels.empty()) {
+      // Margins in screen fractions: room for the tick and axis labels, and at the top for
+      // the title and the legend; spacing for each panel's title and x label.
+      g << fmt::format("set multiplot layout {},{} title {} noenhanced margins 0.08,0.97,{:.4f},{:.4f} spacing 0.1,{:.4f}\n",
+                       rows, columns, gnuplot_string(f.title), 50.0 / height,
+                       1.0 - (65.0 + 20.0 * static_cast<double>(legend_rows)) / height, 95.0 / height);
     }
-    // Colour and dash per series (figure_style.hpp); beyond the legend's capacity the
-    // rest are drawn untitled and summarised in one entry.
-    std::size_t titled = 0, always = 0;
-    for (const auto& s : f.series) {
-      titled += s.style != "image" && s.style != "cells";
-      always += s.style != "image" && s.style != "cells" && s.always_in_legend;
-    }
-    const bool capped = titled > kMaxLegendEntries;
-    const std::size_t room = kMaxLegendEntries - 1 > always ? kMaxLegendEntries - 1 - always : 0;
-    std::size_t listed = 0;
-    g << "plot ";
-    std::size_t line = 0;
-    for (std::size_t s = 0; s < f.series.size(); ++s) {
-      const Series& series = f.series[s];
-      g << (s ? ", \\\n     " : "") << data << " index " << s;
-      if (series.style == "image") {
-        g << " using 1:2:3 with image title " << gnuplot_string(series.title);
-        continue;
+    std::size_t first_block = 0;
+    for (const GnuplotFigure* plot : plots) {
+      if (!f.panels.empty()) {  // what one panel set must not carry into the next
+        g << "unset label\nunset arrow\nunset object\nunset logscale\nset autoscale\n";
       }
-      if (series.style == "cells") {  // x y z x_lo x_hi y_lo y_hi: one filled box per grid point
-        g << " using 1:2:4:5:6:7:3 with boxxyerror fs solid 1.0 noborder lc palette notitle";
-        continue;
-      }
-      const std::size_t k = series.style_index >= 0 ? static_cast<std::size_t>(series.style_index) : line;
-      g << " using 1:2 with " << series.style << " lc rgb '" << series_colour(k) << "' dt " << series_dash(k);
-      if (series.style != "lines") g << " pt " << series.point_type << " ps 0.6";
-      g << " lw 1.5 ";
-      if (capped && !series.always_in_legend && listed >= room) {
-        g << "notitle";
-      } else {
-        g << "title " << gnuplot_string(legend_title(series.title));
-        listed += !series.always_in_legend;
-      }
-      ++line;
+      write_plot(g, *plot, gnuplot_string(dat.filename().string()), first_block);
+      first_block += plot->series.size();
     }
-    if (capped) {
-      g << ", \\\n     keyentry with lines lc rgb 'white' title "
-        << gnuplot_string(fmt::format("+ {} more series (in the .dat)", titled - always - listed));
+    if (!f.panels.empty() && !f.legend.empty()) {
+      // The legend as a plot of its own over the band below the title: no axes, only keys.
+      g << fmt::format("set origin 0,{:.4f}\nset size 1,{:.4f}\n", 1.0 - (30.0 + 20.0 * static_cast<double>(legend_rows)) / height,
+                       20.0 * static_cast<double>(legend_rows) / height)
+        << "unset border\nunset tics\nunset grid\nunset title\nunset xlabel\nunset ylabel\nunset label\nunset arrow\n"
+           "unset object\nunset logscale\nset margins 0,0,0,0\nset xrange [0:1]\nset yrange [0:1]\n"
+           "set key inside center center horizontal maxcols 3 Left reverse noenhanced samplen 3\nplot NaN notitle";
+      for (const LegendEntry& e : f.legend) {
+        g << ", \\\n     keyentry with lines lc rgb '" << e.colour << "' dt " << e.dash << " lw 1.5 title "
+          << gnuplot_string(legend_title(e.title));
+      }
+      g << "\n";
     }
-    g << "\n";
+    if (!f.panels.empty()) g << "unset multiplot\n";
     file.commit();
   }
   if (gnuplot.empty()) {

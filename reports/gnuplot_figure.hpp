@@ -3,7 +3,8 @@
 // NAME.dat (one gnuplot data block per series), NAME.gp (the script, which reads the
 // .dat beside it, so a user can restyle and re-run it with `gnuplot NAME.gp`) and, by
 // running gnuplot, NAME.svg. When gnuplot is absent or fails, the .dat and .gp are still
-// written and the result says why the SVG is missing. Every text is encoded for gnuplot
+// written and the result says why the SVG is missing. A figure of panels (small
+// multiples) is one SVG of several plots, its series in one .dat. Every text is encoded for gnuplot
 // (text_encoding.hpp), gnuplot runs without a shell, and a failed write throws
 // std::runtime_error naming the file.
 
@@ -24,6 +25,17 @@ struct Series {
   int style_index = -1;
   // Always in the legend, even when it is capped (e.g. the crosses of failed points).
   bool always_in_legend = false;
+  // "#rrggbb" in place of style_index's colour (a sequential ramp over a numeric axis).
+  std::string colour = {};
+};
+
+// An entry of a figure's own legend: a sample line (and marker) standing for a value
+// of one factor, with no data behind it.
+struct LegendEntry {
+  std::string title;
+  std::string colour;  // "#rrggbb"
+  std::string dash;    // gnuplot dash type
+  int point_type = 0;  // 0: no marker
 };
 
 struct GnuplotFigure {
@@ -34,7 +46,14 @@ struct GnuplotFigure {
   bool equal_axes = false;  // pole maps, loci
   std::vector<std::string> extra;  // additional gnuplot commands (arrows, labels, ranges)
   std::vector<Series> series;
+  // When not empty, the legend: the series are drawn untitled (except those
+  // always_in_legend) and these entries are listed instead (apply_factored_style).
+  std::vector<LegendEntry> legend;
   std::string caption;   // what the figure shows, for the report text
+  // Small multiples: when not empty, the figure is a grid of these panels (two a row,
+  // each with its own title, labels, extra commands, series and legend) under `title`,
+  // and `series` is not drawn.
+  std::vector<GnuplotFigure> panels;
 };
 
 struct RenderedFigure {

@@ -3,9 +3,11 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "engine/input_error.hpp"
 #include "reports/csv_field.hpp"
@@ -16,6 +18,7 @@
 #include "reports/paper_references.hpp"
 #include "reports/report_folder.hpp"
 #include "reports/report_data.hpp"
+#include "reports/series_filter.hpp"
 #include "reports/sweep_figures.hpp"
 #include "reports/text_encoding.hpp"
 #include "storage/schema.hpp"
@@ -89,6 +92,18 @@ ReportSummary write_report(const ReportOptions& options) {
   fs::create_directories(dir / "csv", ec);
   if (ec) throw InputError(fmt::format("--out: cannot create '{}': {}", options.directory, ec.message()));
   const std::string gnuplot = options.gnuplot == "none" ? "" : options.gnuplot.empty() ? find_gnuplot() : options.gnuplot;
+  const SeriesFilter filter(options.show);
+  for (const ShownValues& shown : filter.shown()) {
+    std::set<std::string> keys;
+    for (const SweepInfo& sweep : sweeps) {
+      keys.insert(sweep.grid["method_parameter"].get<std::string>());
+      for (const auto& a : sweep.grid["axes"]) keys.insert(a["key"].get<std::string>());
+    }
+    if (!keys.contains(shown.key)) {
+      throw InputError(fmt::format("--show {}: no reported sweep varies {} (they vary: {})", shown.key, shown.key,
+                                   fmt::join(keys, ", ")));
+    }
+  }
 
   ReportSummary summary;
   std::vector<SweepSection> sections;
@@ -99,8 +114,8 @@ ReportSummary write_report(const ReportOptions& options) {
     check_stop();
     SweepSection section{sweep, {}, "csv/" + file_stem(sweep.name) + ".csv"};
     write_csv(db, sweep, dir / section.csv, options.stop_requested);
-    std::vector<GnuplotFigure> figures = sweep_figures(db, sweep);
-    for (auto& f : design_figures(db, sweep)) figures.push_back(std::move(f));
+    std::vector<GnuplotFigure> figures = sweep_figures(db, sweep, filter);
+    for (auto& f : design_figures(db, sweep, filter)) figures.push_back(std::move(f));
     for (const GnuplotFigure& f : figures) {
       check_stop();
       section.figures.push_back(render(f, (dir / "figures").string(), gnuplot));
@@ -191,6 +206,12 @@ ReportSummary write_report(const ReportOptions& options) {
     html << "<p" << (i.partial() ? " class=\"partial\"" : "") << ">"
          << html_text(progress_line(i)) << ". Data: <a href=\"" << html_text(s.csv) << "\">" << html_text(s.csv)
          << "</a>.</p>\n";
+    if (!filter.empty()) {
+      const std::string shown = "Figures show only the points with " + filter.description() +
+                                " (report --show); the CSV and the findings use every point.";
+      md << "\n" << markdown_text(shown) << "\n";
+      html << "<p>" << html_text(shown) << "</p>\n";
+    }
     for (const RenderedFigure& f : s.figures) {
       if (f.svg.empty()) {
         md << "\n*Figure " << markdown_text(f.name) << " not rendered: " << markdown_text(f.reason) << ".*\n";

@@ -20,6 +20,9 @@ struct ReportOptions {
   std::string sweep;      // only this sweep ("" = all)
   std::string directory;  // created if missing; new, empty or an earlier report's (report_folder.hpp)
   std::string gnuplot;    // program; "" = look it up on PATH; "none" = do not render
+  // "KEY=V1,V2,...": the figures draw only those points (series_filter.hpp); each key
+  // must be an axis (or the method) of a reported sweep.
+  std::vector<std::string> show;
   // Polled between files (and every few thousand CSV rows); true makes write_report
   // stop, remove its partial file and throw ReportInterrupted. Empty: never stops.
   std::function<bool()> stop_requested;

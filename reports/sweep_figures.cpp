@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <set>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "reports/figure_style.hpp"
 #include "storage/schema.hpp"
@@ -34,14 +36,33 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
   for (const auto& a : sweep.grid["axes"]) {
     if (a["key"] != axis) others.push_back(a["key"].get<std::string>());
   }
+  // A method's series name only the other axes it reads ("none" has no kp).
+  std::map<std::string, std::vector<std::string>> used_others;
+  for (const auto& m : sweep.grid["methods"]) {
+    used_others[m.get<std::string>()] = keys_used_by(sweep.scenario, m.get<std::string>(), others);
+  }
+  const auto others_of = [&](const PointRow& p) {
+    const auto used = used_others.find(p.method);
+    return grid_label(p.grid, used != used_others.end() ? used->second : others);
+  };
   const auto group_of = [&](const PointRow& p, bool with_others) {
     std::string g = p.method;
-    if (with_others && !others.empty()) g += " (" + grid_label(p.grid, others) + ")";
+    const std::string other_values = with_others ? others_of(p) : "";
+    if (!other_values.empty()) g += " (" + other_values + ")";
     return g;
   };
-  std::set<std::string> groups;
-  for (const auto& p : points) groups.insert(group_of(p, true));
-  const bool with_others = groups.size() <= kMaxSeries;
+  std::set<std::string> groups, methods, other_labels;
+  for (const auto& p : points) {
+    groups.insert(group_of(p, true));
+    methods.insert(p.method);
+    other_labels.insert(others_of(p));
+  }
+  // Method by dash and marker, the other axes by colour (apply_factored_style) allows
+  // more series than one colour and legend entry each.
+  const bool factorable = methods.size() > 1 && other_labels.size() > 1 && methods.size() <= kDashCount &&
+                          other_labels.size() <= kSeriesColourCount;
+  const bool with_others = groups.size() <= (factorable ? 2 * kMaxSeries : kMaxSeries);
+  std::map<std::string, std::pair<std::string, std::string>> factors_of;  // group -> (method, other axes)
   std::map<std::string, Series> series;
   std::map<std::string, Series> failures;
   std::map<std::string, std::size_t> failure_counts;  // the crosses may be merged, the counts not
@@ -67,6 +88,7 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
       continue;
     }
     const std::string g = group_of(p, with_others);
+    factors_of[g] = {p.method, with_others ? others_of(p) : ""};
     Series& s = series[g];
     s.title = g;
     s.style = with_others ? "linespoints" : "points";
@@ -78,11 +100,19 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
   for (const auto& entry : series) order.push_back(entry.first);
   std::sort(order.begin(), order.end(), [](const std::string& a, const std::string& b) { return natural_less(a, b); });
   int group_index = 0;
+  std::vector<std::pair<std::string, std::string>> factors;
+  std::vector<std::string> method_order;
+  for (const auto& m : sweep.grid["methods"]) method_order.push_back(m.get<std::string>());
   for (const std::string& g : order) {
     Series& s = series[g];
     std::sort(s.rows.begin(), s.rows.end());
     if (!aggregate) {
+      // A marker per method, so that one method's points drawn over another's (didf
+      // under didf_averaged) stay visible.
+      const auto m = std::find(method_order.begin(), method_order.end(), factors_of[g].first);
+      s.point_type = series_point_type(static_cast<std::size_t>(m - method_order.begin()));
       f.series.push_back(s);
+      factors.push_back(factors_of[g]);
       continue;
     }
     // Mean and range of one method share its colour: solid mean, dashed bounds.
@@ -118,6 +148,7 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
     s.title = fmt::format("{}: {} point(s), at the top", status, failure_counts[status]);
     f.series.push_back(s);
   }
+  if (!aggregate && with_others) (void)apply_factored_style(f, factors);
   const auto values = sweep.grid["axes"];
   double lo = INFINITY, hi = -INFINITY;
   for (const auto& a : values) {
@@ -220,12 +251,16 @@ GnuplotFigure heat_map(const SweepInfo& sweep, const std::vector<PointRow>& poin
 // One figure per signal, and per combination of the sweep's text axes (e.g. one per base
 // polynomial or injection sign) when there are few, so that a diverging run does not
 // flatten the others and each family of step responses has its own plot.
-std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const SweepInfo& sweep) {
-  constexpr std::size_t kMaxCurves = 24, kMaxGroups = 8;
+std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const SweepInfo& sweep,
+                                         const SeriesFilter& filter) {
+  // kMaxShared: above this many curves of several methods, small multiples (below).
+  constexpr std::size_t kMaxCurves = 24, kMaxGroups = 8, kMaxShared = 8;
   struct Curve {
-    std::string label, group;
+    std::string label, group, method;
+    nlohmann::json grid;
     std::vector<std::vector<double>> rows;
     double k = NAN;  // the point's k, when k is an axis
+    bool hidden = false;  // left out by the reader's --show
   };
   // Theorem 1 predicts y'(t) = y(k t) under pulsatance scaling: such a family is also drawn
   // against k t, where the claim is that the curves coincide.
@@ -246,23 +281,56 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
       storage::results_table(parse_family(sweep.family))));
   s.bind(1, sweep.id);
   const std::vector<std::string> group_keys = sweep.text_axes();
-  // Labels name what varies: the method only when the sweep has several.
-  std::vector<std::string> label_keys;
-  if (sweep.grid["methods"].size() > 1) label_keys.push_back(std::string(sweep.grid["method_parameter"]));
+  // Labels name what varies: the method only when the sweep has several, and of the
+  // other axes those the curve's method reads.
+  const std::string method_key = sweep.grid["method_parameter"];
+  const bool several_methods = sweep.grid["methods"].size() > 1;
+  std::vector<std::string> axis_keys;
   for (const auto& a : sweep.grid["axes"]) {
     if (std::find(group_keys.begin(), group_keys.end(), a["key"].get<std::string>()) == group_keys.end()) {
-      label_keys.push_back(a["key"]);
+      axis_keys.push_back(a["key"]);
     }
   }
-  while (s.step()) {
-    Curve& curve = by_signal[s.column_text(1)][s.column_int(0)];
-    if (curve.rows.empty()) {
-      const nlohmann::json grid = nlohmann::json::parse(s.column_text(4));
-      curve.label = grid_label(grid, label_keys);
-      curve.group = grid_label(grid, group_keys);
-      if (grid.contains("k") && grid["k"].is_number()) curve.k = grid["k"].get<double>();
+  std::map<std::string, std::vector<std::string>> used_keys;  // method -> the axis keys it reads
+  for (const auto& m : sweep.grid["methods"]) {
+    used_keys[m.get<std::string>()] = keys_used_by(sweep.scenario, m.get<std::string>(), axis_keys);
+  }
+  const auto used_by = [&](const Curve& c) -> const std::vector<std::string>& {
+    const auto it = used_keys.find(c.method);
+    return it != used_keys.end() ? it->second : axis_keys;
+  };
+  // The axes every method reads (w_d in a comparison of methods): what small multiples
+  // split by, so that each figure compares the methods at one value.
+  std::vector<std::string> facet_keys;
+  for (const std::string& key : axis_keys) {
+    bool everyone = true;
+    for (const auto& [method, keys] : used_keys) everyone = everyone && std::find(keys.begin(), keys.end(), key) != keys.end();
+    if (everyone) facet_keys.push_back(key);
+  }
+  // "method=didf, kp=-2": the method when there are several, then the axes the curve's
+  // method reads, less those its figure is one value of.
+  const auto label_of = [&](const Curve& c, const std::vector<std::string>& excluded) {
+    std::vector<std::string> keys;
+    for (const std::string& key : used_by(c)) {
+      if (std::find(excluded.begin(), excluded.end(), key) == excluded.end()) keys.push_back(key);
     }
-    curve.rows.push_back({s.column_double(2), s.is_null(3) ? NAN : s.column_double(3)});
+    const std::string axes_label = grid_label(c.grid, keys);
+    return several_methods ? grid_label(c.grid, {method_key}) + (axes_label.empty() ? "" : ", " + axes_label) : axes_label;
+  };
+  while (s.step()) {
+    auto& curves = by_signal[s.column_text(1)];
+    const std::int64_t point = s.column_int(0);
+    const bool first_sample = !curves.contains(point);
+    Curve& curve = curves[point];
+    if (first_sample) {
+      curve.grid = nlohmann::json::parse(s.column_text(4));
+      curve.hidden = !filter.keeps(curve.grid);
+      if (curve.grid.contains(method_key) && curve.grid[method_key].is_string()) curve.method = curve.grid[method_key];
+      curve.label = label_of(curve, {});
+      curve.group = grid_label(curve.grid, group_keys);
+      if (curve.grid.contains("k") && curve.grid["k"].is_number()) curve.k = curve.grid["k"].get<double>();
+    }
+    if (!curve.hidden) curve.rows.push_back({s.column_double(2), s.is_null(3) ? NAN : s.column_double(3)});
   }
   std::vector<GnuplotFigure> figures;
   for (auto& [signal, curves] : by_signal) {
@@ -273,27 +341,64 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
       const bool any = std::any_of(curve.rows.begin(), curve.rows.end(), [](const auto& r) { return std::isfinite(r[1]); });
       const bool constant = std::all_of(curve.rows.begin(), curve.rows.end(),
                                         [&](const auto& r) { return r[1] == curve.rows.front()[1]; });
-      if (any && !(signal == "w_hat" && constant)) groups[curve.group].push_back(&curve);
+      if (!curve.hidden && any && !(signal == "w_hat" && constant)) groups[curve.group].push_back(&curve);
     }
     if (groups.size() > kMaxGroups) {
       std::vector<Curve*> all;
       for (auto& [g, members] : groups) all.insert(all.end(), members.begin(), members.end());
       groups = {{"", all}};
     }
+    // Small multiples: several methods over more than kMaxShared curves are one figure per
+    // value of the axes they all read, each comparing the methods at that value.
+    std::set<std::string> faceted;
+    std::map<std::string, std::string> facet_parent;  // panel group -> the figure's group
+    const std::size_t text_groups = groups.size();
+    if (several_methods && !facet_keys.empty()) {
+      std::map<std::string, std::vector<Curve*>> split;
+      for (auto& [g, members] : groups) {
+        std::map<std::string, std::vector<Curve*>> parts;
+        for (Curve* c : members) parts[grid_label(c->grid, facet_keys)].push_back(c);
+        if (members.size() <= kMaxShared || parts.size() < 2 || parts.size() > kMaxGroups) {
+          split[g] = members;
+          continue;
+        }
+        for (auto& [facet, part] : parts) {
+          const std::string name = g.empty() ? facet : g + ", " + facet;
+          for (Curve* c : part) c->label = label_of(*c, facet_keys);
+          split[name] = std::move(part);
+          faceted.insert(name);
+          facet_parent[name] = g;
+        }
+      }
+      groups = std::move(split);
+    }
+    std::map<std::string, std::vector<GnuplotFigure>> panels;  // the figure's group -> its panels
+    struct Ranges {
+      double low = INFINITY, high = -INFINITY, t_end = 0.0;
+    };
+    std::map<std::string, Ranges> panel_ranges;  // shared by a figure's panels
     for (auto& [group, members] : groups) {
+      const bool panel = faceted.contains(group);
+      const std::vector<std::string> excluded = panel ? facet_keys : std::vector<std::string>{};
       GnuplotFigure f;
       f.name = figure_stem(sweep.name, "trace-" + signal + (groups.size() > 1 ? "-" + group : ""));
       f.title = fmt::format("{}: {}(t){}", sweep.name, signal, group.empty() ? "" : " (" + group + ")");
       f.xlabel = "t (s)";
       f.ylabel = signal_label(sweep.family, signal);
-      std::sort(members.begin(), members.end(),
-                [](const Curve* a, const Curve* b) { return natural_less(a->label, b->label); });
+      std::stable_sort(members.begin(), members.end(),
+                       [](const Curve* a, const Curve* b) { return natural_less(a->label, b->label); });
+      // Points that differ only in parameters their method does not read (`none` at
+      // every kp) are one run: drawn once.
+      members.erase(std::unique(members.begin(), members.end(),
+                                [](const Curve* a, const Curve* b) { return a->label == b->label; }),
+                    members.end());
       // At most kMaxCurves, evenly spread (first and last kept).
       const std::size_t n = members.size(), shown = std::min(n, kMaxCurves);
       double peak = 0.0, peak_t = 0.0;
       std::string peak_of;
       std::vector<double> all_values;
       std::vector<std::vector<std::vector<double>>> shown_rows;
+      std::vector<const Curve*> shown_curves;
       for (std::size_t k = 0; k < shown; ++k) {
         const Curve& c = *members[shown == 1 ? 0 : k * (n - 1) / (shown - 1)];
         for (const auto& row : c.rows) {
@@ -302,6 +407,36 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
         }
         shown_rows.push_back(c.rows);
         f.series.push_back(Series{c.label, "lines", c.rows, 7, -1});
+        shown_curves.push_back(&c);
+      }
+      // Two factors, two styles: the method (or, with one method, the axis of fewest
+      // values) by dash, the rest by colour, each value once in the legend.
+      std::vector<std::pair<std::string, std::string>> factors;
+      std::string dash_key;
+      if (!several_methods) {
+        std::size_t fewest = SIZE_MAX;
+        for (const std::string& key : axis_keys) {
+          std::set<std::string> values;
+          for (const Curve* c : shown_curves) values.insert(grid_label(c->grid, {key}));
+          if (values.size() > 1 && values.size() < fewest) fewest = values.size(), dash_key = key;
+        }
+      }
+      for (const Curve* c : shown_curves) {
+        std::vector<std::string> rest;
+        for (const std::string& key : used_by(*c)) {
+          if (key != dash_key && std::find(excluded.begin(), excluded.end(), key) == excluded.end()) rest.push_back(key);
+        }
+        factors.emplace_back(several_methods ? c->method : grid_label(c->grid, {dash_key}), grid_label(c->grid, rest));
+      }
+      (void)apply_factored_style(f, factors);
+      if (panel) {  // a method keeps its colour and dash from panel to panel
+        std::vector<std::string> method_order;
+        for (const auto& m : sweep.grid["methods"]) method_order.push_back(m.get<std::string>());
+        for (std::size_t i = 0; i < f.series.size(); ++i) {
+          const auto m = static_cast<std::size_t>(
+              std::find(method_order.begin(), method_order.end(), shown_curves[i]->method) - method_order.begin());
+          f.series[i].style_index = style_index(m, m);
+        }
       }
       // The range of the settled behaviour: a start-up spike of one sample does not set
       // the scale, and the time axis ends once every curve has settled.
@@ -343,9 +478,50 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
             shown, n);
         figures.push_back(std::move(f));
         figures.push_back(std::move(normalised));
+      } else if (panel) {
+        f.title = grid_label(members.front()->grid, facet_keys);
+        Ranges& r = panel_ranges[facet_parent[group]];
+        r.low = std::min(r.low, range.low);
+        r.high = std::max(r.high, range.high);
+        r.t_end = std::max(r.t_end, t_end > 0.0 && settled < 0.8 * t_end ? 1.25 * settled : t_end);
+        panels[facet_parent[group]].push_back(std::move(f));
       } else {
         figures.push_back(std::move(f));
       }
+    }
+    for (auto& [parent, parts] : panels) {
+      GnuplotFigure f;
+      std::size_t curve_count = 0;
+      std::vector<std::string> values;
+      for (const GnuplotFigure& p : parts) curve_count += p.series.size(), values.push_back(p.title);
+      std::stable_sort(parts.begin(), parts.end(),
+                       [](const GnuplotFigure& a, const GnuplotFigure& b) { return natural_less(a.title, b.title); });
+      std::stable_sort(values.begin(), values.end(), [](const std::string& a, const std::string& b) { return natural_less(a, b); });
+      f.name = figure_stem(sweep.name, "trace-" + signal + (text_groups > 1 ? "-" + parent : ""));
+      f.title = fmt::format("{}: {}(t){}, one panel per {}", sweep.name, signal, parent.empty() ? "" : " (" + parent + ")",
+                            fmt::join(facet_keys, ", "));
+      f.xlabel = "t (s)";
+      f.ylabel = signal_label(sweep.family, signal);
+      f.caption = fmt::format(
+          "Stored time series of {}{} as small multiples: one panel per value ({}), comparing the methods at that "
+          "value, each method in the same colour and dash throughout ({} curve(s)); each panel is ranged by its "
+          "settled behaviour.",
+          signal, parent.empty() ? "" : " for " + parent, fmt::join(values, "; "), curve_count);
+      // Shared axes, so that panels compare by eye; one legend above the panels: a method
+      // has the same colour and dash in every panel.
+      const Ranges& r = panel_ranges[parent];
+      std::map<std::string, const Series*> methods;
+      for (GnuplotFigure& p : parts) {
+        p.extra = {fmt::format("set yrange [{:.10g}:{:.10g}]", r.low, r.high)};
+        if (r.t_end > 0.0) p.extra.push_back(fmt::format("set xrange [0:{:.10g}]", r.t_end));
+        for (const Series& series : p.series) methods.emplace(series.title, &series);
+      }
+      for (const auto& [title, series] : methods) {
+        const auto index = static_cast<std::size_t>(series->style_index);
+        f.legend.push_back({title, series_colour(index), series_dash(index), 0});
+      }
+      f.panels = std::move(parts);
+      figures.push_back(std::move(f));
     }
   }
   return figures;
@@ -359,11 +535,13 @@ std::vector<std::pair<std::string, std::string>> headline_metrics(const std::str
   return {{"overshoot_pct", "theta1 overshoot (%)"}, {"peak_u", "peak |u|"}};
 }
 
-std::vector<GnuplotFigure> sweep_figures(const storage::Database& db, const SweepInfo& sweep) {
+std::vector<GnuplotFigure> sweep_figures(const storage::Database& db, const SweepInfo& sweep,
+                                         const SeriesFilter& filter) {
   const auto metrics = headline_metrics(sweep.family);
   std::vector<std::string> columns;
   for (const auto& m : metrics) columns.push_back(m.first);
-  const std::vector<PointRow> points = load_points(db, sweep, columns);
+  std::vector<PointRow> points = load_points(db, sweep, columns);
+  std::erase_if(points, [&](const PointRow& p) { return !filter.keeps(p.grid); });
   std::vector<GnuplotFigure> figures;
   if (points.empty()) return figures;
   const std::vector<std::string> axes = sweep.numeric_axes();
@@ -375,7 +553,7 @@ std::vector<GnuplotFigure> sweep_figures(const storage::Database& db, const Swee
       figures.push_back(heat_map(sweep, points, method.get<std::string>(), metrics[0], axes[0], axes[1]));
     }
   }
-  for (auto& f : trace_figures(db, sweep)) figures.push_back(std::move(f));
+  for (auto& f : trace_figures(db, sweep, filter)) figures.push_back(std::move(f));
   return figures;
 }
 

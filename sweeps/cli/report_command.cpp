@@ -19,6 +19,11 @@ void build_report_command(CLI::App& report, const CommandContext& context) {
   cmd->add_option("--sweep", o->sweep, "only this sweep (default: all)");
   cmd->add_option("--out", o->directory, "output directory (created if missing)")->required();
   cmd->add_option("--gnuplot", o->gnuplot, "gnuplot program (default: from PATH; 'none': no figures)");
+  cmd->add_option("--show", o->show,
+                  "KEY=V1,V2,...: figures draw only the points whose grid value KEY is one of these (repeat for "
+                  "more keys; tables, CSV and findings keep every point), e.g. --show k=1,2 --show base=butterworth6")
+      ->type_name("KEY=VALUES")
+      ->allow_extra_args(false);
   std::ostream& err = context.err;
   int& exit_code = context.exit_code;
   cmd->callback([o, &out, &err, &exit_code] {

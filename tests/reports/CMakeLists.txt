@@ -1,4 +1,4 @@
-foreach(name IN ITEMS text_encoding gnuplot_figure figure_style)
+foreach(name IN ITEMS text_encoding gnuplot_figure figure_style series_filter)
   ctrlsweep_add_test(NAME ${name}_test SOURCES ${name}_test.cpp LIBS ctrlsweep_reports LABELS reports)
 endforeach()
 ctrlsweep_add_test(NAME report_writer_test SOURCES report_writer_test.cpp LIBS ctrlsweep_reports ctrlsweep_sweeps

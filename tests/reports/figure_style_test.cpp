@@ -18,11 +18,11 @@ namespace ctrlsweep::reports {
 namespace {
 
 TEST(FigureStyle, EverySeriesOfAFigureHasItsOwnColourAndDash) {
-  std::set<std::pair<std::string, int>> seen;
-  for (std::size_t i = 0; i < 35; ++i) EXPECT_TRUE(seen.insert({series_colour(i), series_dash(i)}).second) << i;
+  std::set<std::pair<std::string, std::string>> seen;
+  for (std::size_t i = 0; i < kSeriesColourCount * kDashCount; ++i) EXPECT_TRUE(seen.insert({series_colour(i), series_dash(i)}).second) << i;
   for (std::size_t i = 0; i < kSeriesColourCount; ++i) {
     EXPECT_NE(series_colour(i), "#F0E442");  // no yellow on white
-    EXPECT_EQ(series_dash(i), 1);            // the first cycle is solid
+    EXPECT_EQ(series_dash(i), "1");          // the first cycle is solid
   }
 }
 
@@ -83,19 +83,23 @@ TEST(FigureStyle, TheTimeAxisEndsWhenEveryCurveHasSettled) {
   EXPECT_NEAR(settled_time(curves), 2.0 * std::log(50.0), 0.02);
 }
 
+std::string script_of(const GnuplotFigure& f) {
+  const auto dir = std::filesystem::temp_directory_path() / ("ctrlsweep_style_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  (void)render(f, dir.string(), "");
+  std::ifstream in(dir / (f.name + ".gp"));
+  std::stringstream gp;
+  gp << in.rdbuf();
+  std::filesystem::remove_all(dir);
+  return gp.str();
+}
+
 TEST(FigureStyle, ACrowdedLegendIsCappedAndSummarised) {
   GnuplotFigure f;
   f.name = "crowded";
   f.title = "24 series";
   for (int i = 0; i < 24; ++i) f.series.push_back(Series{"series " + std::to_string(i), "lines", {{0.0, 1.0 * i}}, 7, -1});
-  const auto dir = std::filesystem::temp_directory_path() / ("ctrlsweep_style_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
-  (void)render(f, dir.string(), "");
-  std::ifstream in(dir / "crowded.gp");
-  std::stringstream gp;
-  gp << in.rdbuf();
-  const std::string script = gp.str();
-  std::filesystem::remove_all(dir);
+  const std::string script = script_of(f);
   const std::regex titled(R"(lw 1\.5 title ')"), untitled(R"(lw 1\.5 notitle)");
   const auto count = [&](const std::regex& r) {
     return std::distance(std::sregex_iterator(script.begin(), script.end(), r), std::sregex_iterator());
@@ -104,13 +108,75 @@ TEST(FigureStyle, ACrowdedLegendIsCappedAndSummarised) {
   EXPECT_EQ(count(untitled), static_cast<long>(24 - (kMaxLegendEntries - 1)));
   EXPECT_NE(script.find("keyentry with lines lc rgb 'white' title '+ 15 more series"), std::string::npos) << script;
   // Every series its own colour and dash.
-  const std::regex style(R"(lc rgb '(#[0-9A-F]{6})' dt (\d))");
+  const std::regex style(R"(lc rgb '(#[0-9A-F]{6})' dt ([^ ]+))");
   std::set<std::string> styles;
   for (auto m = std::sregex_iterator(script.begin(), script.end(), style); m != std::sregex_iterator(); ++m) {
     if ((*m)[1] == "#FFFFFF") continue;
     EXPECT_TRUE(styles.insert((*m)[1].str() + (*m)[2].str()).second) << (*m)[0];
   }
   EXPECT_EQ(styles.size(), 24u);
+}
+
+// 4 methods x 6 grid values: dash and marker per method, colour per value, and a legend
+// of 4 + 6 entries (plus the failures' own) instead of 24.
+TEST(FigureStyle, TwoFactorsAreTwoStylesAndTheLegendNamesEachValueOnce) {
+  GnuplotFigure f;
+  f.name = "factored";
+  std::vector<std::pair<std::string, std::string>> factors;
+  for (int m = 0; m < 4; ++m) {
+    for (int v = 0; v < 6; ++v) {
+      f.series.push_back(Series{"s", "linespoints", {{0.0, 1.0 * v}}, 7, -1});
+      factors.emplace_back("method " + std::to_string(m), "tau=" + std::to_string(v * 10));
+    }
+  }
+  Series failed{"diverged: 2 point(s)", "points", {{0.0, 9.0}}, 2, -1};
+  failed.always_in_legend = true;
+  f.series.push_back(failed);
+  ASSERT_TRUE(apply_factored_style(f, factors));
+  ASSERT_EQ(f.legend.size(), 10u);
+  EXPECT_EQ(f.legend[0].title, "method 0");
+  EXPECT_EQ(f.legend[4].title, "tau=0");
+  EXPECT_EQ(f.legend[5].title, "tau=10");  // natural order
+  EXPECT_EQ(f.legend[9].title, "tau=50");
+  std::set<std::pair<std::string, std::string>> styles;
+  std::set<int> markers;
+  for (std::size_t i = 0; i < 24; ++i) {
+    const auto index = static_cast<std::size_t>(f.series[i].style_index);
+    EXPECT_TRUE(styles.insert({series_colour(index), series_dash(index)}).second) << i;
+    // A series' colour is its value's legend colour, its dash its method's.
+    EXPECT_EQ(series_colour(index), f.legend[4 + i % 6].colour) << i;
+    EXPECT_EQ(series_dash(index), f.legend[i / 6].dash) << i;
+    EXPECT_EQ(f.series[i].point_type, f.legend[i / 6].point_type) << i;
+    markers.insert(f.series[i].point_type);
+  }
+  EXPECT_EQ(markers.size(), 4u);
+  const std::string script = script_of(f);
+  const auto count = [&](const std::string& needle) {
+    long n = 0;
+    for (auto at = script.find(needle); at != std::string::npos; at = script.find(needle, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("lw 1.5 notitle"), 24);
+  EXPECT_EQ(count("keyentry with"), 10);
+  EXPECT_NE(script.find("title 'diverged: 2 point(s)'"), std::string::npos) << script;
+  EXPECT_EQ(script.find("more series"), std::string::npos);  // nothing capped
+  // One factor with a single value, or more values than colours: not factored.
+  GnuplotFigure one = f;
+  std::vector<std::pair<std::string, std::string>> single(24, {"method 0", "tau=1"});
+  for (std::size_t i = 0; i < 24; ++i) single[i].second = "tau=" + std::to_string(i);
+  one.legend.clear();
+  EXPECT_FALSE(apply_factored_style(one, single));
+  EXPECT_TRUE(one.legend.empty());
+  EXPECT_FALSE(apply_factored_style(one, {}));  // factors do not match the series
+}
+
+TEST(FigureStyle, LabelsKeepOnlyTheParametersAMethodReads) {
+  const std::vector<std::string> keys = {"w_d", "kp", "kq", "l", "tau_a"};
+  EXPECT_EQ(keys_used_by("didf_ex1", "none", keys), (std::vector<std::string>{"w_d"}));
+  EXPECT_EQ(keys_used_by("didf_ex1", "didf", keys), (std::vector<std::string>{"w_d", "kp", "kq", "l"}));
+  EXPECT_EQ(keys_used_by("didf_ex2", "afc_fixed", keys), (std::vector<std::string>{"w_d", "tau_a"}));
+  EXPECT_EQ(keys_used_by("transient", "cdm", {"alpha", "tau", "order"}), (std::vector<std::string>{"tau", "order"}));
+  EXPECT_EQ(keys_used_by("no_such_scenario", "none", keys), keys);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -237,8 +238,8 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
       {"CRA Fig. 3-11", "cra-theorem2-families-trace-y-base_butterworth6"},
       {"CRA Fig. 3-11", "cra-theorem2-families-trace-y-base_chebyshev7"},
       {"CRA Fig. 3-11", "cra-theorem2-families-trace-y-base_arbitrary5"},
-      {"CRA Fig. 3-11", "cra-theorem2-families-pole-map"},
-      {"CRA Fig. 3-11", "cra-theorem2-families-frequency-response"},
+      {"CRA Fig. 3-11", "cra-theorem2-families-pole-map-base_chebyshev7"},
+      {"CRA Fig. 3-11", "cra-theorem2-families-frequency-response-base_butterworth6"},
       {"CRA Fig. 3-11", "cra-theorem2-families-overshoot_pct-vs-k"},
       {"CRA Fig. 13-18", "pendubot-table1-trace-theta1-linearization_top"},
       {"CRA Fig. 13-18", "pendubot-table1-trace-theta2-linearization_mid"},
@@ -254,9 +255,124 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
   // The CSV holds every stored point of its sweep.
   const std::string csv = read(dir_ / "report" / "csv" / "demo-didf-frequency.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 106);
+  // Theorem 2's four unrelated bases (poles decades apart) get a pole map each, not one.
+  for (const char* base : {"ex1_4th", "butterworth6", "chebyshev7", "arbitrary5"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "report" / "figures" / (std::string("cra-theorem2-families-pole-map-base_") + base + ".svg")))
+        << base;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "report" / "figures" / "cra-theorem2-families-pole-map.svg"));
+  // 6 orders x 4 tau: dash per tau, colour per order, a legend of 4 + 6 entries.
+  const std::string family = read(dir_ / "report" / "figures" / "tau-order-trace-y.gp");
+  const auto count = [](const std::string& text, const std::string& needle) {
+    long n = 0;
+    for (auto at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count(family, "keyentry with"), 10) << family;
+  EXPECT_EQ(count(family, "lw 1.5 notitle"), 24) << family;
+  EXPECT_NE(family.find("title 'tau=2.15443'"), std::string::npos) << family;
+  EXPECT_NE(family.find("title 'order=8'"), std::string::npos) << family;
+  // A method's curves name only what it reads: `none` has no kp, and its two runs (at
+  // both kp) are one curve; the methods are told apart by dash, the coefficients by colour.
+  const std::string injection_dat = read(dir_ / "report" / "figures" / "didf-ex1-time-responses-trace-e-injection_subtract.dat");
+  EXPECT_EQ(count(injection_dat, "# method=none\n"), 1) << injection_dat.substr(0, 400);
+  EXPECT_EQ(count(injection_dat, "# method=none, kp"), 0);
+  EXPECT_EQ(count(injection_dat, "# method="), 5);
+  const std::string injection_gp = read(dir_ / "report" / "figures" / "didf-ex1-time-responses-trace-e-injection_subtract.gp");
+  EXPECT_NE(injection_gp.find("title 'didf_averaged'"), std::string::npos) << injection_gp;
+  EXPECT_NE(injection_gp.find("title 'kp=-100, kq=-3'"), std::string::npos) << injection_gp;
+  // Three designs x eight orders: small multiples, one panel per order on shared axes,
+  // one legend naming each design once, every curve in the one .dat.
+  const std::string multiples = read(dir_ / "report" / "figures" / "cra-vs-cdm-orders-trace-y.gp");
+  EXPECT_NE(multiples.find("set multiplot layout 4,2 title 'cra-vs-cdm-orders: y(t), one panel per order'"),
+            std::string::npos)
+      << multiples;
+  EXPECT_EQ(count(multiples, "\nplot "), 9);  // eight panels and the legend's band
+  EXPECT_EQ(count(multiples, "set title 'order=10'"), 1);
+  EXPECT_EQ(count(multiples, "keyentry with lines"), 3);
+  EXPECT_EQ(count(multiples, "set yrange ["), 9);  // the panels' shared range, and the legend band's [0:1]
+  const std::string multiples_dat = read(dir_ / "report" / "figures" / "cra-vs-cdm-orders-trace-y.dat");
+  EXPECT_EQ(count(multiples_dat, "# design="), 24);
   // Failed points are drawn, not dropped: the injection figure lists the diverged runs.
   const std::string gp = read(dir_ / "report" / "figures" / "didf-ex1-time-responses-attenuation_db-vs-kp.gp");
   EXPECT_NE(gp.find("diverged: 2 point(s), at the top"), std::string::npos) << gp;
+}
+
+// The figure conventions over every figure of the report: the plot keeps at least half
+// the width (half a column for small multiples) beside its legend, and no two series of
+// one plot share colour, dash and (for points) marker.
+TEST_F(ReportTest, EveryPlotKeepsHalfTheWidthAndNoTwoSeriesLookAlike) {
+  const fs::path out = dir_ / "conventions";
+  const ReportSummary s = write_report(report_options(db_, "", out.string(), ""));
+  ASSERT_EQ(s.figures_missing, 0);
+  // gnuplot's plot border: a closed rectangle M x0,y0 L x0,y1 L x1,y1 L x1,y0 L x0,y0 Z.
+  const std::regex border(R"(d='M([\d.]+),([\d.]+) L\1,([\d.]+) L([\d.]+),\3 L\4,\2 L\1,\2 Z)");
+  const std::regex view_box(R"~(viewBox="0 0 ([\d.]+) )~");
+  const std::regex layout(R"(set multiplot layout \d+,(\d+))");
+  const std::regex style(R"(with (\w+) lc rgb '(#[0-9A-Fa-f]{6})' dt (\S+)(?: pt (\d+))?)");
+  int figures = 0, plots = 0, styled = 0;
+  for (const auto& entry : fs::directory_iterator(out / "figures")) {
+    if (entry.path().extension() != ".svg") continue;
+    ++figures;
+    const std::string svg = read(entry.path());
+    const std::string gp = read(fs::path(entry.path()).replace_extension(".gp"));
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(svg, m, view_box)) << entry.path();
+    const double width = std::stod(m[1]);
+    const double columns = std::regex_search(gp, m, layout) ? std::stod(m[1]) : 1.0;
+    int borders = 0;
+    for (auto b = std::sregex_iterator(svg.begin(), svg.end(), border); b != std::sregex_iterator(); ++b, ++borders) {
+      EXPECT_GE(std::stod((*b)[4]) - std::stod((*b)[1]), 0.5 * width / columns) << entry.path();
+    }
+    EXPECT_GT(borders, 0) << entry.path();
+    // Each plot command: its data series (not the legend's own entries or the white
+    // "+ N more" line) all styled apart.
+    for (std::size_t at = gp.find("\nplot "); at != std::string::npos; at = gp.find("\nplot ", at + 1)) {
+      ++plots;
+      std::set<std::string> styles;
+      std::size_t line_start = at + 1;
+      while (line_start < gp.size()) {
+        const std::size_t line_end = gp.find('\n', line_start);
+        const std::string line = gp.substr(line_start, line_end - line_start);
+        if (line.find("keyentry") == std::string::npos && std::regex_search(line, m, style) && m[2] != "#FFFFFF") {
+          const std::string key = m[2].str() + " " + m[3].str() + (m[1] == "lines" ? "" : " " + m[4].str());
+          EXPECT_TRUE(styles.insert(key).second) << entry.path() << ": " << key;
+          ++styled;
+        }
+        if (line.empty() || line.back() != '\\' || line_end == std::string::npos) break;
+        line_start = line_end + 1;
+      }
+    }
+  }
+  EXPECT_EQ(figures, s.figures);
+  EXPECT_GT(plots, figures);  // small multiples have a plot per panel
+  EXPECT_GT(styled, 4 * figures) << styled;
+}
+
+// The reader chooses what a crowded figure keeps: --show narrows the figures, not the
+// tables; a key no reported sweep varies is refused by name.
+TEST_F(ReportTest, TheReaderChoosesWhichSeriesTheFiguresKeep) {
+  ReportOptions options = report_options(db_, "tau-order", (dir_ / "shown").string(), "none");
+  options.show = {"tau=1,10", "order=3,4"};
+  const ReportSummary s = write_report(options);
+  const std::string dat = read(dir_ / "shown" / "figures" / "tau-order-trace-y.dat");
+  EXPECT_EQ(std::count(dat.begin(), dat.end(), '#'), 4) << dat.substr(0, 300);
+  for (const char* curve : {"# order=3, tau=1\n", "# order=3, tau=10\n", "# order=4, tau=1\n", "# order=4, tau=10\n"}) {
+    EXPECT_NE(dat.find(curve), std::string::npos) << curve;
+  }
+  EXPECT_NE(read(s.html).find("Figures show only the points with tau = 1, 10; order = 3, 4 (report --show)"),
+            std::string::npos);
+  const std::string csv = read(dir_ / "shown" / "csv" / "tau-order.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 25);  // header + all 24 points
+  options.show = {"omega=1"};
+  try {
+    (void)write_report(options);
+    ADD_FAILURE() << "an unknown --show key was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--show omega: no reported sweep varies omega (they vary: design, order, tau)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST_F(ReportTest, WithoutGnuplotTablesRemainAndMissingFiguresAreExplained) {
@@ -411,9 +527,10 @@ TEST_F(ReportTest, LoadsInHeadlessChromiumWithEveryFigureDrawn) {
       {"pole-map", "demo-cra-cdm-orders-pole-map"},
       {"nyquist", "didf-ex2-l-study-nyquist"},
       {"root-locus", "didf-ex2-l-study-root-locus-l"},
-      {"bode-magnitude", "cra-theorem2-families-frequency-response"},
-      {"bode-phase", "cra-theorem2-families-frequency-response-phase"},
+      {"bode-magnitude", "cra-theorem2-families-frequency-response-base_butterworth6"},
+      {"bode-phase", "cra-theorem2-families-frequency-response-phase-base_butterworth6"},
       {"step-family", "tau-order-trace-y"},
+      {"small-multiples", "cra-vs-cdm-orders-trace-y"},
       {"heat-map", "tau-order-overshoot_pct-map-cra"},
       {"trace", "pendubot-table1-trace-u-linearization_top"},
   };
@@ -421,7 +538,9 @@ TEST_F(ReportTest, LoadsInHeadlessChromiumWithEveryFigureDrawn) {
     const fs::path svg = out / "figures" / (figure + ".svg");
     ASSERT_TRUE(fs::exists(svg)) << kind << ": " << svg;
     const fs::path png = shots / (kind + ".png");
-    const std::string size = kind == "pole-map" || kind == "nyquist" || kind == "root-locus" ? "700,660" : "880,500";
+    const std::string size = kind == "pole-map" || kind == "nyquist" || kind == "root-locus" ? "700,660"
+                             : kind == "small-multiples"                                     ? "880,1330"
+                                                                                             : "880,500";
     ASSERT_EQ(std::system(("chromium " + flags + " --window-size=" + size + " --screenshot=" + png.string() + " 'file://" +
                            fs::absolute(svg).string() + "' > /dev/null 2>&1")
                               .c_str()),
