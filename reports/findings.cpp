@@ -153,12 +153,21 @@ Finding pendubot_table(const Database& db) {
   double worst = 0.0;
   int matched = 0;
   std::map<std::pair<std::string, std::string>, bool> seen;
+  std::vector<std::vector<std::string>> table = {{"linearization", "design", "K printed", "K stored", "largest difference"}};
   while (s.step()) {
     const auto it = paper.find({s.column_text(0), s.column_text(1)});
     if (it == paper.end()) continue;
     ++matched;
     seen[it->first] = true;
-    for (int i = 0; i < 4; ++i) worst = std::max(worst, std::abs(value(s, 2 + i) - it->second[i]));
+    double row_worst = 0.0;
+    std::vector<std::string> stored;
+    for (int i = 0; i < 4; ++i) {
+      row_worst = std::max(row_worst, std::abs(value(s, 2 + i) - it->second[i]));
+      stored.push_back(fmt::format("{:.4f}", value(s, 2 + i)));
+    }
+    worst = std::max(worst, row_worst);
+    table.push_back({it->first.first, it->first.second, fmt::format("[{:.2f}]", fmt::join(it->second, ", ")),
+                     fmt::format("[{}]", fmt::join(stored, ", ")), fmt::format("{:.4f}", row_worst)});
   }
   if (matched == 0) {
     return not_tested(claim, "the TOP or MID linearization under the dominant-pole or CDM design", "pendubot_table1.toml");
@@ -171,7 +180,8 @@ Finding pendubot_table(const Database& db) {
           fmt::format("{} stored gain vector(s) of these rows differ from the printed ones by at most {:.4f} (the "
                       "paper prints 2 decimals, some truncated){}.",
                       matched, worst,
-                      missing.empty() ? "" : fmt::format("; not in the database: {}", fmt::join(missing, ", ")))};
+                      missing.empty() ? "" : fmt::format("; not in the database: {}", fmt::join(missing, ", "))),
+          std::move(table)};
 }
 
 Finding didf_vs_adaptive(const Database& db) {
@@ -194,10 +204,18 @@ Finding didf_vs_adaptive(const Database& db) {
       "max(CASE WHEN status = 'ok' THEN attenuation_db END), min(w_d), max(w_d) FROM v_disturbance WHERE sweep = ? AND " +
       where + " GROUP BY method ORDER BY 5");
   s.bind(1, *chosen);
-  std::vector<std::string> parts;
+  std::vector<std::vector<std::string>> table = {
+      {"method", "coefficients", "sweep", "mean attenuation (dB)", "worst (dB)", "points ok"}};
+  const auto row = [&](Statement& r, const std::string& coefficients) {
+    table.push_back({r.column_text(1), coefficients, r.column_text(0), fmt::format("{:.1f}", value(r, 4)),
+                     fmt::format("{:.1f}", value(r, 5)), fmt::format("{} of {}", r.column_int(3), r.column_int(2))});
+  };
+  std::string best, didf;
   while (s.step()) {
-    parts.push_back(fmt::format("{}: mean {:.1f} dB, worst {:.1f} dB ({} of {} points ok)", s.column_text(1),
-                                value(s, 4), value(s, 5), s.column_int(3), s.column_int(2)));
+    const bool is_didf = s.column_text(1) == "didf";
+    row(s, is_didf || s.column_text(1) == "didf_averaged" ? "designed" : "n/a");
+    if (best.empty()) best = fmt::format("{} (mean {:.1f} dB)", s.column_text(1), value(s, 4));
+    if (is_didf) didf = fmt::format("; the dithered DIDF {:.1f} dB", value(s, 4));
   }
   // The manual coefficients over the same range, when a sweep has them.
   Statement manual = db.prepare(
@@ -206,17 +224,18 @@ Finding didf_vs_adaptive(const Database& db) {
       "injection = 'subtract' AND profile = 'constant' AND design = 'manual' AND abs(kp + 100) < 1e-9 AND "
       "abs(kq + 3) < 1e-9 AND abs(l - 1) < 1e-12 GROUP BY sweep, method HAVING min(w_d) <= 50 AND max(w_d) >= 150 "
       "ORDER BY 5");
-  std::vector<std::string> manual_parts;
+  bool manual_rows = false;
   while (manual.step()) {
-    manual_parts.push_back(fmt::format("{} (-100, -3): mean {:.1f} dB, worst {:.1f} dB ({} of {} points ok) [{}]",
-                                       manual.column_text(1), value(manual, 4), value(manual, 5), manual.column_int(3),
-                                       manual.column_int(2), manual.column_text(0)));
+    row(manual, "manual (-100, -3)");
+    manual_rows = true;
   }
   return {claim, "measured",
-          fmt::format("Sweep {}, attenuation relative to the uncompensated loop, best first: {}.{}", *chosen,
-                      fmt::join(parts, "; "),
-                      manual_parts.empty() ? std::string(" (Manual coefficients: run sweeps/specs/didf_ex1_frequency_manual.toml.)")
-                                           : fmt::format(" Manual coefficients: {}.", fmt::join(manual_parts, "; ")))};
+          fmt::format("Sweep {}, attenuation relative to the uncompensated loop over the whole range, best first in "
+                      "the table: {}{}.{}",
+                      *chosen, best, didf,
+                      manual_rows ? std::string()
+                                  : std::string(" (Manual coefficients: run sweeps/specs/didf_ex1_frequency_manual.toml.)")),
+          std::move(table)};
 }
 
 Finding injection_sign(const Database& db) {

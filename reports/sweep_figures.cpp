@@ -170,7 +170,9 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
     if (!worst || p.metrics[metric] > worst->metrics[metric]) worst = &p;
   }
   std::string extremes;
-  if (best) {
+  if (best && best->metrics[metric] == worst->metrics[metric]) {
+    extremes = fmt::format(" The same at every ok point: {:.4g}.", best->metrics[metric]);
+  } else if (best) {
     extremes = fmt::format(" Lowest {:.4g} ({}, {} = {:.4g}); highest {:.4g} ({}, {} = {:.4g}).", best->metrics[metric],
                            best->method, axis, axis_value(*best, axis), worst->metrics[metric], worst->method, axis,
                            axis_value(*worst, axis));

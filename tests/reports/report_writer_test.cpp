@@ -105,7 +105,17 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
     EXPECT_EQ(finding(all, "DIDF Example 2's printed gain").verdict, "holds");
     EXPECT_NE(finding(all, "DIDF Example 2's printed gain").evidence.find("kc = 50: unstable_nominal"), std::string::npos);
     EXPECT_NE(finding(all, "DIDF with").evidence.find("Sweep didf-ex1-frequency"), std::string::npos);  // the largest
-    EXPECT_NE(finding(all, "DIDF with").evidence.find("didf (-100, -3): mean -28"), std::string::npos)
+    // Per method and coefficients as a table, best first; the manual pair from its own sweep.
+    const auto& methods = finding(all, "DIDF with").table;
+    ASSERT_GT(methods.size(), 8u);
+    EXPECT_EQ(methods[1][0], "afc_known");
+    const auto manual = std::find_if(methods.begin(), methods.end(), [](const auto& row) {
+      return row[0] == "didf" && row[1] == "manual (-100, -3)";
+    });
+    ASSERT_NE(manual, methods.end());
+    EXPECT_EQ((*manual)[3].substr(0, 3), "-28") << (*manual)[3];
+    EXPECT_EQ((*manual)[2], "didf-ex1-frequency-manual");
+    EXPECT_NE(finding(all, "DIDF with").evidence.find("best first in the table: afc_known (mean -60"), std::string::npos)
         << finding(all, "DIDF with").evidence;
     EXPECT_EQ(finding(all, "CRA (alpha").verdict, "measured");
     EXPECT_NE(finding(all, "CRA (alpha").evidence.find("CRA settles faster at 7/8 orders"), std::string::npos)
@@ -135,6 +145,11 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
   const std::vector<Finding> all = compute_findings(db);
   EXPECT_EQ(finding(all, "Pendubot").verdict, "fails");
   EXPECT_NE(finding(all, "Pendubot").evidence.find("0.4965"), std::string::npos) << finding(all, "Pendubot").evidence;
+  const auto& gains = finding(all, "Pendubot").table;
+  const auto cdm = std::find_if(gains.begin(), gains.end(), [](const auto& row) { return row[1] == "cdm"; });
+  ASSERT_NE(cdm, gains.end());
+  EXPECT_EQ((*cdm)[2], "[-4.06, -1.15, -8.01, -0.96]");
+  EXPECT_EQ((*cdm)[4].substr(0, 5), "0.496") << (*cdm)[4];
   EXPECT_EQ(finding(all, "Theorem 2").verdict, "mixed");
   EXPECT_NE(finding(all, "Theorem 2").evidence.find("chebyshev7 fails"), std::string::npos);
   EXPECT_NE(finding(all, "Theorem 2").evidence.find("3/4"), std::string::npos);
