@@ -11,6 +11,7 @@
 #include <numeric>
 #include <optional>
 #include <ostream>
+#include <sstream>
 #include <string>
 
 #include <fmt/format.h>
@@ -72,10 +73,11 @@ std::string seconds_text(double seconds) {
 }
 
 // `run --check`: the spec against the results file (when --db names one), then a timed
-// sample of each method's points. Prints, and throws InputError where the run would
-// fail (another grid under the sweep's name).
+// sample of each method's points. Prints text, or with `json` one JSON object (the same
+// facts: spec, file, estimate), and throws InputError where the run would fail (another
+// grid under the sweep's name).
 void check_run(const SweepSpec& spec, const std::string& spec_path, const std::string& db_path, int shard,
-               int shard_count, int threads, bool estimate, std::ostream& out) {
+               int shard_count, int threads, bool estimate, bool json, std::ostream& out) {
   const PointGrid grid(spec);
   const std::size_t methods = spec.methods.size();
   std::vector<std::int64_t> to_compute(methods);
@@ -85,6 +87,7 @@ void check_run(const SweepSpec& spec, const std::string& spec_path, const std::s
   }
   const std::int64_t shard_total = std::accumulate(to_compute.begin(), to_compute.end(), std::int64_t{0});
   std::string file_line;
+  Json file = nullptr;
   // A run's fixed cost: starting the program and reading the spec (what this process has
   // used so far), and opening the results file (its schema checked, or created, which
   // SQLite parses), timed here on the file itself or on a new schema in memory and
@@ -123,6 +126,8 @@ void check_run(const SweepSpec& spec, const std::string& spec_path, const std::s
     file_line = fmt::format("{}: {}; the run creates the schema and computes all {} points{}", db_path,
                             exists ? "an empty file" : "no such file yet", shard_total,
                             shard_count > 1 ? " of the shard" : "");
+    file = {{"path", db_path}, {"state", exists ? "empty" : "absent"}, {"stored", 0}, {"reusable", 0},
+            {"to_compute", shard_total}};
   } else if (!db_path.empty()) {
     storage::Database db =
         timed([&] { return storage::open_results_database_readonly(db_path, /*accept_older_schema=*/true); });
@@ -130,6 +135,8 @@ void check_run(const SweepSpec& spec, const std::string& spec_path, const std::s
       file_line = fmt::format("{}: schema version {}; the run first migrates it to version {} (stored points are "
                               "counted once it has)",
                               db_path, version, storage::kSchemaVersion);
+      file = {{"path", db_path}, {"state", "older_schema"}, {"schema_version", version}, {"stored", nullptr},
+              {"reusable", nullptr}, {"to_compute", nullptr}};
     } else {
       // The same identity check as the run's, so a conflict is reported before anything runs.
       const std::optional<std::int64_t> id = storage::find_compatible_sweep(db, sweep_definition(spec, grid.size()));
@@ -152,34 +159,69 @@ void check_run(const SweepSpec& spec, const std::string& spec_path, const std::s
              : fmt::format("sweep {} is new to the file", spec.name),
           stored, std::accumulate(reusable.begin(), reusable.end(), std::int64_t{0}),
           std::accumulate(to_compute.begin(), to_compute.end(), std::int64_t{0}));
+      file = {{"path", db_path},
+              {"state", id ? "resumes" : "new_sweep"},
+              {"stored", stored},
+              {"reusable", std::accumulate(reusable.begin(), reusable.end(), std::int64_t{0})},
+              {"to_compute", std::accumulate(to_compute.begin(), to_compute.end(), std::int64_t{0})}};
     }
   }
   const double startup = program_start + 2.0 * open_seconds;
-  out << fmt::format("{}: sweep {} ({}), {} method{}, {} points{}: OK\n", spec_path, spec.name, spec.scenario->name(),
-                     methods, methods == 1 ? "" : "s", grid.size(), shard_count > 1 ? fmt::format(" ({} in shard {}/{})", shard_total, shard, shard_count) : "");
-  if (!file_line.empty()) out << file_line << "\n";
-  if (!estimate) return;
+  Json j;
+  j["spec"] = spec_path;
+  j["sweep"] = spec.name;
+  j["scenario"] = std::string(spec.scenario->name());
+  j["methods"] = Json::array();
+  for (const ParameterValue& m : spec.methods) j["methods"].push_back(m.text);
+  j["total_points"] = grid.size();
+  j["shard"] = fmt::format("{}/{}", shard, shard_count);
+  j["shard_points"] = shard_total;
+  j["file"] = file;
+  j["estimate"] = nullptr;
+  std::ostringstream text;
+  text << fmt::format("{}: sweep {} ({}), {} method{}, {} points{}: OK\n", spec_path, spec.name, spec.scenario->name(),
+                      methods, methods == 1 ? "" : "s", grid.size(), shard_count > 1 ? fmt::format(" ({} in shard {}/{})", shard_total, shard, shard_count) : "");
+  if (!file_line.empty()) text << file_line << "\n";
+  const auto print = [&] { out << (json ? j.dump(2) + "\n" : text.str()); };
+  if (!estimate) return print();
   const std::int64_t remaining = std::accumulate(to_compute.begin(), to_compute.end(), std::int64_t{0});
   if (remaining == 0) {
-    out << fmt::format("nothing to compute: the run only opens and closes the file ({})\n", seconds_text(startup));
-    return;
+    text << fmt::format("nothing to compute: the run only opens and closes the file ({})\n", seconds_text(startup));
+    j["estimate"] = {{"to_compute", 0}, {"startup_seconds", startup}, {"wall_seconds", startup}};
+    return print();
   }
   const CostEstimate cost = estimate_cost(spec, grid);
   TextTable table({"method", "to compute", "sampled", "s/point", "CPU (s)"});
+  Json per_method = Json::array();
   for (std::size_t m = 0; m < methods; ++m) {
     const MethodCost& c = cost.methods[m];
     table.add_row({c.method, std::to_string(to_compute[m]), std::to_string(c.samples), format_number(c.seconds_per_point, 3),
                    format_number(static_cast<double>(to_compute[m]) * c.seconds_per_point, 3)});
+    per_method.push_back({{"method", c.method},
+                          {"to_compute", to_compute[m]},
+                          {"sampled", c.samples},
+                          {"seconds_per_point", json_number(c.seconds_per_point)},
+                          {"cpu_seconds", json_number(static_cast<double>(to_compute[m]) * c.seconds_per_point)}});
   }
   const double cpu = cost.cpu_seconds(to_compute), storage = cost.storage_seconds(to_compute);
   const int parallel = parallel_threads(threads);
   const double wall = startup + cost.wall_seconds(threads, to_compute);
-  out << fmt::format("estimate from {} sampled points ({:.2f} s):\n", cost.samples, cost.sampling_seconds)
-      << table.render()
-      << fmt::format("expected wall time on {} thread{}: {} ({} of computation, {} of storage, {} to start and to open "
-                     "and close the file; about {:.0f} points/s)\n",
-                     parallel, parallel == 1 ? "" : "s", seconds_text(wall), seconds_text(cpu), seconds_text(storage),
-                     seconds_text(startup), wall > 0 ? static_cast<double>(remaining) / wall : 0.0);
+  text << fmt::format("estimate from {} sampled points ({:.2f} s):\n", cost.samples, cost.sampling_seconds)
+       << table.render()
+       << fmt::format("expected wall time on {} thread{}: {} ({} of computation, {} of storage, {} to start and to open "
+                      "and close the file; about {:.0f} points/s)\n",
+                      parallel, parallel == 1 ? "" : "s", seconds_text(wall), seconds_text(cpu), seconds_text(storage),
+                      seconds_text(startup), wall > 0 ? static_cast<double>(remaining) / wall : 0.0);
+  j["estimate"] = {{"to_compute", remaining},
+                   {"sampled", cost.samples},
+                   {"sampling_seconds", json_number(cost.sampling_seconds)},
+                   {"methods", per_method},
+                   {"threads", parallel},
+                   {"cpu_seconds", json_number(cpu)},
+                   {"storage_seconds", json_number(storage)},
+                   {"startup_seconds", json_number(startup)},
+                   {"wall_seconds", json_number(wall)}};
+  print();
 }
 
 }  // namespace
@@ -210,7 +252,7 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
       ->check(finite_number(true))
       ->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress output");
-  cmd->add_flag("--json", o->json, "print the run summary as JSON");
+  cmd->add_flag("--json", o->json, "print the run summary (with --check: the check and the estimate) as JSON");
   (void)db;
   cmd->callback([o, &out, &err, &exit_code] {
     // First: a stop signal that arrives while a large spec is read (or, under MPI, while
@@ -224,7 +266,7 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
     if (o->check) {
       print_warnings();
       check_run(spec, o->spec, o->db, shard_index, shard_count, o->threads > 0 ? o->threads : omp_get_max_threads(),
-                !o->no_estimate, out);
+                !o->no_estimate, o->json, out);
       return;
     }
     if (o->db.empty()) throw InputError("run: --db FILE is required (or --check)");

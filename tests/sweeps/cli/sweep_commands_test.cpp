@@ -14,6 +14,7 @@
 #include <thread>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "tests/sweeps/process_test_support.hpp"
 
@@ -145,6 +146,21 @@ TEST_F(SweepCommands, CheckAgainstTheDatabaseReportsConflictsStoredAndReusablePo
   }
   EXPECT_TRUE(std::regex_search(extended.text, std::regex("expected wall time on [0-9]+ threads?: [0-9.e-]+ s")))
       << extended.text;
+  // The same facts as JSON, for scripts that size a job by the estimate.
+  const Output as_json = shell(ctrlsweep("run " + path("ex1-w41.toml") + " --check --json --db " + db));
+  ASSERT_EQ(as_json.code, 0) << as_json.text;
+  const nlohmann::json check = nlohmann::json::parse(as_json.text);
+  EXPECT_EQ(check["sweep"], "ex1-w41");
+  EXPECT_EQ(check["total_points"], 82);
+  EXPECT_EQ(check["file"]["state"], "new_sweep");
+  EXPECT_EQ(check["file"]["stored"], 0);
+  EXPECT_EQ(check["file"]["reusable"], 21);
+  EXPECT_EQ(check["file"]["to_compute"], 61);
+  ASSERT_EQ(check["estimate"]["methods"].size(), 2u);
+  EXPECT_EQ(check["estimate"]["methods"][1]["method"], "didf_averaged");
+  EXPECT_EQ(check["estimate"]["to_compute"], 61);
+  EXPECT_GT(check["estimate"]["wall_seconds"].get<double>(), 0.0);
+  EXPECT_EQ(read(db), before);
   // And the run does what the check said.
   const Output run = shell(ctrlsweep("run " + path("ex1-w41.toml") + " --db " + db + " --json --quiet"));
   ASSERT_EQ(run.code, 0) << run.text;
