@@ -1,5 +1,6 @@
 #include "sweeps/cli/exit_codes.hpp"
 
+#include <algorithm>
 #include <ostream>
 #include <string>
 #include <string_view>
@@ -87,6 +88,19 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
       for (const CLI::App* sub : subcommands) commands.push_back(sub->get_name());
       err << "ctrlsweep: error: unknown command '" << unexpected.front() << "' for '" << path << "' (commands: "
           << fmt::format("{}", fmt::join(commands, ", ")) << ")" << did_you_mean(unexpected.front(), commands) << "\n";
+    } else if (const auto dashed = std::find_if(unexpected.begin(), unexpected.end(),
+                                                [](const std::string& word) { return word.rfind('-', 0) == 0; });
+               dashed != unexpected.end()) {
+      // An option the command does not have (CLI11 reports it as a missing subcommand or
+      // as arguments "not expected", in no particular order).
+      std::vector<std::string> option_names;
+      for (const CLI::Option* option : command->get_options()) {
+        for (const std::string& name : option->get_lnames()) option_names.push_back("--" + name);
+      }
+      const std::vector<std::string_view> options(option_names.begin(), option_names.end());
+      const std::string option = dashed->substr(0, dashed->find('='));
+      err << "ctrlsweep: error: unknown option '" << option << "' for '" << path << "'" << did_you_mean(option, options)
+          << "\n";
     } else {
       err << "ctrlsweep: error: " << e.what() << "\n";
     }

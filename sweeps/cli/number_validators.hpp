@@ -23,4 +23,19 @@ inline CLI::Validator finite_number(bool positive = false) {
       positive ? "FINITE > 0" : "FINITE");
 }
 
+// A whole number in [min, max] ("'abc' is not a whole number", not CLI11's "Value abc not
+// in range").
+inline CLI::Validator whole_number(long long min, long long max) {
+  return CLI::Validator(
+      [min, max](std::string& text) -> std::string {
+        long long value = 0;
+        if (!CLI::detail::lexical_cast(text, value)) return "'" + text + "' is not a whole number";
+        if (value < min || value > max) {
+          return "'" + text + "' is out of range: " + std::to_string(min) + " to " + std::to_string(max);
+        }
+        return {};
+      },
+      "INT in [" + std::to_string(min) + " - " + std::to_string(max) + "]");
+}
+
 }  // namespace ctrlsweep::cli

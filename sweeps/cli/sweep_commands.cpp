@@ -246,7 +246,7 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
                 "or reusable). Runs no sweep and writes nothing");
   cmd->add_flag("--no-estimate", o->no_estimate, "with --check: skip the timed sample");
   cmd->add_option("--threads", o->threads, "OpenMP threads, 1 to 1024; 0 (the default): OMP_NUM_THREADS or all cores")
-      ->check(CLI::Range(0, 1024));
+      ->check(whole_number(0, 1024));
   cmd->add_option("--shard", o->shard, "compute only the points with index % N == i (i/N)")->capture_default_str();
   cmd->add_option("--log-interval", o->log_interval, "seconds between progress lines when not on a terminal")
       ->check(finite_number(true))

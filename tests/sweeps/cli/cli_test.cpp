@@ -270,7 +270,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{{"simulate", "didf_ex1", "--set", "horizon=1e5", "--set", "w_d=1e5", "--set", "w0=1e5"},
                  "at most 1e+07 are allowed: shorten the horizon"},
         BadInput{{"simulate", "didf_ex1", "--set", "max_steps=1e300"}, "max_steps = 1e300: must be <= 1000000000"},
-        BadInput{{"run", "spec.toml", "--threads", "2147483647"}, "not in range 0 to 1024"},
+        BadInput{{"run", "spec.toml", "--threads", "2147483647"}, "--threads: '2147483647' is out of range: 0 to 1024"},
+        BadInput{{"run", "spec.toml", "--threads", "abc"}, "--threads: 'abc' is not a whole number"},
+        // An option a command lacks is named as such, with the closest one it has.
+        BadInput{{"--bogus"}, "ctrlsweep: error: unknown option '--bogus' for 'ctrlsweep'"},
+        BadInput{{"run", "spec.toml", "--thread", "2"},
+                 "unknown option '--thread' for 'ctrlsweep run'; did you mean '--threads'?"},
+        BadInput{{"design", "cra", "--ordr=4"}, "unknown option '--ordr' for 'ctrlsweep design cra'; did you mean '--order'?"},
         BadInput{{"run", "spec.toml", "--log-interval", "nan"}, "'nan' is not a finite number"},
         BadInput{{"run", "/dev/zero", "--check"}, "/dev/zero: not a regular file"}));
 
