@@ -31,16 +31,19 @@ std::vector<double> logspace(double lo, double hi, int n) {
 
 // Root locus in l and the Nyquist plot of G_n with -1/N(l), for a DIDF sweep whose l is an
 // axis at fixed (manual) kp, kq: the paper's Example 2 study.
-std::vector<GnuplotFigure> didf_locus(const storage::Database& db, const SweepInfo& sweep) {
+std::vector<GnuplotFigure> didf_locus(const storage::Database& db, const SweepInfo& sweep, const SeriesFilter& filter) {
   std::vector<GnuplotFigure> figures;
   bool has_l = false;
   double l_lo = INFINITY, l_hi = -INFINITY;
   for (const auto& a : sweep.grid["axes"]) {
     if (a["key"] != "l") continue;
     has_l = true;
-    for (const auto& v : a["values"]) l_lo = std::min(l_lo, v.get<double>()), l_hi = std::max(l_hi, v.get<double>());
+    for (const auto& v : a["values"]) {
+      if (!filter.keeps({{"l", v}})) continue;  // the reader's --show l=...
+      l_lo = std::min(l_lo, v.get<double>()), l_hi = std::max(l_hi, v.get<double>());
+    }
   }
-  if (!has_l) return figures;
+  if (!has_l || !(l_lo < l_hi)) return figures;
   storage::Statement s = db.prepare(
       "SELECT kp, kq, w0, injection, shifter, kc FROM v_disturbance WHERE sweep = ? AND method IN ('didf', "
       "'didf_averaged') AND kp IS NOT NULL LIMIT 1");
@@ -351,7 +354,7 @@ std::vector<GnuplotFigure> polynomial_figures(const storage::Database& db, const
 
 std::vector<GnuplotFigure> design_figures(const storage::Database& db, const SweepInfo& sweep,
                                           const SeriesFilter& filter) {
-  if (sweep.family == "disturbance") return didf_locus(db, sweep);
+  if (sweep.family == "disturbance") return didf_locus(db, sweep, filter);
   return polynomial_figures(db, sweep, filter);
 }
 

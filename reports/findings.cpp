@@ -128,7 +128,10 @@ Finding cra_vs_cdm(const Database& db) {
     max_overshoot = std::max({max_overshoot, a.first, c.first});
     table.push_back({std::to_string(order), fmt::format("{:.3g}", a.first), fmt::format("{:.3g}", c.first),
                      fmt::format("{:.3g}", a.second), fmt::format("{:.3g}", c.second),
-                     a.second < c.second ? "CRA" : c.second < a.second ? "CDM" : "equal"});
+                     !std::isfinite(a.second) || !std::isfinite(c.second) ? "n/a"
+                     : a.second < c.second                                ? "CRA"
+                     : c.second < a.second                                ? "CDM"
+                                                                          : "equal"});
   }
   if (compared == 0) {
     return not_tested(claim, "CRA and CDM designs of the same order (tau = 1, unscaled)", "cra_vs_cdm_orders.toml");
@@ -204,18 +207,21 @@ Finding didf_vs_adaptive(const Database& db) {
       "max(CASE WHEN status = 'ok' THEN attenuation_db END), min(w_d), max(w_d) FROM v_disturbance WHERE sweep = ? AND " +
       where + " GROUP BY method ORDER BY 5");
   s.bind(1, *chosen);
-  std::vector<std::vector<std::string>> table = {
-      {"method", "coefficients", "sweep", "mean attenuation (dB)", "worst (dB)", "points ok"}};
+  // Rows by mean attenuation, best first; a method none of whose points is ok (no mean)
+  // last.
+  std::vector<std::pair<double, std::vector<std::string>>> rows;
   const auto row = [&](Statement& r, const std::string& coefficients) {
-    table.push_back({r.column_text(1), coefficients, r.column_text(0), fmt::format("{:.1f}", value(r, 4)),
-                     fmt::format("{:.1f}", value(r, 5)), fmt::format("{} of {}", r.column_int(3), r.column_int(2))});
+    const double mean = value(r, 4);
+    rows.push_back({std::isfinite(mean) ? mean : INFINITY,
+                    {r.column_text(1), coefficients, r.column_text(0), std::isfinite(mean) ? fmt::format("{:.1f}", mean) : "n/a",
+                     std::isfinite(value(r, 5)) ? fmt::format("{:.1f}", value(r, 5)) : "n/a",
+                     fmt::format("{} of {}", r.column_int(3), r.column_int(2))}});
   };
-  std::string best, didf;
+  std::string didf;
   while (s.step()) {
     const bool is_didf = s.column_text(1) == "didf";
     row(s, is_didf || s.column_text(1) == "didf_averaged" ? "designed" : "n/a");
-    if (best.empty()) best = fmt::format("{} (mean {:.1f} dB)", s.column_text(1), value(s, 4));
-    if (is_didf) didf = fmt::format("; the dithered DIDF {:.1f} dB", value(s, 4));
+    if (is_didf && std::isfinite(value(s, 4))) didf = fmt::format("; the dithered DIDF {:.1f} dB", value(s, 4));
   }
   // The manual coefficients over the same range, when a sweep has them.
   Statement manual = db.prepare(
@@ -229,6 +235,13 @@ Finding didf_vs_adaptive(const Database& db) {
     row(manual, "manual (-100, -3)");
     manual_rows = true;
   }
+  std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::vector<std::string>> table = {
+      {"method", "coefficients", "sweep", "mean attenuation (dB)", "worst (dB)", "points ok"}};
+  for (auto& [mean, cells] : rows) table.push_back(std::move(cells));
+  const std::string best = !rows.empty() && std::isfinite(rows.front().first)
+                               ? fmt::format("{} (mean {:.1f} dB)", table[1][0], rows.front().first)
+                               : std::string("no method with an ok point");
   return {claim, "measured",
           fmt::format("Sweep {}, attenuation relative to the uncompensated loop over the whole range, best first in "
                       "the table: {}{}.{}",

@@ -51,8 +51,8 @@ struct GnuplotFigure {
   std::vector<LegendEntry> legend;
   std::string caption;   // what the figure shows, for the report text
   // Small multiples: when not empty, the figure is a grid of these panels (two a row,
-  // each with its own title, labels, extra commands, series and legend) under `title`,
-  // and `series` is not drawn.
+  // each with its own title, labels, extra commands and series, none with a key) under
+  // `title`, with `legend` in a band above them; `series` is not drawn.
   std::vector<GnuplotFigure> panels;
 };
 

@@ -1,5 +1,6 @@
 #include "reports/report_writer.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -85,6 +86,36 @@ ReportSummary write_report(const ReportOptions& options) {
     std::erase_if(sweeps, [&](const SweepInfo& s) { return s.name != options.sweep; });
     if (sweeps.empty()) throw InputError(fmt::format("--sweep: no sweep named '{}' in {}", options.sweep, options.database));
   }
+  // The reader's --show, checked before anything is written: every key varied by a
+  // reported sweep, every value one that a sweep has.
+  const SeriesFilter filter(options.show);
+  for (const ShownValues& shown : filter.shown()) {
+    std::set<std::string> keys;
+    std::vector<nlohmann::json> values;  // of this key, over the reported sweeps
+    for (const SweepInfo& sweep : sweeps) {
+      const std::string method_key = sweep.grid["method_parameter"].get<std::string>();
+      keys.insert(method_key);
+      if (method_key == shown.key) values.insert(values.end(), sweep.grid["methods"].begin(), sweep.grid["methods"].end());
+      for (const auto& a : sweep.grid["axes"]) {
+        keys.insert(a["key"].get<std::string>());
+        if (a["key"] == shown.key) values.insert(values.end(), a["values"].begin(), a["values"].end());
+      }
+    }
+    if (!keys.contains(shown.key)) {
+      throw InputError(fmt::format("--show {}: no reported sweep varies {} (they vary: {})", shown.key, shown.key,
+                                   fmt::join(keys, ", ")));
+    }
+    for (const std::string& wanted : shown.values) {
+      if (std::any_of(values.begin(), values.end(), [&](const auto& v) { return SeriesFilter::matches(v, wanted); })) continue;
+      std::vector<std::string> present;
+      for (const auto& v : values) {
+        const std::string text = v.is_string() ? v.get<std::string>() : v.dump();
+        if (present.size() < 12 && std::find(present.begin(), present.end(), text) == present.end()) present.push_back(text);
+      }
+      throw InputError(fmt::format("--show {}={}: no reported sweep has {} = {} (it has: {}{})", shown.key, wanted,
+                                   shown.key, wanted, fmt::join(present, ", "), values.size() > present.size() ? ", ..." : ""));
+    }
+  }
   const fs::path dir(options.directory);
   const std::vector<std::string> previous = previous_report_files(dir);  // refuses a folder that is not a report
   std::error_code ec;
@@ -92,21 +123,10 @@ ReportSummary write_report(const ReportOptions& options) {
   fs::create_directories(dir / "csv", ec);
   if (ec) throw InputError(fmt::format("--out: cannot create '{}': {}", options.directory, ec.message()));
   const std::string gnuplot = options.gnuplot == "none" ? "" : options.gnuplot.empty() ? find_gnuplot() : options.gnuplot;
-  const SeriesFilter filter(options.show);
-  for (const ShownValues& shown : filter.shown()) {
-    std::set<std::string> keys;
-    for (const SweepInfo& sweep : sweeps) {
-      keys.insert(sweep.grid["method_parameter"].get<std::string>());
-      for (const auto& a : sweep.grid["axes"]) keys.insert(a["key"].get<std::string>());
-    }
-    if (!keys.contains(shown.key)) {
-      throw InputError(fmt::format("--show {}: no reported sweep varies {} (they vary: {})", shown.key, shown.key,
-                                   fmt::join(keys, ", ")));
-    }
-  }
 
   ReportSummary summary;
   std::vector<SweepSection> sections;
+  std::set<std::string> figure_names;
   for (const SweepInfo& sweep : sweeps) {
     const auto check_stop = [&] {
       if (options.stop_requested && options.stop_requested()) throw ReportInterrupted();
@@ -116,8 +136,10 @@ ReportSummary write_report(const ReportOptions& options) {
     write_csv(db, sweep, dir / section.csv, options.stop_requested);
     std::vector<GnuplotFigure> figures = sweep_figures(db, sweep, filter);
     for (auto& f : design_figures(db, sweep, filter)) figures.push_back(std::move(f));
-    for (const GnuplotFigure& f : figures) {
+    for (GnuplotFigure& f : figures) {
       check_stop();
+      // Two texts from the file may make one file stem ("a.b", "a_b"): the second is numbered.
+      for (int n = 2; !figure_names.insert(f.name).second; ++n) f.name = fmt::format("{}-{}", f.name, n);
       section.figures.push_back(render(f, (dir / "figures").string(), gnuplot));
       ++(section.figures.back().svg.empty() ? summary.figures_missing : summary.figures);
     }
@@ -206,7 +228,12 @@ ReportSummary write_report(const ReportOptions& options) {
     html << "<p" << (i.partial() ? " class=\"partial\"" : "") << ">"
          << html_text(progress_line(i)) << ". Data: <a href=\"" << html_text(s.csv) << "\">" << html_text(s.csv)
          << "</a>.</p>\n";
-    if (!filter.empty()) {
+    bool narrowed = false;
+    for (const ShownValues& shown : filter.shown()) {
+      narrowed = narrowed || i.grid["method_parameter"] == shown.key;
+      for (const auto& a : i.grid["axes"]) narrowed = narrowed || a["key"] == shown.key;
+    }
+    if (narrowed) {
       const std::string shown = "Figures show only the points with " + filter.description() +
                                 " (report --show); the CSV and the findings use every point.";
       md << "\n" << markdown_text(shown) << "\n";

@@ -19,15 +19,15 @@ bool as_number(const std::string& text, double& value) {
   return !text.empty() && end == text.c_str() + text.size() && std::isfinite(value);
 }
 
-bool matches(const nlohmann::json& v, const std::string& wanted) {
+}  // namespace
+
+bool SeriesFilter::matches(const nlohmann::json& v, const std::string& wanted) {
   if (v.is_string()) return v.get<std::string>() == wanted;
   double x = 0.0;
   if (!v.is_number() || !as_number(wanted, x)) return false;
   const double y = v.get<double>();
-  return std::abs(x - y) <= 1e-9 * std::max(1.0, std::abs(y));
+  return std::abs(x - y) <= 1e-9 * std::max(std::abs(x), std::abs(y));  // relative: rtol=1e-10 is not 1e-9
 }
-
-}  // namespace
 
 SeriesFilter::SeriesFilter(const std::vector<std::string>& texts) {
   for (const std::string& text : texts) {

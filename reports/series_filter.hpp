@@ -27,6 +27,8 @@ class SeriesFilter {
   explicit SeriesFilter(const std::vector<std::string>& texts);
 
   bool keeps(const nlohmann::json& grid) const;
+  // Whether a grid value is the listed text `wanted` (numbers within 1e-9 relative).
+  static bool matches(const nlohmann::json& value, const std::string& wanted);
   bool empty() const { return shown_.empty(); }
   const std::vector<ShownValues>& shown() const { return shown_; }
   // "k = 1, 2; base = butterworth6"

@@ -259,6 +259,7 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
   constexpr std::size_t kMaxCurves = 24, kMaxGroups = 8, kMaxShared = 8;
   struct Curve {
     std::string label, group, method;
+    std::string identity;  // the values of what the curve's method reads: equal means the same run
     nlohmann::json grid;
     std::vector<std::vector<double>> rows;
     double k = NAN;  // the point's k, when k is an axis
@@ -330,6 +331,10 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
       if (curve.grid.contains(method_key) && curve.grid[method_key].is_string()) curve.method = curve.grid[method_key];
       curve.label = label_of(curve, {});
       curve.group = grid_label(curve.grid, group_keys);
+      nlohmann::json read = {{method_key, curve.grid.value(method_key, nlohmann::json())}};
+      for (const std::string& key : group_keys) read[key] = curve.grid.value(key, nlohmann::json());
+      for (const std::string& key : used_by(curve)) read[key] = curve.grid.value(key, nlohmann::json());
+      curve.identity = read.dump();
       if (curve.grid.contains("k") && curve.grid["k"].is_number()) curve.k = curve.grid["k"].get<double>();
     }
     if (!curve.hidden) curve.rows.push_back({s.column_double(2), s.is_null(3) ? NAN : s.column_double(3)});
@@ -345,9 +350,18 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
                                         [&](const auto& r) { return r[1] == curve.rows.front()[1]; });
       if (!curve.hidden && any && !(signal == "w_hat" && constant)) groups[curve.group].push_back(&curve);
     }
-    if (groups.size() > kMaxGroups) {
+    // Points that differ only in parameters their method does not read (`none` at every
+    // kp) are one run: drawn once.
+    for (auto& [g, members] : groups) {
+      std::set<std::string> seen;
+      std::erase_if(members, [&](const Curve* c) { return !seen.insert(c->identity).second; });
+    }
+    if (groups.size() > kMaxGroups) {  // one figure, the text axes in the labels
       std::vector<Curve*> all;
-      for (auto& [g, members] : groups) all.insert(all.end(), members.begin(), members.end());
+      for (auto& [g, members] : groups) {
+        for (Curve* c : members) c->label += (c->label.empty() ? "" : ", ") + c->group;
+        all.insert(all.end(), members.begin(), members.end());
+      }
       groups = {{"", all}};
     }
     // Small multiples: several methods over more than kMaxShared curves are one figure per
@@ -379,6 +393,7 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
       double low = INFINITY, high = -INFINITY, t_end = 0.0;
     };
     std::map<std::string, Ranges> panel_ranges;  // shared by a figure's panels
+    std::map<std::string, std::vector<std::pair<std::string, std::string>>> panel_factors;  // in panel order
     for (auto& [group, members] : groups) {
       const bool panel = faceted.contains(group);
       const std::vector<std::string> excluded = panel ? facet_keys : std::vector<std::string>{};
@@ -389,11 +404,6 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
       f.ylabel = signal_label(sweep.family, signal);
       std::stable_sort(members.begin(), members.end(),
                        [](const Curve* a, const Curve* b) { return natural_less(a->label, b->label); });
-      // Points that differ only in parameters their method does not read (`none` at
-      // every kp) are one run: drawn once.
-      members.erase(std::unique(members.begin(), members.end(),
-                                [](const Curve* a, const Curve* b) { return a->label == b->label; }),
-                    members.end());
       // At most kMaxCurves, evenly spread (first and last kept).
       const std::size_t n = members.size(), shown = std::min(n, kMaxCurves);
       double peak = 0.0, peak_t = 0.0;
@@ -430,15 +440,11 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
         }
         factors.emplace_back(several_methods ? c->method : grid_label(c->grid, {dash_key}), grid_label(c->grid, rest));
       }
-      (void)apply_factored_style(f, factors);
-      if (panel) {  // a method keeps its colour and dash from panel to panel
-        std::vector<std::string> method_order;
-        for (const auto& m : sweep.grid["methods"]) method_order.push_back(m.get<std::string>());
-        for (std::size_t i = 0; i < f.series.size(); ++i) {
-          const auto m = static_cast<std::size_t>(
-              std::find(method_order.begin(), method_order.end(), shown_curves[i]->method) - method_order.begin());
-          f.series[i].style_index = style_index(m, m);
-        }
+      // A panel is styled with the others of its figure, below.
+      if (panel) {
+        panel_factors[facet_parent[group]].insert(panel_factors[facet_parent[group]].end(), factors.begin(), factors.end());
+      } else {
+        (void)apply_factored_style(f, factors);
       }
       // The range of the settled behaviour: a start-up spike of one sample does not set
       // the scale, and the time axis ends once every curve has settled.
@@ -506,22 +512,43 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
       f.ylabel = signal_label(sweep.family, signal);
       f.caption = fmt::format(
           "Stored time series of {}{} as small multiples: one panel per value ({}), comparing the methods at that "
-          "value, each method in the same colour and dash throughout ({} curve(s)); each panel is ranged by its "
-          "settled behaviour.",
+          "value, each method and value in the same style throughout ({} curve(s)); the panels share the ranges "
+          "of the settled behaviour.",
           signal, parent.empty() ? "" : " for " + parent, fmt::join(values, "; "), curve_count);
-      // Shared axes, so that panels compare by eye; one legend above the panels: a method
-      // has the same colour and dash in every panel.
+      // Shared axes, so that panels compare by eye; one legend above the panels. The
+      // panels are styled as one figure (their series in order, with their factors): a
+      // method has the same dash and a value of the other axes the same colour in every
+      // panel; with the method the only factor, a colour and dash per method.
       const Ranges& r = panel_ranges[parent];
-      std::map<std::string, const Series*> methods;
+      GnuplotFigure all;
+      std::vector<std::size_t> first_of;  // each panel's first series in `all`
       for (GnuplotFigure& p : parts) {
         p.extra = {fmt::format("set yrange [{:.10g}:{:.10g}]", r.low, r.high)};
         if (r.t_end > 0.0) p.extra.push_back(fmt::format("set xrange [0:{:.10g}]", r.t_end));
-        for (const Series& series : p.series) methods.emplace(series.title, &series);
+        first_of.push_back(all.series.size());
+        all.series.insert(all.series.end(), p.series.begin(), p.series.end());
       }
-      for (const auto& [title, series] : methods) {
-        const auto index = static_cast<std::size_t>(series->style_index);
-        f.legend.push_back({title, series_colour(index), series_dash(index), 0});
+      const auto& factors = panel_factors[parent];
+      if (!apply_factored_style(all, factors)) {
+        std::vector<std::string> method_order;
+        for (const auto& m : sweep.grid["methods"]) method_order.push_back(m.get<std::string>());
+        std::set<std::string> listed;
+        for (std::size_t i = 0; i < all.series.size(); ++i) {
+          const auto m = static_cast<std::size_t>(
+              std::find(method_order.begin(), method_order.end(), factors[i].first) - method_order.begin());
+          all.series[i].style_index = style_index(m, m);
+          if (listed.insert(factors[i].first).second) {
+            all.legend.push_back({factors[i].first, series_colour(static_cast<std::size_t>(style_index(m, m))),
+                                  series_dash(static_cast<std::size_t>(style_index(m, m))), 0});
+          }
+        }
+        std::sort(all.legend.begin(), all.legend.end(),
+                  [](const LegendEntry& a, const LegendEntry& b) { return natural_less(a.title, b.title); });
       }
+      for (std::size_t p = 0; p < parts.size(); ++p) {
+        for (std::size_t i = 0; i < parts[p].series.size(); ++i) parts[p].series[i] = all.series[first_of[p] + i];
+      }
+      f.legend = all.legend;
       f.panels = std::move(parts);
       figures.push_back(std::move(f));
     }

@@ -73,6 +73,33 @@ tau = { logspace = [0.0, 1.0, 4] }
 [traces]
 keep = "all"
 )", "tau_order.toml"), db_, options);
+    // Small multiples with a second factor (rho, read by didf only), and more text-axis
+    // combinations than figures (one figure, every run in it).
+    run_sweep(parse_sweep_spec(R"([sweep]
+name = "facet"
+scenario = "didf_ex1"
+methods = ["didf", "afc_fixed"]
+[solver]
+horizon = 0.3
+[grid]
+w_d = [90.0, 100.0, 110.0]
+rho = [20.0, 40.0]
+[traces]
+keep = "all"
+)", "facet.toml"), db_, options);
+    run_sweep(parse_sweep_spec(R"([sweep]
+name = "text-groups"
+scenario = "didf_ex1"
+methods = ["didf"]
+[solver]
+horizon = 0.3
+[grid]
+injection = ["subtract", "add"]
+shifter = ["allpass", "derivative"]
+profile = ["constant", "step", "drift"]
+[traces]
+keep = "all"
+)", "text_groups.toml"), db_, options);
     // A partial sweep: one shard of two.
     options.shard_count = 2;
     run_sweep(load_sweep_spec(spec_path("pendubot_k_scaling")), db_, options);
@@ -138,6 +165,8 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
   {
     storage::Database db = storage::open_results_database(copy);
     db.execute("UPDATE results_pendubot SET k1 = k1 + 0.5 WHERE linearization = 'top' AND design = 'cdm'");
+    db.execute("UPDATE results_disturbance SET status = 'diverged', attenuation_db = NULL WHERE point_method = "
+               "'afc_known' AND row_id / 4294967296 = (SELECT id FROM sweeps WHERE name = 'didf-ex1-frequency')");
     db.execute("UPDATE results_transient SET overshoot_pct = overshoot_pct + 3 WHERE design = 'scaled' AND "
                "scaling = 'ratio' AND base = 'chebyshev7' AND abs(k - 2) < 1e-9");
   }
@@ -150,6 +179,13 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
   ASSERT_NE(cdm, gains.end());
   EXPECT_EQ((*cdm)[2], "[-4.06, -1.15, -8.01, -0.96]");
   EXPECT_EQ((*cdm)[4].substr(0, 5), "0.496") << (*cdm)[4];
+  // A method with no ok point has no mean: last in the table, never "best".
+  const auto& methods = finding(all, "DIDF with").table;
+  EXPECT_EQ(methods[1][0], "adaptive_indirect");
+  EXPECT_EQ(methods.back()[0], "afc_known");
+  EXPECT_EQ(methods.back()[3], "n/a");
+  EXPECT_NE(finding(all, "DIDF with").evidence.find("best first in the table: adaptive_indirect"), std::string::npos)
+      << finding(all, "DIDF with").evidence;
   EXPECT_EQ(finding(all, "Theorem 2").verdict, "mixed");
   EXPECT_NE(finding(all, "Theorem 2").evidence.find("chebyshev7 fails"), std::string::npos);
   EXPECT_NE(finding(all, "Theorem 2").evidence.find("3/4"), std::string::npos);
@@ -216,7 +252,7 @@ TEST_F(ReportTest, ExactDeviationsReadAsExact) {
 TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
   ReportOptions options = report_options(db_, "", (dir_ / "report").string(), "");
   const ReportSummary s = write_report(options);
-  EXPECT_EQ(s.sweeps, 15);
+  EXPECT_EQ(s.sweeps, 17);
   // Theorem 1's family is also drawn against k t, where the claim says the curves coincide.
   EXPECT_TRUE(fs::exists(dir_ / "report" / "figures" / "cra-theorem1-family-trace-y-normalised-time.gp"));
   EXPECT_GT(s.figures, 15);
@@ -308,6 +344,16 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
   EXPECT_EQ(count(multiples, "set yrange ["), 9);  // the panels' shared range, and the legend band's [0:1]
   const std::string multiples_dat = read(dir_ / "report" / "figures" / "cra-vs-cdm-orders-trace-y.dat");
   EXPECT_EQ(count(multiples_dat, "# design="), 24);
+  // In each panel a method's dash and a rho's colour, the same in every panel: the legend
+  // names both methods and both rho values (afc_fixed reads no rho: its own colour).
+  const std::string facet = read(dir_ / "report" / "figures" / "facet-trace-e.gp");
+  for (const char* entry : {"title 'afc_fixed'", "title 'didf'", "title 'rho=20'", "title 'rho=40'"}) {
+    EXPECT_NE(facet.find(entry), std::string::npos) << entry << "\n" << facet;
+  }
+  EXPECT_EQ(count(facet, "keyentry with lines"), 4) << facet;
+  // Twelve runs that differ in text axes only: all twelve drawn, each named.
+  const std::string groups = read(dir_ / "report" / "figures" / "text-groups-trace-e.dat");
+  EXPECT_EQ(count(groups, "# injection="), 12) << groups.substr(0, 300);
   // Failed points are drawn, not dropped: the injection figure lists the diverged runs.
   const std::string gp = read(dir_ / "report" / "figures" / "didf-ex1-time-responses-attenuation_db-vs-kp.gp");
   EXPECT_NE(gp.find("diverged: 2 point(s), at the top"), std::string::npos) << gp;
@@ -379,6 +425,17 @@ TEST_F(ReportTest, TheReaderChoosesWhichSeriesTheFiguresKeep) {
             std::string::npos);
   const std::string csv = read(dir_ / "shown" / "csv" / "tau-order.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 25);  // header + all 24 points
+  // A value no sweep has is refused with those it has, before anything is written.
+  options.show = {"tau=3"};
+  options.directory = (dir_ / "shown-nothing").string();
+  try {
+    (void)write_report(options);
+    ADD_FAILURE() << "a --show value that matches nothing was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--show tau=3: no reported sweep has tau = 3 (it has: 1, 2.15"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "shown-nothing"));
   options.show = {"omega=1"};
   try {
     (void)write_report(options);

@@ -19,6 +19,12 @@ TEST(SeriesFilter, KeepsThePointsWhoseValuesAreListed) {
   EXPECT_FALSE(filter.keeps({{"k", "1.0"}}));  // text is compared as text
   EXPECT_TRUE(filter.keeps({{"k", "1"}}));
   EXPECT_EQ(filter.description(), "k = 1, 2.5; base = butterworth6");
+  // Relative, so small values are told apart: rtol = 1e-10 is not 1e-9.
+  const SeriesFilter small({"rtol=1e-10", "r=0"});
+  EXPECT_TRUE(small.keeps({{"rtol", 1e-10}}));
+  EXPECT_FALSE(small.keeps({{"rtol", 1e-9}}));
+  EXPECT_TRUE(small.keeps({{"r", 0.0}}));
+  EXPECT_FALSE(small.keeps({{"r", 1e-300}}));
   EXPECT_TRUE(SeriesFilter().keeps({{"k", 7.0}}));
   EXPECT_TRUE(SeriesFilter().empty());
 }
