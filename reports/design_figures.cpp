@@ -14,6 +14,7 @@
 #include "engine/disturbance/scenarios.hpp"
 #include "engine/number_list.hpp"
 #include "engine/polynomial.hpp"
+#include "reports/figure_style.hpp"
 #include "reports/text_encoding.hpp"
 #include "storage/schema.hpp"
 
@@ -171,8 +172,22 @@ std::vector<GnuplotFigure> didf_locus(const storage::Database& db, const SweepIn
 std::vector<GnuplotFigure> polynomial_family_figures(const SweepInfo& sweep,
                                                      const std::vector<std::pair<std::string, std::string>>& all,
                                                      const std::string& suffix, const std::string& family) {
+  // Labels of two parts, "cra n=5": the design (first word) by marker and dash, the rest
+  // by colour (apply_factored_style), which reads with twice the curves.
+  const auto split = [](const std::string& label) {
+    const std::size_t space = label.find(' ');
+    return space == std::string::npos ? std::pair<std::string, std::string>{label, ""}
+                                      : std::pair<std::string, std::string>{label.substr(0, space), label.substr(space + 1)};
+  };
+  std::set<std::string> firsts;
+  bool two_parts = true;
+  for (const auto& [label, text] : all) {
+    firsts.insert(split(label).first);
+    two_parts = two_parts && !split(label).second.empty();
+  }
+  const bool factored = two_parts && firsts.size() >= 2 && firsts.size() <= kDashCount;
   std::vector<std::pair<std::string, Polynomial>> polys;
-  const std::size_t n = all.size(), shown_count = std::min(n, kMaxCurves);
+  const std::size_t n = all.size(), shown_count = std::min(n, factored ? 2 * kMaxCurves : kMaxCurves);
   for (std::size_t i = 0; i < shown_count; ++i) {
     const std::size_t at = shown_count == 1 ? 0 : i * (n - 1) / (shown_count - 1);
     polys.emplace_back(all[at].first, Polynomial::from_highest_first(parse_number_list(all[at].second, "polynomial")));
@@ -306,6 +321,11 @@ std::vector<GnuplotFigure> polynomial_family_figures(const SweepInfo& sweep,
   phase.caption = "Phase of G = a_0/P(jw), unwrapped (" + shown + "); an n-th order all-pole G ends at -90 n degrees.";
   cdm.caption = "Coefficient diagram (log10 a_i against i, as in CDM): the curvature of each line is set by the "
                 "stability indices / characteristic ratios (" + shown + ").";
+  if (factored) {
+    std::vector<std::pair<std::string, std::string>> factors;
+    for (const auto& [label, p] : polys) factors.push_back(split(label));
+    for (GnuplotFigure* f : {&poles, &freq, &phase, &cdm}) (void)apply_factored_style(*f, factors);
+  }
   figures = {poles, freq, phase, cdm};
   return figures;
 }

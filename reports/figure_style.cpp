@@ -127,8 +127,8 @@ bool apply_factored_style(GnuplotFigure& figure, const std::vector<std::pair<std
     figure.legend.push_back({dash_values[d], only_unlabelled ? own : "#555555",
                              series_dash(static_cast<std::size_t>(style_index(0, d))), markers ? series_point_type(d) : 0});
   }
-  // A ramp's legend samples it: six values, first and last included.
-  const std::size_t samples = ramp ? 6 : colour_values.size();
+  // A ramp's legend samples it: at most eight values, first and last included.
+  const std::size_t samples = ramp ? std::min<std::size_t>(8, colour_values.size() - first_value) : colour_values.size();
   for (std::size_t sample = 0; sample < samples; ++sample) {
     const std::size_t c =
         ramp ? first_value + sample * (colour_values.size() - 1 - first_value) / (samples - 1) : sample;

@@ -56,7 +56,7 @@ double point_size(int point_type);
 // entry and need no factors. Returns false and changes nothing when either factor has a
 // single value or more values than there are dashes, or more second values than colours
 // and they are not numbers of one key (then a sequential ramp, ramp_colour, colours them
-// in order and the legend samples it: first, last and evenly between).
+// in order and the legend samples it: at most 8 values, first, last and evenly between).
 bool apply_factored_style(GnuplotFigure& figure, const std::vector<std::pair<std::string, std::string>>& factors);
 
 // a < b with runs of digits (a decimal number, with sign and exponent) compared by value.

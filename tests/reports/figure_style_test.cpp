@@ -170,6 +170,42 @@ TEST(FigureStyle, TwoFactorsAreTwoStylesAndTheLegendNamesEachValueOnce) {
   EXPECT_FALSE(apply_factored_style(one, {}));  // factors do not match the series
 }
 
+// More values of one numeric key than colours: a sequential ramp in their order, every
+// series its own colour, the legend sampling it (first and last included).
+TEST(FigureStyle, ManyValuesOfANumericAxisAreARamp) {
+  GnuplotFigure f;
+  f.name = "ramp";
+  std::vector<std::pair<std::string, std::string>> factors;
+  for (const char* method : {"cra", "cdm"}) {
+    for (int n = 3; n <= 14; ++n) {
+      f.series.push_back(Series{"s", "lines", {{0.0, 1.0 * n}}, 7, -1});
+      factors.emplace_back(method, "n=" + std::to_string(n));
+    }
+  }
+  ASSERT_TRUE(apply_factored_style(f, factors));
+  std::set<std::pair<std::string, std::string>> styles;
+  std::set<std::string> colours;
+  for (const Series& s : f.series) {
+    EXPECT_TRUE(styles.insert({s.colour, series_dash(static_cast<std::size_t>(s.style_index))}).second) << s.colour;
+    colours.insert(s.colour);
+  }
+  EXPECT_EQ(colours.size(), 12u);
+  EXPECT_EQ(f.series[0].colour, ramp_colour(0.0));   // n=3: the dark end
+  EXPECT_EQ(f.series[11].colour, ramp_colour(1.0));  // n=14: the light end
+  EXPECT_EQ(f.series[12].colour, f.series[0].colour);  // the same n, the same colour for the other design
+  ASSERT_EQ(f.legend.size(), 2u + 8u);
+  EXPECT_EQ(f.legend[0].title, "cdm");  // natural order
+  EXPECT_EQ(f.legend[2].title, "n=3");
+  EXPECT_EQ(f.legend.back().title, "n=14");
+  EXPECT_EQ(f.legend.back().colour, ramp_colour(1.0));
+  EXPECT_NE(ramp_colour(1.0), "#FDE725");  // no yellow on white
+  // Text values that are not numbers of one key: more than the colours, not factored.
+  for (auto& [first, second] : factors) second = "base=b" + second.substr(2);
+  GnuplotFigure g = f;
+  g.legend.clear();
+  EXPECT_FALSE(apply_factored_style(g, factors));
+}
+
 TEST(FigureStyle, LabelsKeepOnlyTheParametersAMethodReads) {
   const std::vector<std::string> keys = {"w_d", "kp", "kq", "l", "tau_a"};
   EXPECT_EQ(keys_used_by("didf_ex1", "none", keys), (std::vector<std::string>{"w_d"}));
