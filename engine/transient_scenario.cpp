@@ -197,8 +197,14 @@ class TransientScenario final : public Scenario {
                         const EvaluateOptions& options) const override {
     const TransientDesign design = build_design(v);
     const Polynomial& p = design.denominator;
-    const CoefficientRatios ratios = coefficient_ratios(p);
-    const LipatovSokolovTest ls = lipatov_sokolov(ratios.alpha);
+    // The ratios are defined for coefficients of one sign, which stability needs: a
+    // polynomial with a zero coefficient or a change of sign has none, and is unstable,
+    // as its poles show (a status with the pole columns, not an invalid point).
+    const double lead = p.coefficient(p.degree());
+    bool one_sign = true;
+    for (int i = 0; i <= p.degree(); ++i) one_sign = one_sign && p.coefficient(i) * lead > 0.0;
+    const CoefficientRatios ratios = one_sign ? coefficient_ratios(lead > 0.0 ? p : p * -1.0) : CoefficientRatios{};
+    const LipatovSokolovTest ls = one_sign ? lipatov_sokolov(ratios.alpha) : LipatovSokolovTest{};
     const TransferFunction tf(design.numerator, p);
 
     PointOutcome out;
@@ -209,10 +215,12 @@ class TransientScenario final : public Scenario {
     row.set("k", v.number("k"));
     row.set("scaling", v.choice("scaling"));
     row.set("alpha", ratios.alpha.empty() ? Cell{} : real_cell(ratios.alpha.front()));
-    row.set("tau", real_cell(ratios.tau));
+    row.set("tau", one_sign ? real_cell(ratios.tau) : Cell{});
     row.set("polynomial", join_highest_first(p));
-    row.set("ls_stable_condition", static_cast<long long>(ls.stability_condition_holds));
-    row.set("ls_unstable_condition", static_cast<long long>(ls.instability_condition_holds));
+    if (one_sign) {
+      row.set("ls_stable_condition", static_cast<long long>(ls.stability_condition_holds));
+      row.set("ls_unstable_condition", static_cast<long long>(ls.instability_condition_holds));
+    }
 
     std::vector<std::complex<double>> poles = tf.poles();
     const PoleMetrics pm = pole_metrics(poles);

@@ -106,6 +106,26 @@ TEST(TransientScenario, UnstableDesignsAreAStatusNotAnError) {
   EXPECT_THROW(evaluate("transient", {{"design", "scaled"}}), InputError);  // neither base nor den
 }
 
+// A zero or a change of sign among the coefficients is instability (a necessary condition
+// fails), recorded with the poles, not an invalid point; the ratios are then undefined.
+TEST(TransientScenario, NonPositiveCoefficientsAreUnstableWithTheirPoles) {
+  const Evaluated lossless = evaluate("transient", {{"design", "poly"}, {"den", "1,0,1"}});  // s^2 + 1: poles +-j
+  EXPECT_EQ(lossless.outcome.status, "unstable") << lossless.outcome.message;
+  EXPECT_NEAR(lossless.real("max_real_part"), 0.0, 1e-12);
+  EXPECT_TRUE(std::holds_alternative<std::monostate>(lossless.cell("alpha")));
+  EXPECT_TRUE(std::holds_alternative<std::monostate>(lossless.cell("tau")));
+  const Evaluated sign_change = evaluate("transient", {{"design", "poly"}, {"den", "1,-1,2"}});  // roots 0.5 +- 1.32j
+  EXPECT_EQ(sign_change.outcome.status, "unstable");
+  EXPECT_NEAR(sign_change.real("max_real_part"), 0.5, 1e-12);
+  EXPECT_EQ(std::get<long long>(sign_change.cell("stable")), 0);
+  // All negative is -P(s): the same poles and ratios as P(s).
+  const Evaluated negated = evaluate("transient", {{"design", "poly"}, {"den", "-1,-3,-3,-1"}});
+  const Evaluated plain = evaluate("transient", {{"design", "poly"}, {"den", "1,3,3,1"}});
+  ASSERT_EQ(negated.outcome.status, "ok") << negated.outcome.message;
+  EXPECT_NEAR(negated.real("alpha"), plain.real("alpha"), 1e-12);
+  EXPECT_NEAR(negated.real("settling_time"), plain.real("settling_time"), 1e-9);
+}
+
 TEST(TransientScenario, TraceEndsAtTheDcGain) {
   const Evaluated e = evaluate("transient", {{"design", "cra"}}, true);
   ASSERT_FALSE(e.outcome.trace.samples.empty());
