@@ -7,10 +7,11 @@
 //
 // none           c = 0.
 // didf           the dithered complex DIDF: x1 = v, x2 = l sin(w2 t + theta2), w2 = rho w0,
-//                c = u_d = 2 kp x1 x2^2 + 2 kq x2^2 H[x1], H a unit-gain shifter with +90
-//                degrees at w0: allpass (s - w0)/(s + w0) (state z' = -w0 z + x1,
-//                H[x1] = x1 - 2 w0 z) or derivative (s/w0)/(1 + s/(10 w0)) (state
-//                z' = -10 w0 z + x1, H[x1] = 10 (x1 - 10 w0 z)).
+//                c = u_d = 2 kp x1 x2^2 + 2 kq x2^2 H[x1], H a phase shifter standing in
+//                for j at w0: allpass (s - w0)/(s + w0), exactly unit gain and +90 degrees
+//                there (state z' = -w0 z + x1, H[x1] = x1 - 2 w0 z), or derivative
+//                (s/w0)/(1 + s/(10 w0)), gain 0.995 and +84.3 degrees there (its filter
+//                pole costs 5.7 degrees; state z' = -10 w0 z + x1, H[x1] = 10 (x1 - 10 w0 z)).
 // didf_averaged  its describing-function model: x2^2 replaced by its mean l^2/2,
 //                c = kp l^2 x1 + kq l^2 H[x1], i.e. N_d(l) = (kp + j kq) l^2.
 //
