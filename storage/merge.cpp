@@ -97,10 +97,8 @@ void merge_one(Database& out, const std::string& path, MergeSummary& summary) {
           out.scalar_int(fmt::format("SELECT count(*) FROM shard.{} WHERE {}", results, sweep_rows(shard_id)));
       // Every column of the family's results table but sweep_id, in table order.
       std::string columns;
-      Statement info = out.prepare(fmt::format("PRAGMA main.table_info({})", results));
-      while (info.step()) {
-        const std::string column = info.column_text(1);
-        if (column != "sweep_id" && column != "row_id") columns += fmt::format(", \"{}\"", column);
+      for (const std::string& column : table_columns(out, results, {"sweep_id", "row_id"})) {
+        columns += fmt::format(", \"{}\"", column);
       }
       const std::string selection = "point_index IN (SELECT point_index FROM temp.new_points)";
       {  // results rows get their rowid in the output's sweep id

@@ -35,17 +35,9 @@ std::int64_t StoredPointReuse::copy(Database& db, const std::vector<PointCopy>& 
   const std::string table = results_table(family_);
   // Every column of the results table but those the copy sets itself, in table order.
   std::string columns, source_columns;
-  {
-    Statement info = db.prepare(fmt::format("PRAGMA main.table_info({})", table));
-    while (info.step()) {
-      const std::string column = info.column_text(1);
-      if (column == "row_id" || column == "sweep_id" || column == "point_index" || column == "params" ||
-          column == "reused_from") {
-        continue;
-      }
-      columns += fmt::format(", \"{}\"", column);
-      source_columns += fmt::format(", r.\"{}\"", column);
-    }
+  for (const std::string& column : table_columns(db, table, {"row_id", "sweep_id", "point_index", "params", "reused_from"})) {
+    columns += fmt::format(", \"{}\"", column);
+    source_columns += fmt::format(", r.\"{}\"", column);
   }
   Transaction transaction(db);
   Statement insert = db.prepare(fmt::format(

@@ -344,6 +344,17 @@ void use_write_ahead_log(Database& db) {
 
 std::string results_table(Family family) { return fmt::format("results_{}", to_string(family)); }
 
+std::vector<std::string> table_columns(const Database& db, std::string_view table,
+                                       const std::vector<std::string_view>& except) {
+  std::vector<std::string> columns;
+  Statement info = db.prepare(fmt::format("PRAGMA main.table_info({})", table));
+  while (info.step()) {
+    std::string column = info.column_text(1);
+    if (std::find(except.begin(), except.end(), column) == except.end()) columns.push_back(std::move(column));
+  }
+  return columns;
+}
+
 std::string stored_point_count(std::int64_t sweep_id, std::string_view schema) {
   std::string sql = "(";
   for (std::size_t i = 0; i < std::size(kFamilies); ++i) {

@@ -31,6 +31,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "engine/scenario.hpp"
 #include "storage/database.hpp"
@@ -61,6 +62,11 @@ int schema_version(const Database& db);
 void migrate(Database& db, int target = kSchemaVersion);
 
 std::string results_table(Family family);  // "results_transient", ...
+
+// The columns of the main database's `table` in table order, less those in `except`
+// (what a copy between files or sweeps sets itself).
+std::vector<std::string> table_columns(const Database& db, std::string_view table,
+                                       const std::vector<std::string_view>& except);
 
 // A results row's rowid: sweep_id * 2^32 + point_index (a sweep holds < 2^32 points).
 inline constexpr std::int64_t kPointsPerSweep = std::int64_t{1} << 32;
