@@ -1,6 +1,7 @@
 #include "sweeps/sweep_spec.hpp"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -485,6 +486,51 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& path) {
   for (const auto& [parameter, why] : scenario.inert_parameters(spec.base, varying)) {
     const auto axis = std::find_if(spec.axes.begin(), spec.axes.end(), [&](const SpecAxis& a) { return a.key == parameter; });
     spec.warnings.push_back(fmt::format("{}:{}: grid.{}: {}", path, axis != spec.axes.end() ? axis->line : 0, parameter, why));
+  }
+  // A method that reads none of a dimension's axes (`none` and the DIDF kp, the adaptive
+  // methods and l) computes the same run at each of its values: said when that repeats
+  // many points, as an overnight grid would.
+  constexpr std::int64_t kManyRepeats = 1000;
+  const std::int64_t per_method = grid.size() / static_cast<std::int64_t>(spec.methods.size());
+  struct Unread {
+    std::vector<std::string> methods;
+    int line = 0;
+    std::int64_t repeats = 0;  // per method
+  };
+  std::map<std::vector<std::string>, Unread> unread_by_keys;  // the axes no method of the list reads
+  for (const ParameterValue& method : spec.methods) {
+    std::int64_t unread = 1;
+    std::vector<std::string> keys;
+    int first_line = 0;
+    for (const std::vector<int>& dimension : spec.dimensions) {
+      const bool read = std::any_of(dimension.begin(), dimension.end(), [&](int a) {
+        return scenario.uses_parameter(method.text, spec.axes[static_cast<std::size_t>(a)].key);
+      });
+      if (read) continue;
+      unread *= static_cast<std::int64_t>(spec.axes[static_cast<std::size_t>(dimension.front())].values.size());
+      for (int a : dimension) keys.push_back(spec.axes[static_cast<std::size_t>(a)].key);
+      if (first_line == 0) first_line = spec.axes[static_cast<std::size_t>(dimension.front())].line;
+    }
+    const std::int64_t repeats = per_method - per_method / std::max<std::int64_t>(1, unread);
+    if (repeats < kManyRepeats) continue;
+    Unread& u = unread_by_keys[keys];
+    u.methods.push_back(method.text);
+    u.line = first_line;
+    u.repeats = repeats;
+  }
+  for (const auto& [keys, u] : unread_by_keys) {
+    spec.warnings.push_back(fmt::format(
+        "{}:{}: grid.{}: {} {} {}, so {} points repeat a run computed at another value; a sweep of {} "
+        "without {} would compute {}",
+        path, u.line, fmt::join(keys, ", grid."), u.methods.size() == 1 ? method_key : method_key + "s",
+        fmt::join(u.methods, ", "),
+        keys.size() == 1 ? fmt::format("{} not read {}", u.methods.size() == 1 ? "does" : "do", keys.front())
+                         : fmt::format("{} none of {}", u.methods.size() == 1 ? "reads" : "read", fmt::join(keys, ", ")),
+        u.methods.size() == 1 ? fmt::format("{} of its {}", u.repeats, per_method)
+                              : fmt::format("{} x {} of their {} x {}", u.methods.size(), u.repeats, u.methods.size(),
+                                            per_method),
+        u.methods.size() == 1 ? "its own" : "their own", keys.size() == 1 ? "that axis" : "those axes",
+        static_cast<std::int64_t>(u.methods.size()) * (per_method - u.repeats)));
   }
   return spec;
 }

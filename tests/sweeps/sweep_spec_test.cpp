@@ -145,6 +145,33 @@ TEST(SweepSpec, AnAxisADesignCancelsIsWarnedAbout) {
   EXPECT_TRUE(parse_sweep_spec(kValid, "spec.toml").warnings.empty());
 }
 
+// A method that reads none of an axis computes one run per value of it: said when that
+// repeats many points (here none at 50 kp values: 1470 of its 1500 points), not for a few.
+TEST(SweepSpec, AnAxisAMethodDoesNotReadIsWarnedAboutWhenItRepeatsManyPoints) {
+  const SweepSpec spec = parse_sweep_spec(R"([sweep]
+name = "repeats"
+scenario = "didf_ex1"
+methods = ["none", "didf"]
+[fixed]
+design = "manual"
+kq = -1.0
+[grid]
+kp = { linspace = [-3.0, -1.0, 50] }
+w_d = { linspace = [50.0, 150.0, 30] }
+)",
+                                          "spec.toml");
+  ASSERT_EQ(spec.warnings.size(), 1u);
+  EXPECT_EQ(spec.warnings[0],
+            "spec.toml:9: grid.kp: method none does not read kp, so 1470 of its 1500 points repeat a run computed at "
+            "another value; a sweep of its own without that axis would compute 30");
+  // Three values of l repeat six points of `none`: no warning about it.
+  const SweepSpec small = parse_sweep_spec(edited("w_d = { linspace = [50.0, 150.0, 3] }", "kp = [-2.0, -1.5, -1.0]")
+                                               .replace(std::string(kValid).find("l = 1.0"), 7,
+                                                        "design = \"manual\"\nkq = -1.0"),
+                                           "spec.toml");
+  EXPECT_TRUE(small.warnings.empty()) << small.warnings.front();
+}
+
 TEST(SweepSpec, NonAsciiTextInStringsAndCommentsIsFine) {
   EXPECT_EQ(error_of(edited("l = 1.0", "l = 1.0  # \xce\xb8 in rad, \"quoted\" 'too'")), "(no error)");
   EXPECT_EQ(error_of(edited("name = \"ex1\"", "name = \"ex1\"\ndescription = \"\xce\xb8 \\\" # \xc6\xb5\"")),
