@@ -63,12 +63,14 @@ std::vector<GnuplotFigure> didf_locus(const storage::Database& db, const SweepIn
   f.title = fmt::format("{}: root locus in l (kp = {:.5g}, kq = {:.5g}, {})", sweep.name, kp, kq, s.column_text(3));
   f.xlabel = "Re s";
   f.ylabel = "Im s";
-  Series ideal{"ideal j (complex coefficients)", "points", {}, 7, -1}, real{"real phase shifter", "points", {}, 6, -1};
+  Series ideal{"ideal j (complex coefficients)", "points", {}, 7, 0}, real{"real phase shifter", "points", {}, 6, 1};
   for (const auto& p : locus.points) {
     for (const auto& r : p.ideal_roots) ideal.rows.push_back({r.real(), r.imag()});
     for (const auto& r : p.real_roots) real.rows.push_back({r.real(), r.imag()});
   }
-  f.series = {ideal, real};
+  // The loci nearly coincide: the real shifter's (larger, open) circles first, the ideal
+  // dots drawn over them, so both stay visible.
+  f.series = {real, ideal};
   f.equal_axes = true;
   f.extra = {"set xzeroaxis lt -1", "set yzeroaxis lt -1"};
   // Where the locus starts and ends in l (its direction), and where it crosses into the
