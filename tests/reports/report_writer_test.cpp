@@ -62,44 +62,23 @@ class ReportTest : public ::testing::Test {
                              "cra_vs_cdm_orders"}) {
       run_sweep(load_sweep_spec(spec_path(spec)), db_, options);
     }
+    // Sweeps of this test's own, every trace kept: `solver` and `grid` are TOML bodies.
+    const auto run_traced = [&](const std::string& name, const std::string& scenario, const std::string& methods,
+                                const std::string& solver, const std::string& grid) {
+      run_sweep(parse_sweep_spec("[sweep]\nname = \"" + name + "\"\nscenario = \"" + scenario + "\"\nmethods = " +
+                                     methods + "\n[solver]\n" + solver + "[grid]\n" + grid + "[traces]\nkeep = \"all\"\n",
+                                 name + ".toml"),
+                db_, options);
+    };
     // A tau x order family of 24 step responses (a crowded figure and a log-spaced map).
-    run_sweep(parse_sweep_spec(R"([sweep]
-name = "tau-order"
-scenario = "transient"
-methods = ["cra"]
-[grid]
-order = [3, 4, 5, 6, 7, 8]
-tau = { logspace = [0.0, 1.0, 4] }
-[traces]
-keep = "all"
-)", "tau_order.toml"), db_, options);
+    run_traced("tau-order", "transient", R"(["cra"])", "", "order = [3, 4, 5, 6, 7, 8]\ntau = { logspace = [0.0, 1.0, 4] }\n");
     // Small multiples with a second factor (rho, read by didf only), and more text-axis
     // combinations than figures (one figure, every run in it).
-    run_sweep(parse_sweep_spec(R"([sweep]
-name = "facet"
-scenario = "didf_ex1"
-methods = ["didf", "afc_fixed"]
-[solver]
-horizon = 0.3
-[grid]
-w_d = [90.0, 100.0, 110.0]
-rho = [20.0, 40.0]
-[traces]
-keep = "all"
-)", "facet.toml"), db_, options);
-    run_sweep(parse_sweep_spec(R"([sweep]
-name = "text-groups"
-scenario = "didf_ex1"
-methods = ["didf"]
-[solver]
-horizon = 0.3
-[grid]
-injection = ["subtract", "add"]
-shifter = ["allpass", "derivative"]
-profile = ["constant", "step", "drift"]
-[traces]
-keep = "all"
-)", "text_groups.toml"), db_, options);
+    run_traced("facet", "didf_ex1", R"(["didf", "afc_fixed"])", "horizon = 0.3\n",
+               "w_d = [90.0, 100.0, 110.0]\nrho = [20.0, 40.0]\n");
+    run_traced("text-groups", "didf_ex1", R"(["didf"])", "horizon = 0.3\n",
+               "injection = [\"subtract\", \"add\"]\nshifter = [\"allpass\", \"derivative\"]\n"
+               "profile = [\"constant\", \"step\", \"drift\"]\n");
     // A partial sweep: one shard of two.
     options.shard_count = 2;
     run_sweep(load_sweep_spec(spec_path("pendubot_k_scaling")), db_, options);
