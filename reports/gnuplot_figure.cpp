@@ -54,6 +54,16 @@ std::string number(double x) {
   return fmt::format("{:.10g}", x);
 }
 
+// A figure's own legend entries as keyentries of the plot command being written.
+void write_legend_entries(std::ostream& g, const std::vector<LegendEntry>& legend) {
+  for (const LegendEntry& e : legend) {
+    g << ", \\\n     keyentry with " << (e.point_type ? "linespoints" : "lines") << " lc rgb '" << e.colour << "' dt "
+      << e.dash;
+    if (e.point_type) g << " pt " << e.point_type << " ps " << point_size(e.point_type);
+    g << " lw 1.5 title " << gnuplot_string(legend_title(e.title));
+  }
+}
+
 // One plot command with its settings: title, labels, key, scales, the extra commands,
 // then each series (data blocks from `first_block` on) in its colour and dash
 // (figure_style.hpp); beyond the legend's capacity the rest are drawn untitled and
@@ -118,12 +128,7 @@ void write_plot(std::ostream& g, const GnuplotFigure& f, const std::string& data
     }
     ++line;
   }
-  for (const LegendEntry& e : f.legend) {
-    g << ", \\\n     keyentry with " << (e.point_type ? "linespoints" : "lines") << " lc rgb '" << e.colour << "' dt "
-      << e.dash;
-    if (e.point_type) g << " pt " << e.point_type << " ps " << point_size(e.point_type);
-    g << " lw 1.5 title " << gnuplot_string(legend_title(e.title));
-  }
+  write_legend_entries(g, f.legend);
   if (capped) {
     g << ", \\\n     keyentry with lines lc rgb 'white' title "
       << gnuplot_string(fmt::format("+ {} more series (in the .dat)", titled - always - listed));
@@ -243,10 +248,7 @@ RenderedFigure render(const GnuplotFigure& f, const std::string& directory, cons
         << "unset border\nunset tics\nunset grid\nunset title\nunset xlabel\nunset ylabel\nunset label\nunset arrow\n"
            "unset object\nunset logscale\nset margins 0,0,0,0\nset xrange [0:1]\nset yrange [0:1]\n"
            "set key inside center center horizontal maxcols 3 Left reverse noenhanced samplen 3\nplot NaN notitle";
-      for (const LegendEntry& e : f.legend) {
-        g << ", \\\n     keyentry with lines lc rgb '" << e.colour << "' dt " << e.dash << " lw 1.5 title "
-          << gnuplot_string(legend_title(e.title));
-      }
+      write_legend_entries(g, f.legend);
       g << "\n";
     }
     if (!f.panels.empty()) g << "unset multiplot\n";

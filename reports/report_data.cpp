@@ -11,6 +11,15 @@
 
 namespace ctrlsweep::reports {
 
+std::size_t SweepInfo::method_index(const std::string& method) const {
+  std::size_t i = 0;
+  for (const auto& m : grid["methods"]) {
+    if (m == method) return i;
+    ++i;
+  }
+  return i;
+}
+
 std::vector<std::string> SweepInfo::axes(bool numeric) const {
   std::vector<std::string> keys;
   for (const auto& axis : grid["axes"]) {

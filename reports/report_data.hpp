@@ -22,6 +22,9 @@ struct SweepInfo {
   std::vector<std::string> numeric_axes() const { return axes(true); }  // all values numbers
   std::vector<std::string> text_axes() const { return axes(false); }
   std::vector<std::string> axes(bool numeric) const;
+  // The position of `method` in grid["methods"] (their count when it is not there): what
+  // gives a method the same marker or dash in every figure of the sweep.
+  std::size_t method_index(const std::string& method) const;
 };
 
 struct PointRow {

@@ -20,6 +20,14 @@ constexpr std::size_t kMaxSeries = 12;
 // range (min, max) at each axis value instead of every point.
 constexpr std::size_t kMaxScatter = 5000;
 
+// For each method of the sweep, the keys (of `keys`) that its points read.
+std::map<std::string, std::vector<std::string>> keys_used_by_method(const SweepInfo& sweep,
+                                                                   const std::vector<std::string>& keys) {
+  std::map<std::string, std::vector<std::string>> used;
+  for (const auto& m : sweep.grid["methods"]) used[m.get<std::string>()] = keys_used_by(sweep.scenario, m.get<std::string>(), keys);
+  return used;
+}
+
 double axis_value(const PointRow& p, const std::string& key) {
   return p.grid.contains(key) && p.grid[key].is_number() ? p.grid[key].get<double>() : NAN;
 }
@@ -37,10 +45,7 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
     if (a["key"] != axis) others.push_back(a["key"].get<std::string>());
   }
   // A method's series name only the other axes it reads ("none" has no kp).
-  std::map<std::string, std::vector<std::string>> used_others;
-  for (const auto& m : sweep.grid["methods"]) {
-    used_others[m.get<std::string>()] = keys_used_by(sweep.scenario, m.get<std::string>(), others);
-  }
+  const std::map<std::string, std::vector<std::string>> used_others = keys_used_by_method(sweep, others);
   const auto others_of = [&](const PointRow& p) {
     const auto used = used_others.find(p.method);
     return grid_label(p.grid, used != used_others.end() ? used->second : others);
@@ -101,16 +106,13 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
   std::sort(order.begin(), order.end(), [](const std::string& a, const std::string& b) { return natural_less(a, b); });
   int group_index = 0;
   std::vector<std::pair<std::string, std::string>> factors;
-  std::vector<std::string> method_order;
-  for (const auto& m : sweep.grid["methods"]) method_order.push_back(m.get<std::string>());
   for (const std::string& g : order) {
     Series& s = series[g];
     std::sort(s.rows.begin(), s.rows.end());
     if (!aggregate) {
       // A marker per method, so that one method's points drawn over another's (didf
       // under didf_averaged) stay visible.
-      const auto m = std::find(method_order.begin(), method_order.end(), factors_of[g].first);
-      s.point_type = series_point_type(static_cast<std::size_t>(m - method_order.begin()));
+      s.point_type = series_point_type(sweep.method_index(factors_of[g].first));
       f.series.push_back(s);
       factors.push_back(factors_of[g]);
       continue;
@@ -294,10 +296,7 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
       axis_keys.push_back(a["key"]);
     }
   }
-  std::map<std::string, std::vector<std::string>> used_keys;  // method -> the axis keys it reads
-  for (const auto& m : sweep.grid["methods"]) {
-    used_keys[m.get<std::string>()] = keys_used_by(sweep.scenario, m.get<std::string>(), axis_keys);
-  }
+  const std::map<std::string, std::vector<std::string>> used_keys = keys_used_by_method(sweep, axis_keys);
   const auto used_by = [&](const Curve& c) -> const std::vector<std::string>& {
     const auto it = used_keys.find(c.method);
     return it != used_keys.end() ? it->second : axis_keys;
@@ -530,12 +529,9 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
       }
       const auto& factors = panel_factors[parent];
       if (!apply_factored_style(all, factors)) {
-        std::vector<std::string> method_order;
-        for (const auto& m : sweep.grid["methods"]) method_order.push_back(m.get<std::string>());
         std::set<std::string> listed;
         for (std::size_t i = 0; i < all.series.size(); ++i) {
-          const auto m = static_cast<std::size_t>(
-              std::find(method_order.begin(), method_order.end(), factors[i].first) - method_order.begin());
+          const std::size_t m = sweep.method_index(factors[i].first);
           all.series[i].style_index = style_index(m, m);
           if (listed.insert(factors[i].first).second) {
             all.legend.push_back({factors[i].first, series_colour(static_cast<std::size_t>(style_index(m, m))),
