@@ -7,6 +7,9 @@
 // metric tolerances (0.01 percentage points of overshoot, 0.1 % in time).
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Eigenvalues>
+
+#include "engine/balancing.hpp"
 #include "engine/cdm.hpp"
 #include "engine/cra.hpp"
 #include "engine/frequency_metrics.hpp"
@@ -68,6 +71,32 @@ void BM_TransientAnalysis(benchmark::State& state) {
   state.SetLabel(family_name(static_cast<int>(state.range(0))));
 }
 
+// Roots of the order-N CRA polynomial: the engine's Polynomial::roots (balanced companion
+// matrix, Francis QR directly on its Hessenberg form, eigenvalues only, sorted) against
+// Eigen's general EigenSolver on the same balanced companion matrix (Hessenberg reduction,
+// then its real Schur iteration), the path the engine took before. Argument: N.
+Eigen::MatrixXd balanced_companion(const Polynomial& p) {
+  const int n = p.degree();
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 1; i < n; ++i) a(i, i - 1) = 1.0;
+  for (int i = 0; i < n; ++i) a(i, n - 1) = -p.coefficient(i) / p.coefficient(n);
+  balance_by_powers_of_two(a, static_cast<Eigen::VectorXd*>(nullptr));
+  return a;
+}
+
+void BM_PolynomialRoots(benchmark::State& state) {
+  const Polynomial p = bench_polynomial(0, static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(p.roots());
+}
+
+void BM_EigenSolverRoots(benchmark::State& state) {
+  const Eigen::MatrixXd a = balanced_companion(bench_polynomial(0, static_cast<int>(state.range(0))));
+  for (auto _ : state) {
+    const Eigen::EigenSolver<Eigen::MatrixXd> solver(a, /*computeEigenvectors=*/false);
+    benchmark::DoNotOptimize(solver.eigenvalues());
+  }
+}
+
 // One transient sweep point end to end inside the scenario (design build, poles, step and
 // frequency metrics, the row), as the sweep runner calls it: the Butterworth-6 ratio
 // k-scaling whose poles spread from one decade (k = 1) to 0.32..752 rad/s (k = 3).
@@ -97,6 +126,8 @@ void orders(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_StepResponseAndMetrics)->Apply(orders)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FrequencyMetrics)->Args({0, 6})->Args({1, 6})->Args({2, 6})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TransientAnalysis)->Args({0, 6})->Args({1, 6})->Args({2, 6})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PolynomialRoots)->Arg(4)->Arg(6)->Arg(10)->Arg(20)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EigenSolverRoots)->Arg(4)->Arg(6)->Arg(10)->Arg(20)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TransientPoint)->Arg(100)->Arg(150)->Arg(200)->Arg(300)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -3,6 +3,7 @@
 # used for exception messages only.
 add_library(ctrlsweep_engine
   polynomial.cpp
+  hessenberg_eigenvalues.cpp
   transfer_function.cpp
   state_space.cpp
   characteristic_ratios.cpp

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/Polynomials>
 
 #include "balancing.hpp"
+#include "hessenberg_eigenvalues.hpp"
 #include "input_error.hpp"
 
 namespace ctrlsweep {
@@ -27,10 +27,10 @@ T from_complex(const std::complex<double>& value) {
 }
 
 // Eigenvalues of the balanced companion matrix of a real polynomial (lowest power first,
-// nonzero constant and leading coefficients), without eigenvectors and, up to degree
-// kStackDegree, without heap allocation. Eigen's PolynomialSolver computes the
-// eigenvectors too (Schur vectors accumulated, back-substitution), which costs about as
-// much again as the eigenvalues for the degrees of this engine.
+// nonzero constant and leading coefficients) and, up to degree kStackDegree, without heap
+// allocation. The companion matrix is upper Hessenberg already, so the QR iteration runs
+// on it directly (hessenberg_eigenvalues.hpp); Eigen's PolynomialSolver also computed
+// Schur vectors and eigenvectors, and its EigenSolver a Hessenberg reduction.
 constexpr int kStackDegree = 24;
 
 template <typename Matrix>
@@ -42,9 +42,7 @@ void companion_roots(const std::vector<double>& c, std::vector<std::complex<doub
   // Balanced first: the companion matrix of a polynomial whose coefficients span many
   // decades is otherwise badly scaled.
   balance_by_powers_of_two(a, static_cast<Eigen::VectorXd*>(nullptr));
-  const Eigen::EigenSolver<Matrix> solver(a, /*computeEigenvectors=*/false);
-  if (solver.info() != Eigen::Success) throw InputError("polynomial roots: the QR iteration did not converge");
-  for (int i = 0; i < n; ++i) roots.emplace_back(solver.eigenvalues()(i));
+  if (!hessenberg_eigenvalues(a, roots)) throw InputError("polynomial roots: the QR iteration did not converge");
 }
 
 }  // namespace

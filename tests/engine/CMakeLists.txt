@@ -1,5 +1,6 @@
 set(engine_tests
   polynomial
+  hessenberg_eigenvalues
   transfer_function
   state_space
   characteristic_ratios

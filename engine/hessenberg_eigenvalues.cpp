@@ -1,0 +1,157 @@
+#include "hessenberg_eigenvalues.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ctrlsweep {
+namespace {
+
+// Iterations allowed per eigenvalue, with an exceptional shift every kExceptionalEvery
+// (EISPACK uses 30 and shifts at 10 and 20; the extra room costs nothing when unused).
+constexpr int kMaxIterations = 60;
+constexpr int kExceptionalEvery = 10;
+
+}  // namespace
+
+bool hessenberg_eigenvalues(Eigen::Ref<Eigen::MatrixXd> a, std::vector<std::complex<double>>& eigenvalues) {
+  const int n = static_cast<int>(a.rows());
+  const std::size_t first = eigenvalues.size();
+  eigenvalues.resize(first + static_cast<std::size_t>(n));
+  const auto store = [&](int index, std::complex<double> value) {
+    eigenvalues[first + static_cast<std::size_t>(index)] = value;
+  };
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  double norm = 0.0;  // stands in for a zero pair of diagonal entries in the deflation test
+  for (int i = 0; i < n; ++i) {
+    for (int j = std::max(i - 1, 0); j < n; ++j) norm += std::abs(a(i, j));
+  }
+
+  // The active block is rows/columns l..nn; eigenvalues below nn are found, those above
+  // l belong to blocks still to come. `shift` accumulates the exceptional shifts, which
+  // are subtracted from the whole remaining diagonal.
+  int nn = n - 1;
+  int iterations = 0;
+  double shift = 0.0;
+  while (nn >= 0) {
+    int l = nn;
+    for (; l >= 1; --l) {  // a negligible subdiagonal entry splits the matrix
+      double s = std::abs(a(l - 1, l - 1)) + std::abs(a(l, l));
+      if (s == 0.0) s = norm;
+      if (std::abs(a(l, l - 1)) <= kEps * s) {
+        a(l, l - 1) = 0.0;
+        break;
+      }
+    }
+    double x = a(nn, nn);
+    if (l == nn) {  // a 1 x 1 block
+      store(nn, x + shift);
+      --nn;
+      iterations = 0;
+      continue;
+    }
+    double y = a(nn - 1, nn - 1);
+    double w = a(nn, nn - 1) * a(nn - 1, nn);
+    if (l == nn - 1) {  // a 2 x 2 block: its eigenvalues in closed form
+      const double p = 0.5 * (y - x);
+      const double q = p * p + w;
+      const double z = std::sqrt(std::abs(q));
+      x += shift;
+      if (q >= 0.0) {
+        const double zz = p + std::copysign(z, p);  // no cancellation
+        store(nn - 1, x + zz);
+        store(nn, zz != 0.0 ? x - w / zz : x + zz);
+      } else {
+        store(nn - 1, {x + p, z});
+        store(nn, {x + p, -z});
+      }
+      nn -= 2;
+      iterations = 0;
+      continue;
+    }
+    if (iterations == kMaxIterations) return false;
+    if (iterations > 0 && iterations % kExceptionalEvery == 0) {  // break a cycle
+      shift += x;
+      for (int i = 0; i <= nn; ++i) a(i, i) -= x;
+      const double s = std::abs(a(nn, nn - 1)) + std::abs(a(nn - 1, nn - 2));
+      x = y = 0.75 * s;
+      w = -0.4375 * s * s;
+    }
+    ++iterations;
+
+    // The double shift's first column (x, y, w: the trailing 2 x 2 block), started at the
+    // lowest row m where two consecutive small subdiagonal entries allow it.
+    double p = 0.0, q = 0.0, r = 0.0, z = 0.0;
+    int m = nn - 2;
+    for (; m >= l; --m) {
+      z = a(m, m);
+      r = x - z;
+      double s = y - z;
+      p = (r * s - w) / a(m + 1, m) + a(m, m + 1);
+      q = a(m + 1, m + 1) - z - r - s;
+      r = a(m + 2, m + 1);
+      s = std::abs(p) + std::abs(q) + std::abs(r);
+      p /= s;
+      q /= s;
+      r /= s;
+      if (m == l) break;
+      const double u = std::abs(a(m, m - 1)) * (std::abs(q) + std::abs(r));
+      const double v = std::abs(p) * (std::abs(a(m - 1, m - 1)) + std::abs(z) + std::abs(a(m + 1, m + 1)));
+      if (u <= kEps * v) break;
+    }
+    for (int i = m + 2; i <= nn; ++i) {
+      a(i, i - 2) = 0.0;
+      if (i != m + 2) a(i, i - 3) = 0.0;
+    }
+    // Chase the bulge down the block with 3 x 3 (last: 2 x 2) Householder reflectors.
+    for (int k = m; k <= nn - 1; ++k) {
+      const bool three = k != nn - 1;
+      if (k != m) {
+        p = a(k, k - 1);
+        q = a(k + 1, k - 1);
+        r = three ? a(k + 2, k - 1) : 0.0;
+        x = std::abs(p) + std::abs(q) + std::abs(r);
+        if (x != 0.0) {
+          p /= x;
+          q /= x;
+          r /= x;
+        }
+      }
+      const double s = std::copysign(std::sqrt(p * p + q * q + r * r), p);
+      if (s == 0.0) continue;
+      if (k == m) {
+        if (l != m) a(k, k - 1) = -a(k, k - 1);
+      } else {
+        a(k, k - 1) = -s * x;
+      }
+      p += s;
+      x = p / s;
+      y = q / s;
+      z = r / s;
+      q /= p;
+      r /= p;
+      for (int j = k; j <= nn; ++j) {  // from the left: rows k..k+2
+        p = a(k, j) + q * a(k + 1, j);
+        if (three) {
+          p += r * a(k + 2, j);
+          a(k + 2, j) -= p * z;
+        }
+        a(k + 1, j) -= p * y;
+        a(k, j) -= p * x;
+      }
+      const int last = std::min(nn, k + 3);
+      for (int i = l; i <= last; ++i) {  // from the right: columns k..k+2
+        p = x * a(i, k) + y * a(i, k + 1);
+        if (three) {
+          p += z * a(i, k + 2);
+          a(i, k + 2) -= p * r;
+        }
+        a(i, k + 1) -= p * q;
+        a(i, k) -= p;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace ctrlsweep

@@ -1,0 +1,28 @@
+#pragma once
+// Eigenvalues of a real upper Hessenberg matrix by the implicit Francis double-shift QR
+// iteration (the algorithm of EISPACK's hqr, Wilkinson & Reinsch, Handbook II/14),
+// eigenvalues only: no reduction to Hessenberg form and no Schur vectors.
+//
+// Why not Eigen::EigenSolver: a companion matrix is already upper Hessenberg, and for the
+// degrees of this engine (2-20) Eigen's general solver spends most of its time in the
+// Hessenberg reduction and in Householder applications on runtime-sized blocks; this
+// routine works in place on the matrix with scalar loops (measured in
+// bench_step_response, BM_PolynomialRoots). Backward stable like Eigen's: each computed
+// eigenvalue is exact for a matrix within a few ulps of `h` in norm.
+//
+// Contract: `h` is square and upper Hessenberg (entries below the first subdiagonal are
+// ignored and overwritten); it is destroyed. The n eigenvalues are appended to
+// `eigenvalues`; a complex pair is appended as a + bi, a - bi (b > 0) with exactly
+// conjugate parts. Returns false when an eigenvalue needs more than 60 iterations (two
+// exceptional shifts did not help), leaving `eigenvalues` partly filled. Pure function.
+
+#include <complex>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace ctrlsweep {
+
+bool hessenberg_eigenvalues(Eigen::Ref<Eigen::MatrixXd> h, std::vector<std::complex<double>>& eigenvalues);
+
+}  // namespace ctrlsweep
