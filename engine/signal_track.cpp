@@ -65,7 +65,11 @@ double solve_bracketed(Evaluate evaluate, double lo, double hi, double g_lo, dou
 }  // namespace
 
 SignalTrack::SignalTrack(const SampledSignal& signal)
-    : signal_(signal), times_(signal.times()), values_(signal.values()), slopes_(signal.slopes()) {}
+    : signal_(signal), times_(signal.times()), values_(signal.values()), slopes_(signal.slopes()) {
+  double largest = 0.0;
+  for (const double s : slopes_) largest = std::max(largest, std::abs(s));
+  slope_rounding_ = 16.0 * std::numeric_limits<double>::epsilon() * largest;
+}
 
 double SignalTrack::crossing_in_interval(int k, double level, double lo, double hi) const {
   const double h = step(k);
@@ -157,7 +161,7 @@ Extremum SignalTrack::extreme(double t_from, int sense) const {
   int best_interval = -1;
   double best_estimate = sense * best.value;
   for (int k = std::max(0, first_full - 1); k < last; ++k) {
-    if (sense * slopes_[k] > 0.0 && sense * slopes_[k + 1] < 0.0) {
+    if (sense * slopes_[k] > slope_rounding_ && sense * slopes_[k + 1] < -slope_rounding_) {
       const double estimate = sense * hermite_extreme_estimate(k, sense);
       if (estimate >= best_estimate) {
         best_estimate = estimate;
