@@ -295,21 +295,50 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
   };
   // Advance every live mode by one step and store the sample at the new time. The order
   // of the additions is fixed by the mode order, so results depend only on the inputs.
+  // Written with local pointers and accumulators: through the lambdas' captures the
+  // compiler kept the sums in memory, a store-to-load round trip per mode and sample.
   const auto advance_and_push = [&](double t) {
-    double value = final_value_, slope = 0.0;
-    for (int i = 0; i < real.live; ++i) {
-      real.z[i] *= real.f[i];
-      value += real.v[i] * real.z[i];
-      slope += real.s[i] * real.z[i];
+    // Two partial sums per quantity (even and odd modes), added at the end: independent
+    // chains that the compiler can run side by side (one SSE2 register).
+    double value_even = 0.0, value_odd = 0.0, slope_even = 0.0, slope_odd = 0.0;
+    {
+      double* const z = real.z;
+      const double *const f = real.f, *const v = real.v, *const s = real.s;
+      const int live = real.live;
+      int i = 0;
+      for (; i + 1 < live; i += 2) {
+        const double z0 = z[i] * f[i], z1 = z[i + 1] * f[i + 1];
+        z[i] = z0;
+        z[i + 1] = z1;
+        value_even += v[i] * z0;
+        value_odd += v[i + 1] * z1;
+        slope_even += s[i] * z0;
+        slope_odd += s[i + 1] * z1;
+      }
+      if (i < live) {
+        const double z0 = z[i] * f[i];
+        z[i] = z0;
+        value_even += v[i] * z0;
+        slope_even += s[i] * z0;
+      }
     }
-    for (int i = 0; i < pairs.live; ++i) {
-      const double re = pairs.zr[i] * pairs.fr[i] - pairs.zi[i] * pairs.fi[i];
-      pairs.zi[i] = pairs.zr[i] * pairs.fi[i] + pairs.zi[i] * pairs.fr[i];
-      pairs.zr[i] = re;
-      value += pairs.vr[i] * pairs.zr[i] - pairs.vi[i] * pairs.zi[i];
-      slope += pairs.sr[i] * pairs.zr[i] - pairs.si[i] * pairs.zi[i];
+    {
+      double *const zr = pairs.zr, *const zi = pairs.zi;
+      const double *const fr = pairs.fr, *const fi = pairs.fi, *const vr = pairs.vr, *const vi = pairs.vi,
+                   *const sr = pairs.sr, *const si = pairs.si;
+      const int live = pairs.live;
+      for (int i = 0; i < live; ++i) {
+        const double re = zr[i] * fr[i] - zi[i] * fi[i];
+        const double im = zr[i] * fi[i] + zi[i] * fr[i];
+        zr[i] = re;
+        zi[i] = im;
+        value_even += vr[i] * re;
+        value_odd -= vi[i] * im;
+        slope_even += sr[i] * re;
+        slope_odd -= si[i] * im;
+      }
     }
-    push(t, value, slope);
+    push(t, final_value_ + (value_even + value_odd), slope_even + slope_odd);
   };
   const auto flush = [&] {
     for (int i = real.live - 1; i >= 0; --i) {

@@ -3,21 +3,21 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include "input_error.hpp"
 
 namespace ctrlsweep {
 namespace {
 
-double evaluate(const std::vector<double>& c, double x) {
+double evaluate(std::span<const double> c, double x) {
   double value = 0.0;
   for (auto it = c.rbegin(); it != c.rend(); ++it) value = value * x + *it;
   return value;
 }
 
 // The root of c in [a, b], where c(a) and c(b) have opposite signs and c is monotone.
-double solve_monotone(const std::vector<double>& c, const std::vector<double>& dc, double a, double b,
-                      double fa) {
+double solve_monotone(std::span<const double> c, std::span<const double> dc, double a, double b, double fa) {
   constexpr double kEps = std::numeric_limits<double>::epsilon();
   const auto midpoint = [](double lo, double hi) {
     return lo > 0.0 && hi > 4.0 * lo ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
@@ -60,26 +60,33 @@ double root_magnitude_bound(const Polynomial& p) {
 
 std::vector<double> real_roots_in(const Polynomial& p, double lo, double hi) {
   if (p.is_zero()) throw InputError("the zero polynomial has no defined roots");
-  // chain[j] = j-th derivative, down to degree 1.
-  std::vector<std::vector<double>> chain{p.trimmed().coefficients()};
-  while (chain.back().size() > 2) {
-    const std::vector<double>& c = chain.back();
-    std::vector<double> d(c.size() - 1);
+  const int degree = p.degree();
+  if (degree < 1) return {};  // a nonzero constant
+  // The chain of derivatives in one array: level j (the j-th derivative, degree - j + 1
+  // coefficients, lowest first) starts at offset(j); down to the linear one.
+  const auto offset = [degree](int j) { return static_cast<std::size_t>(j) * (degree + 1) - j * (j - 1) / 2; };
+  const auto level_of = [&](std::vector<double>& chain, int j) {
+    return std::span<double>(chain.data() + offset(j), static_cast<std::size_t>(degree - j + 1));
+  };
+  const int last = degree - 1;  // the linear level
+  std::vector<double> chain(offset(last + 1));
+  for (int i = 0; i <= degree; ++i) chain[i] = p.coefficient(i);
+  for (int j = 1; j <= last; ++j) {
+    const std::span<double> c = level_of(chain, j - 1), d = level_of(chain, j);
     for (std::size_t i = 1; i < c.size(); ++i) d[i - 1] = c[i] * static_cast<double>(i);
-    chain.push_back(std::move(d));
   }
-  if (chain.front().size() < 2) return {};  // a nonzero constant
 
   std::vector<double> roots;  // roots of the current level, ascending
+  std::vector<double> breaks;
+  roots.reserve(static_cast<std::size_t>(degree));
+  breaks.reserve(static_cast<std::size_t>(degree) + 2);
   {
-    const std::vector<double>& linear = chain.back();
+    const std::span<const double> linear = level_of(chain, last);
     const double root = -linear[0] / linear[1];
     if (root > lo && root < hi) roots.push_back(root);
   }
-  std::vector<double> breaks;
-  for (int level = static_cast<int>(chain.size()) - 2; level >= 0; --level) {
-    const std::vector<double>& c = chain[level];
-    const std::vector<double>& dc = chain[level + 1];
+  for (int level = last - 1; level >= 0; --level) {
+    const std::span<const double> c = level_of(chain, level), dc = level_of(chain, level + 1);
     breaks.assign(1, lo);
     breaks.insert(breaks.end(), roots.begin(), roots.end());
     breaks.push_back(hi);

@@ -1,10 +1,10 @@
 #include "transient_scenario.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <limits>
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include "cdm.hpp"
 #include "characteristic_ratios.hpp"
@@ -98,9 +98,21 @@ std::vector<ResultColumn> transient_columns() {
 }
 
 // Display text: the exact coefficients follow from the point's parameters (and
-// `ctrlsweep design` prints them); 10 digits keep a results row short.
+// `ctrlsweep design` prints them); 10 digits keep a results row short. The text of
+// printf's %.10g, by std::to_chars: fmt's precision path falls back to Dragon4 for the
+// large exponents of ratio-scaled coefficients (k^15 ~ 1e7 at k = 3), 6 % of a point.
 std::string join_highest_first(const Polynomial& p) {
-  return fmt::format("{:.10g}", fmt::join(p.trimmed().highest_first(), ","));
+  const int degree = p.degree();
+  std::string text;
+  char buffer[32];
+  for (int i = degree; i >= 0; --i) {
+    const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, p.coefficient(i),
+                                            std::chars_format::general, 10);
+    (void)error;  // 32 characters hold any double at 10 significant digits
+    if (i != degree) text += ',';
+    text.append(buffer, end);
+  }
+  return text;
 }
 
 struct TransientDesign {
