@@ -9,13 +9,19 @@
 namespace ctrlsweep {
 namespace {
 
-std::uint64_t fnv1a(std::string_view text, std::uint64_t basis) {
-  std::uint64_t h = basis;
+// Both FNV-1a 64 streams in one pass: each is a chain of dependent multiplies (~4 cycles
+// a byte), and two independent chains in one loop overlap.
+struct TwoStreams {
+  std::uint64_t a, b;
+};
+TwoStreams fnv1a_two(std::string_view text, std::uint64_t basis_a, std::uint64_t basis_b) {
+  constexpr std::uint64_t kPrime = 0x100000001b3ULL;
+  std::uint64_t a = basis_a, b = basis_b;
   for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
+    a = (a ^ c) * kPrime;
+    b = (b ^ c) * kPrime;
   }
-  return h;
+  return {a, b};
 }
 
 std::uint64_t fmix64(std::uint64_t k) {
@@ -30,8 +36,9 @@ std::uint64_t fmix64(std::uint64_t k) {
 }  // namespace
 
 std::string stable_hash(std::string_view text) {
-  const std::uint64_t a = fmix64(fnv1a(text, 0xcbf29ce484222325ULL));
-  const std::uint64_t b = fmix64(fnv1a(text, 0x84222325cbf29ce4ULL) ^ text.size());
+  const TwoStreams streams = fnv1a_two(text, 0xcbf29ce484222325ULL, 0x84222325cbf29ce4ULL);
+  const std::uint64_t a = fmix64(streams.a);
+  const std::uint64_t b = fmix64(streams.b ^ text.size());
   return fmt::format("{:016x}{:016x}", a, b);
 }
 
