@@ -6,11 +6,15 @@
 //    frequency metrics; undershoot below 1e-9 of the final value counts as none.
 // 3: bandwidth at exactly -3 dB below the DC gain (MATLAB's definition), not at half
 //    power (-3.0103 dB).
+// 4: polynomial roots by the Francis QR iteration on the companion matrix's own
+//    Hessenberg form; the step response's mode sums in two partial sums; a sample slope
+//    at rounding level is no sign change for the extremum search. Metrics differ from
+//    version 3 at rounding level only.
 
 #include <string_view>
 
 namespace ctrlsweep {
 
-inline constexpr std::string_view kEngineVersion = "3";
+inline constexpr std::string_view kEngineVersion = "4";
 
 }  // namespace ctrlsweep
