@@ -10,7 +10,7 @@
 namespace ctrlsweep {
 
 CoefficientRatios coefficient_ratios(const Polynomial& p) {
-  const Polynomial q = p.trimmed();
+  const Polynomial& q = p;  // degree() and coefficient() read past stored leading zeros
   const int n = q.degree();
   if (n < 1) throw InputError("coefficient ratios need a polynomial of degree >= 1");
   for (int i = 0; i <= n; ++i) {
@@ -20,6 +20,8 @@ CoefficientRatios coefficient_ratios(const Polynomial& p) {
     }
   }
   CoefficientRatios ratios;
+  ratios.beta.reserve(static_cast<std::size_t>(n));
+  ratios.alpha.reserve(static_cast<std::size_t>(n - 1));
   ratios.tau = q.coefficient(1) / q.coefficient(0);
   for (int i = 0; i < n; ++i) ratios.beta.push_back(q.coefficient(i) / q.coefficient(i + 1));
   for (int i = 1; i < n; ++i) {

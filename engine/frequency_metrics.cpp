@@ -69,7 +69,7 @@ FrequencyMetrics frequency_metrics(const TransferFunction& tf, const FrequencyMe
 
   const Polynomial slope_numerator = num_dx * den_x - num_x * den_dx;
   const std::vector<double> critical =
-      slope_numerator.trimmed().degree() >= 1
+      slope_numerator.degree() >= 1
           ? real_roots_in(slope_numerator, 0.0, root_magnitude_bound(slope_numerator))
           : std::vector<double>{};
   // One test point inside each interval between consecutive critical points (the slope
@@ -108,7 +108,7 @@ FrequencyMetrics frequency_metrics(const TransferFunction& tf, const FrequencyMe
   // (B(0) = (1 - level) N(0) > 0; a root without a sign change is a touch, not a drop).
   const Polynomial drop = num_x - den_x * (options.bandwidth_level * g0);
   m.bandwidth = std::numeric_limits<double>::infinity();
-  if (drop.trimmed().degree() >= 1) {
+  if (drop.degree() >= 1) {
     const std::vector<double> crossings = real_roots_in(drop, 0.0, root_magnitude_bound(drop));
     for (std::size_t i = 0; i < crossings.size(); ++i) {
       const double after = i + 1 < crossings.size() ? std::sqrt(crossings[i] * crossings[i + 1])

@@ -71,7 +71,7 @@ PolishedPole polish(const std::vector<double>& den, int degree, Complex p) {
   for (int iteration = 0; iteration < 2 && value != 0.0 && slope != 0.0; ++iteration) {
     const Complex next = p - value / slope;
     const auto [next_value, next_slope] = horner_with_derivative(den, degree, next);
-    if (!(std::abs(next_value) < std::abs(value))) break;
+    if (!(std::norm(next_value) < std::norm(value))) break;  // |.|^2: no hypot
     p = next;
     value = next_value;
     slope = next_slope;
@@ -133,7 +133,7 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
     Complex product = lead;
     bool self_skipped = false;
     for (const Complex& q : all) {
-      if (!self_skipped && std::abs(q - p) <= 1e-12 * std::abs(p)) {
+      if (!self_skipped && std::norm(q - p) <= 1e-24 * std::norm(p)) {  // |q - p| <= 1e-12 |p|
         self_skipped = true;
         continue;
       }
@@ -243,8 +243,11 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
   const double scale = std::abs(final_value_);
   const double step_cap = horizon / options.min_samples;
   // Each mode limits the step until its amplitude falls below the inactive level.
-  std::vector<double> active_until(count);
+  std::vector<double> mode_scratch(2 * static_cast<std::size_t>(count));  // one allocation for both
+  double* const active_until = mode_scratch.data();
+  double* const speed = active_until + count;
   for (int i = 0; i < count; ++i) {
+    speed[i] = std::abs(modes_[i].pole);
     const double ratio = std::abs(modes_[i].value) / (kInactiveAmplitude * scale);
     active_until[i] = ratio > 1.0 ? std::log(ratio) / -modes_[i].pole.real() : 0.0;
   }
@@ -254,7 +257,7 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
     next_change = std::numeric_limits<double>::infinity();
     for (int i = 0; i < count; ++i) {
       if (t < active_until[i]) {
-        fastest = std::max(fastest, std::abs(modes_[i].pole));
+        fastest = std::max(fastest, speed[i]);
         next_change = std::min(next_change, active_until[i]);
       }
     }

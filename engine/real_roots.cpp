@@ -45,7 +45,7 @@ double solve_monotone(std::span<const double> c, std::span<const double> dc, dou
 }  // namespace
 
 double root_magnitude_bound(const Polynomial& p) {
-  const Polynomial q = p.trimmed();
+  const Polynomial& q = p;  // degree() and coefficient() read past stored leading zeros
   const int n = q.degree();
   if (n < 1) throw InputError("root bound needs a polynomial of degree >= 1");
   const double lead = std::abs(q.leading_coefficient());

@@ -17,22 +17,28 @@ struct HermiteCubic {
       : a(2.0 * v0 - 2.0 * v1 + m0 + m1), b(-3.0 * v0 + 3.0 * v1 - 2.0 * m0 - m1), c(m0), d(v0) {}
   double operator()(double theta) const { return ((a * theta + b) * theta + c) * theta + d; }
   double slope(double theta) const { return (3.0 * a * theta + 2.0 * b) * theta + c; }
-  // Root of p(theta) - level in [lo, hi] by bisection, given a sign change there. Only a
-  // starting guess for Newton on the exact signal: 2^-24 of the interval is far inside
-  // the interpolant's own error, and Newton converges quadratically from there.
+  // Root of p(theta) - level in [lo, hi], given a sign change there, by Newton on the
+  // cubic safeguarded by bisection. Only a starting guess for Newton on the exact signal:
+  // 1e-7 of the interval is far inside the interpolant's own error, and Newton converges
+  // quadratically from there.
   double root(double level, double lo, double hi) const {
-    double f_lo = (*this)(lo) - level;
-    for (int i = 0; i < 24 && hi - lo > 1e-15; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      const double f_mid = (*this)(mid) - level;
-      if ((f_mid < 0.0) == (f_lo < 0.0)) {
-        lo = mid;
-        f_lo = f_mid;
+    const double f_lo = (*this)(lo) - level;
+    double theta = 0.5 * (lo + hi);
+    for (int i = 0; i < 40; ++i) {
+      const double f = (*this)(theta) - level;
+      if (f == 0.0) return theta;
+      if ((f < 0.0) == (f_lo < 0.0)) {
+        lo = theta;
       } else {
-        hi = mid;
+        hi = theta;
       }
+      const double df = slope(theta);
+      double next = df != 0.0 ? theta - f / df : lo - 1.0;
+      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+      if (std::abs(next - theta) <= 1e-7 || hi - lo <= 1e-7) return next;
+      theta = next;
     }
-    return 0.5 * (lo + hi);
+    return theta;
   }
 };
 

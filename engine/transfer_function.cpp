@@ -6,8 +6,19 @@
 
 namespace ctrlsweep {
 
+namespace {
+
+// The polynomial without stored leading zeros; moved, not copied, when it has none.
+Polynomial without_leading_zeros(Polynomial p) {
+  if (p.coefficients().size() == static_cast<std::size_t>(p.degree()) + 1) return p;
+  return p.trimmed();
+}
+
+}  // namespace
+
 TransferFunction::TransferFunction(Polynomial numerator, Polynomial denominator)
-    : numerator_(numerator.trimmed()), denominator_(denominator.trimmed()) {
+    : numerator_(without_leading_zeros(std::move(numerator))),
+      denominator_(without_leading_zeros(std::move(denominator))) {
   if (denominator_.is_zero()) throw InputError("transfer function denominator is zero");
 }
 
