@@ -12,8 +12,10 @@ namespace {
 
 const char* kIntegrators[] = {"adams", "bdf", "erk", "exact", "dopri5"};
 
-void run_scenario(benchmark::State& state, std::vector<std::pair<std::string, std::string>> sets) {
-  sets.emplace_back("integrator", kIntegrators[state.range(0)]);
+void run_scenario(benchmark::State& state, std::vector<std::pair<std::string, std::string>> sets,
+                  const char* integrator = nullptr) {
+  if (integrator == nullptr) integrator = kIntegrators[state.range(0)];
+  sets.emplace_back("integrator", integrator);
   const DisturbanceScenario& scenario = find_disturbance_scenario("didf_ex1");
   const ScenarioRun run = build_scenario_run(scenario, scenario.schema.resolve(sets, scenario.name));
   const ClosedLoopModel model(run.experiment);
@@ -29,15 +31,22 @@ void run_scenario(benchmark::State& state, std::vector<std::pair<std::string, st
   }
   state.counters["steps"] = static_cast<double>(steps);
   state.counters["residual"] = residual;
-  state.SetLabel(kIntegrators[state.range(0)]);
+  state.SetLabel(integrator);
 }
 
 void BM_DidfDithered(benchmark::State& state) { run_scenario(state, {{"method", "didf"}}); }
+// The dithered run with the default integrator at the disturbance frequency w_d = the
+// argument (rad/s): the peer comparison's three problems (bench/peer/scipy_didf.py).
+void BM_DidfDitheredAt(benchmark::State& state) {
+  const std::string w_d = std::to_string(state.range(0));
+  run_scenario(state, {{"method", "didf"}, {"w_d", w_d}}, "dopri5");
+}
 void BM_DidfAveraged(benchmark::State& state) { run_scenario(state, {{"method", "didf_averaged"}}); }
 void BM_AdaptivePll(benchmark::State& state) { run_scenario(state, {{"method", "adaptive_pll"}}); }
 void BM_AdaptiveIndirect(benchmark::State& state) { run_scenario(state, {{"method", "adaptive_indirect"}}); }
 
 BENCHMARK(BM_DidfDithered)->DenseRange(0, 2)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DidfDitheredAt)->Arg(50)->Arg(100)->Arg(150)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DidfAveraged)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AdaptivePll)->DenseRange(0, 2)->Arg(4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AdaptiveIndirect)->DenseRange(0, 2)->Arg(4)->Unit(benchmark::kMicrosecond);

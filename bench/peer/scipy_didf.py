@@ -5,8 +5,9 @@ SciPy's solve_ivp (LSODA, the usual reference, and DOP853) integrates the same l
 G = 100/(s+100), K = 1, all-pass shifter, dither l sin(10 pi w0 t), designed kp, kq =
 -2, -1, injection subtract -- with int e^2 as a state, at w_d = 50, 100 and 150 rad/s.
 Accuracy: the residual amplitude against a DOP853 run at rtol 1e-11. Time: SciPy per
-run against the Google Benchmark median of bench_disturbance (BM_DidfDithered: dopri5,
-the default, and ARKODE's ERK) at w_d = 100, measured in the same invocation; the
+run against the Google Benchmark medians of bench_disturbance (BM_DidfDitheredAt: dopri5,
+the default, at each w_d; BM_DidfDithered: dopri5 and ARKODE's ERK at w_d = 100),
+measured in the same invocation (LSODA: the median of three runs); the
 ctrlsweep residuals at 50 and 150 come from `ctrlsweep simulate` with the defaults.
 
 Usage: bench/peer/scipy_didf.py BUILD_DIR   (e.g. build/release)
@@ -52,25 +53,33 @@ def ctrlsweep_residual(build, w_d):
 def main():
     build = sys.argv[1] if len(sys.argv) > 1 else "build/release"
     bench = json.loads(subprocess.run(
-        [f"{build}/bench/bench_disturbance", "--benchmark_filter=BM_DidfDithered/[24]$",
-         "--benchmark_format=json", "--benchmark_repetitions=3",
+        [f"{build}/bench/bench_disturbance", "--benchmark_filter=BM_DidfDithered(/[24]|At/.*)$",
+         "--benchmark_format=json", "--benchmark_repetitions=5",
          "--benchmark_report_aggregates_only=true"], capture_output=True, text=True, check=True).stdout)
-    ours = {}
+    ours, at = {}, {}
     for b in bench["benchmarks"]:
-        if b.get("aggregate_name") == "median":
-            ours[b["label"]] = b["real_time"] * {"ms": 1e-3, "us": 1e-6, "ns": 1e-9}[b["time_unit"]]
-    print(f"ctrlsweep per run at w_d = 100 (bench_disturbance median): dopri5 {ours['dopri5'] * 1e3:.2f} ms, "
+        if b.get("aggregate_name") != "median":
+            continue
+        seconds = b["real_time"] * {"ms": 1e-3, "us": 1e-6, "ns": 1e-9}[b["time_unit"]]
+        if b["run_name"].startswith("BM_DidfDitheredAt/"):
+            at[float(b["run_name"].split("/")[1])] = seconds
+        else:
+            ours[b["label"]] = seconds
+    print(f"ctrlsweep per run at w_d = 100 (bench_disturbance medians): dopri5 {ours['dopri5'] * 1e3:.2f} ms, "
           f"ARKODE erk {ours['erk'] * 1e3:.2f} ms")
-    print(f"{'w_d':>5} {'reference':>12} {'ctrlsweep':>12} {'rel.err':>9} {'LSODA':>12} {'rel.err':>9} "
+    print(f"{'w_d':>5} {'reference':>12} {'ctrlsweep':>12} {'rel.err':>9} {'time':>8} {'LSODA':>12} {'rel.err':>9} "
           f"{'LSODA time':>11} {'speed-up':>9}")
     for w_d in (50.0, 100.0, 150.0):
         reference, _ = residual(w_d, "DOP853", 1e-11, 1e-13)
         mine = ctrlsweep_residual(build, w_d)
-        start = time.perf_counter()
-        lsoda, _ = residual(w_d, "LSODA", 1e-6, 1e-9)
-        seconds = time.perf_counter() - start
-        print(f"{w_d:>5.0f} {reference:>12.8f} {mine:>12.8f} {mine / reference - 1:>+9.1e} {lsoda:>12.8f} "
-              f"{lsoda / reference - 1:>+9.1e} {seconds * 1e3:>9.1f}ms {seconds / ours['dopri5']:>8.0f}x")
+        times = []
+        for _ in range(3):  # the median of three LSODA runs
+            start = time.perf_counter()
+            lsoda, _ = residual(w_d, "LSODA", 1e-6, 1e-9)
+            times.append(time.perf_counter() - start)
+        seconds = sorted(times)[1]
+        print(f"{w_d:>5.0f} {reference:>12.8f} {mine:>12.8f} {mine / reference - 1:>+9.1e} {at[w_d] * 1e3:>6.2f}ms "
+              f"{lsoda:>12.8f} {lsoda / reference - 1:>+9.1e} {seconds * 1e3:>9.1f}ms {seconds / at[w_d]:>8.0f}x")
 
 
 if __name__ == "__main__":

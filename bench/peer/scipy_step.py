@@ -1,14 +1,28 @@
 #!/usr/bin/env python3
-"""Peer comparison: SciPy's signal.step plus stepinfo-style metrics vs ctrlsweep.
+"""Peer comparison: SciPy doing a transient sweep point's work, against ctrlsweep.
 
-For each order-6 problem of bench_step_response (CRA, CDM, Butterworth: ctrlsweep's
-zero-order-hold path, BM_StepResponseAndMetrics) and the Butterworth-6 ratio k-scaling
-at k = 1, 1.5, 2, 3 (a whole transient sweep point, BM_TransientPoint), the number of
-SciPy samples is doubled until its metrics (linear interpolation, as MATLAB's stepinfo
-does on data) match ctrlsweep's exact ones within the metric tolerances (0.01
-percentage points of overshoot, 0.1 % relative in time) -- "equal accuracy" -- and that
-configuration is then timed. The ctrlsweep time comes from the Google Benchmark binary
-run on the same machine in the same invocation.
+Problems: the order-6 CRA, CDM and Butterworth polynomials (ctrlsweep side:
+BM_StepResponseAndMetrics, the zero-order-hold path with the step metrics only) and the
+Butterworth-6 ratio k-scaling at k = 1, 1.5, 2, 3 (ctrlsweep side: BM_TransientPoint, a
+whole sweep point: design, poles, step, frequency and pole metrics, the result row), and
+the whole ratio sweep over k in [1, 3] (ctrlsweep side: BM_SweepButterworthRatio, the mean
+evaluation time per point of a 20,000-point sweep on one thread). The ctrlsweep times are
+Google Benchmark medians of the same invocation; its metrics are exact (`ctrlsweep
+analyze step --json`) and serve as the reference for SciPy's accuracy.
+
+SciPy is timed two ways:
+
+* "converged" -- what a SciPy user does without knowing the answer, per point: the
+  poles (numpy.roots); rise time, settling time and overshoot from scipy.signal.step on SciPy's own horizon (7 / min |Re p|, doubled
+  until the response ends inside the 2 % band) with the sample count doubled from SciPy's
+  default 100 until no metric moves by more than its tolerance between two successive
+  runs (0.01 percentage points of overshoot, 0.1 % in time); the bandwidth and resonant
+  peak on a logarithmic frequency grid refined the same way (0.1 %, 0.01 dB). Its time is
+  the sum of every run the refinement needed; its accuracy against the exact metrics is
+  printed beside it.
+* "hindsight" -- the smallest sample count whose step metrics match ctrlsweep's exact
+  ones, on a horizon of 1.5 x the exact settling time, step metrics only: a lower bound
+  on SciPy's cost that no user reaches without the exact answer in hand.
 
 Usage: bench/peer/scipy_step.py BUILD_DIR   (e.g. build/release)
 Needs Debian's python3-scipy (installed by scripts/install_deps.sh).
@@ -17,10 +31,16 @@ import json
 import math
 import subprocess
 import sys
+import time
 import timeit
 
 import numpy as np
 import scipy.signal as sg
+
+OVERSHOOT_TOL = 0.01    # percentage points
+TIME_TOL = 1e-3         # relative
+FREQ_TOL = 1e-3         # relative (bandwidth)
+PEAK_DB_TOL = 0.01      # dB (resonant peak)
 
 
 def cra(n, alpha=2.45, tau=1.0):
@@ -57,18 +77,16 @@ def ratio_scaled(den_highest_first, k):
     return list(reversed([a[i] * k ** (n * (n - 1) // 2 - i * (i - 1) // 2) for i in range(n + 1)]))
 
 
-def scipy_metrics(den, horizon, samples):
-    num = [den[-1]]
-    t = np.linspace(0.0, horizon, samples)
-    t, y = sg.step(sg.lti(num, den), T=t)
-    yf = num[0] / den[-1]
-
+def step_metrics(t, y, yf):
+    """stepinfo-style metrics from samples, by linear interpolation (as MATLAB's stepinfo on data)."""
     def crossing(level):
         k = int(np.argmax(y >= level))
         return t[k - 1] + (level - y[k - 1]) / (y[k] - y[k - 1]) * (t[k] - t[k - 1])
 
     out = np.nonzero(np.abs(y - yf) > 0.02 * abs(yf))[0]
     k = out[-1]
+    if k + 1 >= len(t):
+        return None  # still outside the band at the horizon
     level = yf + (0.02 if y[k] > yf else -0.02) * abs(yf)
     settling = t[k] + (level - y[k]) / (y[k + 1] - y[k]) * (t[k + 1] - t[k])
     return {"rise_time": crossing(0.9 * yf) - crossing(0.1 * yf),
@@ -76,52 +94,160 @@ def scipy_metrics(den, horizon, samples):
             "overshoot_pct": max(0.0, 100.0 * (y.max() / yf - 1.0))}
 
 
-def within_tolerance(reference, candidate):
-    return (abs(candidate["overshoot_pct"] - reference["overshoot_pct"]) <= 0.01 and
-            all(abs(candidate[k] - reference[k]) <= 1e-3 * abs(reference[k])
-                for k in ("rise_time", "settling_time")))
+def frequency_metrics(system, poles, points):
+    magnitudes = np.abs(poles)
+    w = np.logspace(math.log10(magnitudes.min()) - 2.0, math.log10(magnitudes.max()) + 1.0, points)
+    _, h = sg.freqresp(system, w)
+    mag = np.abs(h)
+    dc = abs(system.num[-1] / system.den[-1])
+    below = np.nonzero(mag < dc * 10 ** (-3 / 20))[0]
+    bandwidth = math.inf
+    if len(below):
+        i = below[0]
+        level = math.log(dc * 10 ** (-3 / 20))
+        a, b = math.log(mag[i - 1]), math.log(mag[i])
+        bandwidth = math.exp(math.log(w[i - 1]) + (level - a) / (b - a) * (math.log(w[i]) - math.log(w[i - 1])))
+    return {"bandwidth": bandwidth, "resonant_peak_db": 20 * math.log10(max(mag.max(), dc) / dc)}
+
+
+def close(a, b, key):
+    if key == "overshoot_pct":
+        return abs(a - b) <= OVERSHOOT_TOL
+    if key == "resonant_peak_db":
+        return abs(a - b) <= PEAK_DB_TOL
+    if math.isinf(a) or math.isinf(b):
+        return a == b
+    return abs(a - b) <= (FREQ_TOL if key == "bandwidth" else TIME_TOL) * abs(b)
+
+
+def scipy_converged(den):
+    """One sweep point as a SciPy user computes it; returns (metrics, seconds, samples)."""
+    start = time.perf_counter()
+    num = [den[-1]]
+    system = sg.lti(num, den)
+    poles = np.roots(den)
+    yf = num[0] / den[-1]
+    horizon = 7.0 / np.min(np.abs(poles.real))  # SciPy's own default response time
+    samples, previous = 100, None
+    while True:
+        t, y = sg.step(system, T=np.linspace(0.0, horizon, samples))
+        m = step_metrics(t, y, yf)
+        if m is None:
+            horizon *= 2.0
+            previous = None
+            continue
+        if previous is not None and all(close(m[k], previous[k], k) for k in m):
+            break
+        previous, samples = m, 2 * samples
+    points, previous_f = 500, None
+    while True:
+        f = frequency_metrics(system, poles, points)
+        if previous_f is not None and all(close(f[k], previous_f[k], k) for k in f):
+            break
+        previous_f, points = f, 2 * points
+    m.update(f)
+    return m, time.perf_counter() - start, samples
+
+
+def scipy_hindsight(den, exact):
+    """The smallest sampling that meets the tolerances, found knowing the exact answer; timed."""
+    num = [den[-1]]
+    yf = num[0] / den[-1]
+    horizon = 1.5 * exact["settling_time"]
+
+    def run(samples):
+        t, y = sg.step(sg.lti(num, den), T=np.linspace(0.0, horizon, samples))
+        return step_metrics(t, y, yf)
+
+    samples = 16
+    while True:
+        m = run(samples)
+        if m is not None and all(close(m[k], exact[k], k) for k in ("overshoot_pct", "rise_time", "settling_time")):
+            break
+        samples *= 2
+    runs = 20
+    return timeit.timeit(lambda: run(samples), number=runs) / runs, samples
+
+
+def worst_error(m, exact):
+    """The largest error of SciPy's metrics, each in its own tolerance's units."""
+    worst, which = 0.0, ""
+    for key in m:
+        a, b = m[key], exact[key]
+        if key == "overshoot_pct":
+            e = abs(a - b) / OVERSHOOT_TOL
+        elif key == "resonant_peak_db":
+            e = abs(a - b) / PEAK_DB_TOL
+        elif math.isinf(a) or math.isinf(b):
+            e = 0.0 if a == b else math.inf
+        else:
+            e = abs(a - b) / abs(b) / (FREQ_TOL if key == "bandwidth" else TIME_TOL)
+        if e > worst:
+            worst, which = e, key
+    return worst, which
+
+
+def medians(build, bench, benchmark_filter):
+    out = subprocess.run(
+        [f"{build}/bench/{bench}", f"--benchmark_filter={benchmark_filter}", "--benchmark_format=json",
+         "--benchmark_repetitions=5", "--benchmark_report_aggregates_only=true"],
+        capture_output=True, text=True, check=True)
+    unit = {"us": 1e-6, "ns": 1e-9, "ms": 1e-3}
+    return {b["run_name"]: b for b in json.loads(out.stdout)["benchmarks"] if b.get("aggregate_name") == "median"}, unit
+
+
+def exact_metrics(build, den):
+    exact = json.loads(subprocess.run(
+        [f"{build}/ctrlsweep", "analyze", "step", "--den", ",".join(map(repr, den)), "--json"],
+        capture_output=True, text=True, check=True).stdout)
+    return {key: math.inf if value is None else value for key, value in exact.items()}  # JSON null: infinite
 
 
 def main():
     build = sys.argv[1] if len(sys.argv) > 1 else "build/release"
-    bench = subprocess.run(
-        [f"{build}/bench/bench_step_response", "--benchmark_filter=BM_StepResponseAndMetrics/./6$",
-         "--benchmark_format=json", "--benchmark_repetitions=5",
-         "--benchmark_report_aggregates_only=true"],
-        capture_output=True, text=True, check=True)
-    unit = {"us": 1e-6, "ns": 1e-9, "ms": 1e-3}
-    ours = {}
-    for b in json.loads(bench.stdout)["benchmarks"]:
-        if b.get("aggregate_name") == "median":
-            family = int(b["run_name"].split("/")[1])
-            ours[family] = b["real_time"] * unit[b["time_unit"]]
-    # The transient sweep point of the Butterworth-6 ratio k-scaling (design, poles, step
-    # and frequency metrics, the row: more work than the SciPy side does).
-    points = subprocess.run(
-        [f"{build}/bench/bench_step_response", "--benchmark_filter=BM_TransientPoint",
-         "--benchmark_format=json", "--benchmark_repetitions=5",
-         "--benchmark_report_aggregates_only=true"],
-        capture_output=True, text=True, check=True)
-    ks = {}
-    for b in json.loads(points.stdout)["benchmarks"]:
-        if b.get("aggregate_name") == "median":
-            ks[int(b["run_name"].split("/")[1])] = b["real_time"] * unit[b["time_unit"]]
-    problems = [("cra", cra(6), ours[0]), ("cdm", cdm(6), ours[1]), ("butterworth", butterworth(6), ours[2])]
+    zoh, unit = medians(build, "bench_step_response", "BM_StepResponseAndMetrics/./6$")
+    ours = {int(name.split("/")[1]): b["real_time"] * unit[b["time_unit"]] for name, b in zoh.items()}
+    points, unit = medians(build, "bench_step_response", "BM_TransientPoint")
+    ks = {int(name.split("/")[1]): b["real_time"] * unit[b["time_unit"]] for name, b in points.items()}
+    sweep, _ = medians(build, "bench_sweep", "BM_SweepButterworthRatio/threads:1/store:0")
+    sweep_us = next(iter(sweep.values()))["us_per_point_eval"]
+
+    problems = [("cra n=6 (zoh path)", cra(6), ours[0]), ("cdm n=6 (zoh path)", cdm(6), ours[1]),
+                ("butterworth n=6 (zoh path)", butterworth(6), ours[2])]
     for k100 in sorted(ks):
-        problems.append((f"bw6 ratio k={k100 / 100:g}", ratio_scaled(BUTTERWORTH6_PAPER, k100 / 100), ks[k100]))
-    print(f"{'problem':<18} {'scipy samples':>13} {'scipy time':>11} {'ctrlsweep':>10} {'speed-up':>9}")
+        problems.append((f"bw6 ratio k={k100 / 100:g} (point)", ratio_scaled(BUTTERWORTH6_PAPER, k100 / 100), ks[k100]))
+    print("SciPy 'converged': poles, step and frequency metrics refined until they stop moving (no reference);")
+    print("SciPy 'hindsight': the fewest samples meeting the tolerances, found with the exact answer, step only.")
+    print("error: SciPy's worst metric error in units of its tolerance (<= 1 meets it).")
+    print(f"{'problem':<28} {'ctrlsweep':>10} {'converged':>10} {'samples':>8} {'error':>12} {'speed-up':>9}"
+          f" {'hindsight':>10} {'samples':>8} {'speed-up':>9}")
     for name, den, our_time in problems:
-        exact = json.loads(subprocess.run(
-            [f"{build}/ctrlsweep", "analyze", "step", "--den", ",".join(map(repr, den)), "--json"],
-            capture_output=True, text=True, check=True).stdout)
-        horizon = 1.5 * exact["settling_time"]
-        samples = 16
-        while not within_tolerance(exact, scipy_metrics(den, horizon, samples)):
-            samples *= 2
-        runs = 20
-        seconds = timeit.timeit(lambda: scipy_metrics(den, horizon, samples), number=runs) / runs
-        print(f"{name:<18} {samples:>13} {seconds * 1e3:>9.3f}ms {our_time * 1e6:>8.2f}us "
-              f"{seconds / our_time:>8.0f}x")
+        exact = exact_metrics(build, den)
+        runs = 5
+        converged = [scipy_converged(den) for _ in range(runs)]
+        seconds = sorted(c[1] for c in converged)[runs // 2]
+        metrics, samples = converged[0][0], converged[0][2]
+        error, key = worst_error(metrics, exact)
+        hind_seconds, hind_samples = scipy_hindsight(den, exact)
+        print(f"{name:<28} {our_time * 1e6:>8.2f}us {seconds * 1e3:>8.2f}ms {samples:>8} {error:>5.2f} {key:<6.6} "
+              f"{seconds / our_time:>8.0f}x {hind_seconds * 1e3:>8.3f}ms {hind_samples:>8} {hind_seconds / our_time:>8.0f}x")
+
+    # The whole sweep: SciPy 'converged' on 41 points spread over k in [1, 3] (their mean
+    # stands for the 20,000 of BM_SweepButterworthRatio), against the benchmark's mean.
+    total, worst = 0.0, (0.0, "", 0.0)
+    grid = np.linspace(1.0, 3.0, 41)
+    for k in grid:
+        den = ratio_scaled(BUTTERWORTH6_PAPER, float(k))
+        metrics, seconds, _ = scipy_converged(den)
+        total += seconds
+        error, key = worst_error(metrics, exact_metrics(build, den))
+        if error > worst[0]:
+            worst = (error, key, float(k))
+    mean = total / len(grid)
+    print(f"\nButterworth-6 ratio sweep, k in [1, 3], one thread: ctrlsweep {sweep_us:.2f} us per point "
+          f"(BM_SweepButterworthRatio, evaluation), SciPy 'converged' {mean * 1e3:.2f} ms per point "
+          f"(mean of {len(grid)} points; worst error {worst[0]:.2f} x tolerance, {worst[1]} at k = {worst[2]:.2f}): "
+          f"speed-up {mean / (sweep_us * 1e-6):.0f}x")
 
 
 if __name__ == "__main__":
