@@ -34,10 +34,18 @@ std::pair<const CLI::App*, std::string> failed_command(const CLI::App& app) {
 }  // namespace
 
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  constexpr const char* kVersion = "ctrlsweep 0.1.0";
+  // A line that asks only for the version needs no parser: building even the top level's
+  // command list (eleven CLI11 apps) is most of what `ctrlsweep --version` would cost
+  // beyond starting a process.
+  if (argc == 2 && std::string_view(argv[1]) == "--version") {
+    out << kVersion << "\n";
+    return kExitOk;
+  }
   CLI::App app{"ctrlsweep: batch parameter sweeps for control design (CRA, CDM, DIDF)",
                "ctrlsweep"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "ctrlsweep 0.1.0");
+  app.set_version_flag("--version", kVersion);
   int exit_code = kExitOk;
   const CommandContext context{out, err, exit_code};
   // The top level has only flags, so the first word that is not an option names the

@@ -295,6 +295,10 @@ TEST(Cli, HelpListsEveryCommandAndEachCommandBuildsItsOwnOptions) {
   const CliRun version = run({"--version"});
   EXPECT_EQ(version.code, 0);
   EXPECT_EQ(version.out, "ctrlsweep 0.1.0\n");
+  // The same text where the parser handles the flag (the bare --version skips it).
+  const CliRun parsed = run({"--version", "--help"});
+  EXPECT_EQ(parsed.code, 0);
+  EXPECT_EQ(parsed.out, version.out);
 }
 
 // The real binary, for the process exit status.
