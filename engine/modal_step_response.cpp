@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include <Eigen/Core>
 #include <fmt/format.h>
 
 #include "input_error.hpp"
@@ -193,11 +194,16 @@ namespace {
 // below kFlushToZero is removed (swap with the last live one): its term is under
 // rounding from then on, and the loop stays out of subnormal arithmetic.
 struct RealModes {
-  std::vector<double> storage;  // z, f, v, s: four arrays of `capacity` in one allocation
+  // z, f, v, s: four arrays of `capacity` rounded up to even, in one zeroed allocation.
+  // Slots from `live` on stay zero, so the recurrence can take the modes two at a time
+  // (a zero slot adds exactly 0 to either sum).
+  std::vector<double> storage;
   double *z = nullptr, *f = nullptr, *v = nullptr, *s = nullptr;
   int live = 0;
-  explicit RealModes(int capacity) : storage(4 * static_cast<std::size_t>(capacity)) {
-    z = storage.data(), f = z + capacity, v = f + capacity, s = v + capacity;
+  explicit RealModes(int capacity) {
+    const std::size_t even = static_cast<std::size_t>(capacity + (capacity & 1));
+    storage.assign(4 * even, 0.0);
+    z = storage.data(), f = z + even, v = f + even, s = v + even;
   }
   void add(double factor, double value, double slope) {
     z[live] = 1.0;
@@ -209,6 +215,7 @@ struct RealModes {
   void remove(int i) {
     --live;
     z[i] = z[live], f[i] = f[live], v[i] = v[live], s[i] = s[live];
+    z[live] = f[live] = v[live] = s[live] = 0.0;
   }
 };
 
@@ -302,29 +309,21 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
   // compiler kept the sums in memory, a store-to-load round trip per mode and sample.
   const auto advance_and_push = [&](double t) {
     // Two partial sums per quantity (even and odd modes), added at the end: independent
-    // chains that the compiler can run side by side (one SSE2 register).
-    double value_even = 0.0, value_odd = 0.0, slope_even = 0.0, slope_odd = 0.0;
+    // chains, and the real modes go two at a time in one SSE2 register.
+    Eigen::Array2d value_lanes = Eigen::Array2d::Zero(), slope_lanes = Eigen::Array2d::Zero();
     {
       double* const z = real.z;
       const double *const f = real.f, *const v = real.v, *const s = real.s;
       const int live = real.live;
-      int i = 0;
-      for (; i + 1 < live; i += 2) {
-        const double z0 = z[i] * f[i], z1 = z[i + 1] * f[i + 1];
-        z[i] = z0;
-        z[i + 1] = z1;
-        value_even += v[i] * z0;
-        value_odd += v[i + 1] * z1;
-        slope_even += s[i] * z0;
-        slope_odd += s[i + 1] * z1;
-      }
-      if (i < live) {
-        const double z0 = z[i] * f[i];
-        z[i] = z0;
-        value_even += v[i] * z0;
-        slope_even += s[i] * z0;
+      for (int i = 0; i < live; i += 2) {
+        Eigen::Map<Eigen::Array2d> zz(z + i);
+        zz *= Eigen::Map<const Eigen::Array2d>(f + i);
+        value_lanes += Eigen::Map<const Eigen::Array2d>(v + i) * zz;
+        slope_lanes += Eigen::Map<const Eigen::Array2d>(s + i) * zz;
       }
     }
+    double value_even = value_lanes[0], value_odd = value_lanes[1];
+    double slope_even = slope_lanes[0], slope_odd = slope_lanes[1];
     {
       double *const zr = pairs.zr, *const zi = pairs.zi;
       const double *const fr = pairs.fr, *const fi = pairs.fi, *const vr = pairs.vr, *const vi = pairs.vi,
