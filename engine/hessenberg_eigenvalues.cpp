@@ -90,10 +90,10 @@ bool hessenberg_eigenvalues(Eigen::Ref<Eigen::MatrixXd> a, std::vector<std::comp
       p = (r * s - w) / a(m + 1, m) + a(m, m + 1);
       q = a(m + 1, m + 1) - z - r - s;
       r = a(m + 2, m + 1);
-      s = std::abs(p) + std::abs(q) + std::abs(r);
-      p /= s;
-      q /= s;
-      r /= s;
+      const double inverse = 1.0 / (std::abs(p) + std::abs(q) + std::abs(r));
+      p *= inverse;
+      q *= inverse;
+      r *= inverse;
       if (m == l) break;
       const double u = std::abs(a(m, m - 1)) * (std::abs(q) + std::abs(r));
       const double v = std::abs(p) * (std::abs(a(m - 1, m - 1)) + std::abs(z) + std::abs(a(m + 1, m + 1)));
@@ -112,9 +112,10 @@ bool hessenberg_eigenvalues(Eigen::Ref<Eigen::MatrixXd> a, std::vector<std::comp
         r = three ? a(k + 2, k - 1) : 0.0;
         x = std::abs(p) + std::abs(q) + std::abs(r);
         if (x != 0.0) {
-          p /= x;
-          q /= x;
-          r /= x;
+          const double inverse = 1.0 / x;
+          p *= inverse;
+          q *= inverse;
+          r *= inverse;
         }
       }
       const double s = std::copysign(std::sqrt(p * p + q * q + r * r), p);
@@ -124,12 +125,15 @@ bool hessenberg_eigenvalues(Eigen::Ref<Eigen::MatrixXd> a, std::vector<std::comp
       } else {
         a(k, k - 1) = -s * x;
       }
+      // Divisions are the long-latency operations of the chase: two reciprocals instead
+      // of five quotients.
       p += s;
-      x = p / s;
-      y = q / s;
-      z = r / s;
-      q /= p;
-      r /= p;
+      const double inverse_s = 1.0 / s, inverse_p = 1.0 / p;
+      x = p * inverse_s;
+      y = q * inverse_s;
+      z = r * inverse_s;
+      q *= inverse_p;
+      r *= inverse_p;
       for (int j = k; j <= nn; ++j) {  // from the left: rows k..k+2
         p = a(k, j) + q * a(k + 1, j);
         if (three) {
