@@ -8,7 +8,8 @@ namespace ctrlsweep {
 namespace {
 
 // Iterations allowed per eigenvalue, with an exceptional shift every kExceptionalEvery
-// (EISPACK uses 30 and shifts at 10 and 20; the extra room costs nothing when unused).
+// (EISPACK uses 30 and shifts at 10 and 20; random polynomials with doubled complex pairs
+// were seen to need 54, and the extra room costs nothing when unused).
 constexpr int kMaxIterations = 60;
 constexpr int kExceptionalEvery = 10;
 
@@ -18,15 +19,36 @@ bool hessenberg_eigenvalues(Eigen::Ref<Eigen::MatrixXd> a, std::vector<std::comp
   const int n = static_cast<int>(a.rows());
   const std::size_t first = eigenvalues.size();
   eigenvalues.resize(first + static_cast<std::size_t>(n));
-  const auto store = [&](int index, std::complex<double> value) {
-    eigenvalues[first + static_cast<std::size_t>(index)] = value;
-  };
   constexpr double kEps = std::numeric_limits<double>::epsilon();
-  double norm = 0.0;  // stands in for a zero pair of diagonal entries in the deflation test
+  // Scaled by the power of two nearest the largest entry (exact), so that the products
+  // below neither overflow nor underflow; the eigenvalues are scaled back when stored.
+  double largest = 0.0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = std::max(i - 1, 0); j < n; ++j) largest = std::max(largest, std::abs(a(i, j)));
+  }
+  const int exponent = largest > 0.0 && std::isfinite(largest) ? std::ilogb(largest) : 0;
+  if (exponent != 0) {
+    const bool representable = exponent > -1000 && exponent < 1000;  // 2^-exponent is a double
+    const double factor = representable ? std::ldexp(1.0, -exponent) : 0.0;
+    for (int i = 0; i < n; ++i) {
+      for (int j = std::max(i - 1, 0); j < n; ++j) {
+        a(i, j) = representable ? a(i, j) * factor : std::ldexp(a(i, j), -exponent);
+      }
+    }
+  }
+  const auto unscaled = [exponent](std::complex<double> z) {
+    return std::complex<double>(std::ldexp(z.real(), exponent), std::ldexp(z.imag(), exponent));
+  };
+  // Stands in for a zero pair of diagonal entries in the deflation test (as eps * norm
+  // there: a subdiagonal entry is negligible below eps^2 * norm).
+  double norm = 0.0;
   for (int i = 0; i < n; ++i) {
     for (int j = std::max(i - 1, 0); j < n; ++j) norm += std::abs(a(i, j));
   }
 
+  const auto store = [&](int index, std::complex<double> value) {
+    eigenvalues[first + static_cast<std::size_t>(index)] = unscaled(value);
+  };
   // The active block is rows/columns l..nn; eigenvalues below nn are found, those above
   // l belong to blocks still to come. `shift` accumulates the exceptional shifts, which
   // are subtracted from the whole remaining diagonal.
@@ -37,7 +59,7 @@ bool hessenberg_eigenvalues(Eigen::Ref<Eigen::MatrixXd> a, std::vector<std::comp
     int l = nn;
     for (; l >= 1; --l) {  // a negligible subdiagonal entry splits the matrix
       double s = std::abs(a(l - 1, l - 1)) + std::abs(a(l, l));
-      if (s == 0.0) s = norm;
+      if (s == 0.0) s = kEps * norm;
       if (std::abs(a(l, l - 1)) <= kEps * s) {
         a(l, l - 1) = 0.0;
         break;
@@ -56,14 +78,18 @@ bool hessenberg_eigenvalues(Eigen::Ref<Eigen::MatrixXd> a, std::vector<std::comp
       const double p = 0.5 * (y - x);
       const double q = p * p + w;
       const double z = std::sqrt(std::abs(q));
-      x += shift;
+      const double mid = x + p;  // the mean of the two diagonal entries
       if (q >= 0.0) {
-        const double zz = p + std::copysign(z, p);  // no cancellation
-        store(nn - 1, x + zz);
-        store(nn, zz != 0.0 ? x - w / zz : x + zz);
+        // The larger root without cancellation, the smaller from the determinant (EISPACK's
+        // x + (p + sign(p) z) cancels when x and p differ in sign: the small root of a
+        // quadratic's companion matrix then lost all its digits).
+        const double big = mid + std::copysign(z, mid);
+        const double small = big != 0.0 ? (x * y - w) / big : 0.0;
+        store(nn - 1, big + shift);
+        store(nn, small + shift);
       } else {
-        store(nn - 1, {x + p, z});
-        store(nn, {x + p, -z});
+        store(nn - 1, {mid + shift, z});
+        store(nn, {mid + shift, -z});
       }
       nn -= 2;
       iterations = 0;

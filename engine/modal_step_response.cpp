@@ -406,6 +406,16 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
   slopes_.resize(size);
 }
 
+double ModalStepResponse::slope_rounding(int k) const {
+  const double t = times_[static_cast<std::size_t>(k)];
+  double terms = 0.0;
+  for (const Mode& mode : modes_) {
+    const double exponent = mode.pole.real() * t;
+    if (exponent >= kFlushExponent) terms += std::abs(mode.slope) * std::exp(exponent);
+  }
+  return 16.0 * std::numeric_limits<double>::epsilon() * terms;
+}
+
 SignalJet ModalStepResponse::at(double t) const {
   SignalJet jet{final_value_, 0.0, 0.0};
   for (const Mode& mode : modes_) {

@@ -57,6 +57,8 @@ class ModalStepResponse final : public SampledSignal {
   std::span<const double> values() const override { return values_; }
   std::span<const double> slopes() const override { return slopes_; }
   SignalJet at(double t) const override;
+  // 16 ulps of the sum of the modes' slope terms |w r_i p_i| e^{Re(p_i) t} at times()[k].
+  double slope_rounding(int k) const override;
 
  private:
   struct Mode {

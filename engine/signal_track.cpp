@@ -71,11 +71,7 @@ double solve_bracketed(Evaluate evaluate, double lo, double hi, double g_lo, dou
 }  // namespace
 
 SignalTrack::SignalTrack(const SampledSignal& signal)
-    : signal_(signal), times_(signal.times()), values_(signal.values()), slopes_(signal.slopes()) {
-  double largest = 0.0;
-  for (const double s : slopes_) largest = std::max(largest, std::abs(s));
-  slope_rounding_ = 16.0 * std::numeric_limits<double>::epsilon() * largest;
-}
+    : signal_(signal), times_(signal.times()), values_(signal.values()), slopes_(signal.slopes()) {}
 
 double SignalTrack::crossing_in_interval(int k, double level, double lo, double hi) const {
   const double h = step(k);
@@ -167,7 +163,9 @@ Extremum SignalTrack::extreme(double t_from, int sense) const {
   int best_interval = -1;
   double best_estimate = sense * best.value;
   for (int k = std::max(0, first_full - 1); k < last; ++k) {
-    if (sense * slopes_[k] > slope_rounding_ && sense * slopes_[k + 1] < -slope_rounding_) {
+    // A sign change, unless one of the two slopes is rounding (asked only then: rare).
+    if (sense * slopes_[k] > 0.0 && sense * slopes_[k + 1] < 0.0 &&
+        sense * slopes_[k] > signal_.slope_rounding(k) && sense * slopes_[k + 1] < -signal_.slope_rounding(k + 1)) {
       const double estimate = sense * hermite_extreme_estimate(k, sense);
       if (estimate >= best_estimate) {
         best_estimate = estimate;

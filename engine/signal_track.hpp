@@ -28,11 +28,10 @@ class SignalTrack {
   double first_crossing(double level, int direction) const;
 
   // Global maximum and minimum over [t_from, horizon], including the value at t_from. A
-  // sample slope within the slopes' rounding level (16 ulps of the largest |slope|) counts
-  // as zero: the flat start of an all-pole response (y ~ t^n, a slope of -3e-16 at t = 0)
+  // sample slope within its own rounding (SampledSignal::slope_rounding) counts as zero:
+  // the flat start of an all-pole response (y ~ t^n, a computed slope of -3e-16 at t = 0)
   // is no extremum between samples, and Newton on a slope made of rounding would only
-  // bisect down to the time tolerance. Where a true extremum lies within that level of a
-  // sample, the sample is the extremum to rounding.
+  // bisect down to the time tolerance.
   Extremum maximum(double t_from = 0.0) const;
   Extremum minimum(double t_from = 0.0) const;
 
@@ -52,7 +51,6 @@ class SignalTrack {
 
   const SampledSignal& signal_;
   std::span<const double> times_, values_, slopes_;
-  double slope_rounding_ = 0.0;  // 16 ulps of the largest |sample slope|
 };
 
 }  // namespace ctrlsweep

@@ -133,5 +133,39 @@ TEST(HessenbergEigenvalues, PolynomialRootsHaveRoundingLevelBackwardError) {
   }
 }
 
+// The small root of a quadratic through its companion matrix keeps its relative accuracy
+// (the textbook 2 x 2 formula x + (p + sign(p) z) cancelled: (s + 1e-17)(s + 1) came out
+// with a root at exactly 0), and a tiny root beside huge coefficients is not deflated away.
+TEST(HessenbergEigenvalues, SmallRootsKeepTheirRelativeAccuracy) {
+  for (const auto& [small, large] : std::vector<std::pair<double, double>>{
+           {0.3, 7e5}, {1e-12, 1.0}, {1e-17, 1.0}, {2.5e-9, 4e3}}) {
+    const std::vector<C> roots = Polynomial::from_roots({C(-small), C(-large)}).roots();
+    ASSERT_EQ(roots.size(), 2u);
+    EXPECT_NEAR(roots[1].real() / -small, 1.0, 1e-14) << small << ", " << large;
+    EXPECT_NEAR(roots[0].real() / -large, 1.0, 1e-14) << small << ", " << large;
+  }
+  // Lowest power first: the smallest root is -c0/c1 to far below rounding of c1 z.
+  const Polynomial p({-8.4586e-15, -1.3399e13, 202.7, -0.00728});
+  const std::vector<C> roots = p.roots();
+  const auto tiny = std::min_element(roots.begin(), roots.end(),
+                                     [](const C& a, const C& b) { return std::abs(a) < std::abs(b); });
+  EXPECT_NEAR(tiny->real() / (8.4586e-15 / -1.3399e13), 1.0, 1e-12);
+  EXPECT_EQ(tiny->imag(), 0.0);
+}
+
+// Entries near the ends of the double range: scaled by a power of two first, so no
+// product overflows to infinity or underflows to zero.
+TEST(HessenbergEigenvalues, ExtremeMagnitudesNeitherOverflowNorUnderflow) {
+  Eigen::MatrixXd huge(2, 2);
+  huge << 1e200, 1e200, -1e200, 1e200;  // 1e200 (1 +- j)
+  EXPECT_LT(matched_distance(eigenvalues_of(huge), {C(1e200, 1e200), C(1e200, -1e200)}) / 1e200, 1e-15);
+  Eigen::MatrixXd unit(3, 3);
+  unit << 1.0, 2.0, -1.0, 0.5, -3.0, 2.0, 0.0, 0.25, 1.5;
+  const Eigen::EigenSolver<Eigen::MatrixXd> reference(unit, /*computeEigenvectors=*/false);
+  std::vector<C> expected;
+  for (int i = 0; i < 3; ++i) expected.emplace_back(1e-160 * C(reference.eigenvalues()(i)));
+  EXPECT_LT(matched_distance(eigenvalues_of(1e-160 * unit), expected) / 1e-160, 1e-13);
+}
+
 }  // namespace
 }  // namespace ctrlsweep
