@@ -156,6 +156,7 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
     pole_error += std::abs(value) * pole_uncertainty / (std::exp(1.0) * -p.real());
     y0 += value.real();
     r.modes_.push_back(Mode{p, value, value * p, value * p * p});
+    r.slope_terms_ += std::abs(r.modes_.back().slope);
   }
   const double scale = std::abs(y_final);
   if (amplitude_sum > kMaxCancellation * scale || !(pole_error <= kMaxPoleError * scale)) {
@@ -406,14 +407,17 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
   slopes_.resize(size);
 }
 
-double ModalStepResponse::slope_rounding(int k) const {
+bool ModalStepResponse::slope_is_rounding(int k) const {
+  constexpr double kUlps = 16.0 * std::numeric_limits<double>::epsilon();
+  const double slope = std::abs(slopes_[static_cast<std::size_t>(k)]);
+  if (slope > kUlps * slope_terms_) return false;  // above the bound at t = 0, the largest
   const double t = times_[static_cast<std::size_t>(k)];
   double terms = 0.0;
   for (const Mode& mode : modes_) {
     const double exponent = mode.pole.real() * t;
     if (exponent >= kFlushExponent) terms += std::abs(mode.slope) * std::exp(exponent);
   }
-  return 16.0 * std::numeric_limits<double>::epsilon() * terms;
+  return slope <= kUlps * terms;
 }
 
 SignalJet ModalStepResponse::at(double t) const {

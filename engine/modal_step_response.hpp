@@ -57,8 +57,10 @@ class ModalStepResponse final : public SampledSignal {
   std::span<const double> values() const override { return values_; }
   std::span<const double> slopes() const override { return slopes_; }
   SignalJet at(double t) const override;
-  // 16 ulps of the sum of the modes' slope terms |w r_i p_i| e^{Re(p_i) t} at times()[k].
-  double slope_rounding(int k) const override;
+  // |slopes()[k]| within 16 ulps of the sum of the modes' slope terms |w r_i p_i|
+  // e^{Re(p_i) t} at times()[k] (a compare against that sum at t = 0 first: no
+  // exponentials for the slopes that are clearly not).
+  bool slope_is_rounding(int k) const override;
 
  private:
   struct Mode {
@@ -72,6 +74,7 @@ class ModalStepResponse final : public SampledSignal {
   void sample(const StepResponseOptions& options, double horizon, bool start_ladder);
 
   double final_value_ = 0.0;
+  double slope_terms_ = 0.0;  // sum of |w r_i p_i|: the slope terms' size at t = 0
   std::vector<Mode> modes_;
   std::vector<double> times_, values_, slopes_;
 };

@@ -31,11 +31,11 @@ class SampledSignal {
   virtual std::span<const double> slopes() const = 0;
   // Exact value and derivatives at any t in [0, horizon()].
   virtual SignalJet at(double t) const = 0;
-  // A bound on the rounding error of slopes()[k]: a slope within it has no sign. Where a
-  // signal is a sum of terms that cancel (a step response's modes at the flat start
-  // y ~ t^n of an all-pole G), the computed slope there is rounding noise, and an event
-  // search that trusted its sign would chase it. Default 0: every sign is trusted.
-  virtual double slope_rounding(int /*k*/) const { return 0.0; }
+  // True when slopes()[k] lies within its own rounding error, so that its sign means
+  // nothing. Where a signal is a sum of terms that cancel (a step response's modes at the
+  // flat start y ~ t^n of an all-pole G), the computed slope there is rounding noise, and
+  // an event search that trusted its sign would chase it. Default: every sign is trusted.
+  virtual bool slope_is_rounding(int /*k*/) const { return false; }
 
   int samples() const { return static_cast<int>(times().size()); }
   double horizon() const { return times().back(); }

@@ -163,9 +163,9 @@ Extremum SignalTrack::extreme(double t_from, int sense) const {
   int best_interval = -1;
   double best_estimate = sense * best.value;
   for (int k = std::max(0, first_full - 1); k < last; ++k) {
-    // A sign change, unless one of the two slopes is rounding (asked only then: rare).
-    if (sense * slopes_[k] > 0.0 && sense * slopes_[k + 1] < 0.0 &&
-        sense * slopes_[k] > signal_.slope_rounding(k) && sense * slopes_[k + 1] < -signal_.slope_rounding(k + 1)) {
+    // A sign change, unless one of the two slopes is rounding (asked only then).
+    if (sense * slopes_[k] > 0.0 && sense * slopes_[k + 1] < 0.0 && !signal_.slope_is_rounding(k) &&
+        !signal_.slope_is_rounding(k + 1)) {
       const double estimate = sense * hermite_extreme_estimate(k, sense);
       if (estimate >= best_estimate) {
         best_estimate = estimate;

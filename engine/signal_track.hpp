@@ -28,7 +28,7 @@ class SignalTrack {
   double first_crossing(double level, int direction) const;
 
   // Global maximum and minimum over [t_from, horizon], including the value at t_from. A
-  // sample slope within its own rounding (SampledSignal::slope_rounding) counts as zero:
+  // sample slope within its own rounding (SampledSignal::slope_is_rounding) has no sign:
   // the flat start of an all-pole response (y ~ t^n, a computed slope of -3e-16 at t = 0)
   // is no extremum between samples, and Newton on a slope made of rounding would only
   // bisect down to the time tolerance.
