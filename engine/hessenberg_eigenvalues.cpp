@@ -27,23 +27,18 @@ bool hessenberg_eigenvalues(Eigen::Ref<Eigen::MatrixXd> a, std::vector<std::comp
     for (int j = std::max(i - 1, 0); j < n; ++j) largest = std::max(largest, std::abs(a(i, j)));
   }
   const int exponent = largest > 0.0 && std::isfinite(largest) ? std::ilogb(largest) : 0;
-  if (exponent != 0) {
-    const bool representable = exponent > -1000 && exponent < 1000;  // 2^-exponent is a double
-    const double factor = representable ? std::ldexp(1.0, -exponent) : 0.0;
-    for (int i = 0; i < n; ++i) {
-      for (int j = std::max(i - 1, 0); j < n; ++j) {
-        a(i, j) = representable ? a(i, j) * factor : std::ldexp(a(i, j), -exponent);
-      }
-    }
-  }
   const auto unscaled = [exponent](std::complex<double> z) {
     return std::complex<double>(std::ldexp(z.real(), exponent), std::ldexp(z.imag(), exponent));
   };
-  // Stands in for a zero pair of diagonal entries in the deflation test (as eps * norm
-  // there: a subdiagonal entry is negligible below eps^2 * norm).
+  // The scaled matrix's 1-norm stands in for a zero pair of diagonal entries in the
+  // deflation test (as eps * norm there: a subdiagonal entry is negligible below
+  // eps^2 * norm).
   double norm = 0.0;
   for (int i = 0; i < n; ++i) {
-    for (int j = std::max(i - 1, 0); j < n; ++j) norm += std::abs(a(i, j));
+    for (int j = std::max(i - 1, 0); j < n; ++j) {
+      a(i, j) = std::ldexp(a(i, j), -exponent);
+      norm += std::abs(a(i, j));
+    }
   }
 
   const auto store = [&](int index, std::complex<double> value) {

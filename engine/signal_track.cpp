@@ -33,7 +33,7 @@ struct HermiteCubic {
         hi = theta;
       }
       const double df = slope(theta);
-      double next = df != 0.0 ? theta - f / df : lo - 1.0;
+      double next = df != 0.0 ? theta - f / df : kNaN;
       if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
       if (std::abs(next - theta) <= 1e-7 || hi - lo <= 1e-7) return next;
       theta = next;
