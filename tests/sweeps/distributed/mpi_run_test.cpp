@@ -334,10 +334,15 @@ TEST_F(MpiRun, ABuildWithoutThePluginSaysSoUnderALauncherAndAPlainRunLoadsNoMpi)
   EXPECT_FALSE(fs::exists(path("x.db")));
   // A plain run links and loads no MPI library.
   EXPECT_EQ(shell("readelf -d " + kBinary + " | grep -c 'NEEDED.*mpi'").text, "0\n");
-  const Output plain = shell(kBinary + " run " + spec + " --db " + path("plain.db") +
-                             " --threads 1 --quiet & pid=$!; sleep 0.2; grep -c libmpi /proc/$pid/maps; wait $pid");
+  // The dynamic loader's own record of every file it maps, dlopen included: a look at
+  // /proc/PID/maps raced the run, which can finish in less time than any fixed delay.
+  const Output plain = shell("(LD_DEBUG=files " + kBinary + " run " + spec + " --db " + path("plain.db") +
+                             " --threads 1 --quiet 2>" + path("loader.log") + ")");
   EXPECT_EQ(plain.code, 0) << plain.text;
-  EXPECT_EQ(plain.text.substr(0, 2), "0\n") << plain.text;
+  const std::string loader = read(path("loader.log"));
+  EXPECT_NE(loader.find("file=libc.so"), std::string::npos) << loader;
+  EXPECT_EQ(loader.find("libmpi"), std::string::npos) << loader;
+  EXPECT_EQ(loader.find("libctrlsweep_mpi"), std::string::npos) << loader;
 }
 
 }  // namespace
