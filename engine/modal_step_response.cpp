@@ -84,7 +84,7 @@ PolishedPole polish(const std::vector<double>& den, int degree, Complex p) {
 
 std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunction& tf,
                                                              std::span<const Complex> poles,
-                                                             const StepResponseOptions& options) {
+                                                             const StepResponseOptions& options, Storage storage) {
   const Polynomial& num = tf.numerator();
   const Polynomial& den = tf.denominator();
   const int n = den.degree();
@@ -123,8 +123,9 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
   }
 
   ModalStepResponse r;
+  r.storage_ = std::move(storage);
   r.final_value_ = y_final;
-  r.modes_.reserve(representatives.size());
+  r.storage_.modes_.clear();
   const double lead = d[n];
   double amplitude_sum = 0.0, y0 = y_final, pole_error = 0.0;
   for (std::size_t index = 0; index < representatives.size(); ++index) {
@@ -155,8 +156,8 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
     const double pole_uncertainty = std::max(residuals[index], rounding) / std::abs(product);
     pole_error += std::abs(value) * pole_uncertainty / (std::exp(1.0) * -p.real());
     y0 += value.real();
-    r.modes_.push_back(Mode{p, value, value * p, value * p * p});
-    r.slope_terms_ += std::abs(r.modes_.back().slope);
+    r.storage_.modes_.push_back(Mode{p, value, value * p, value * p * p});
+    r.slope_terms_ += std::abs(r.storage_.modes_.back().slope);
   }
   const double scale = std::abs(y_final);
   if (amplitude_sum > kMaxCancellation * scale || !(pole_error <= kMaxPoleError * scale)) {
@@ -172,14 +173,14 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
     // sum_i A_i e^{sigma_i T} <= kTailBound |G(0)| when each of the M terms is below its
     // share: past T no overshoot, undershoot or extremum above the metrics' noise floor
     // can exist, so every metric is that of the infinite horizon.
-    const double share = kTailBound * scale / static_cast<double>(r.modes_.size());
+    const double share = kTailBound * scale / static_cast<double>(r.storage_.modes_.size());
     horizon = 0.0;
-    for (const Mode& mode : r.modes_) {
+    for (const Mode& mode : r.storage_.modes_) {
       horizon = std::max(horizon, std::log(std::abs(mode.value) / share) / -mode.pole.real());
     }
     if (!(horizon > 0.0)) {  // every mode is negligible from the start
       double slowest = std::numeric_limits<double>::infinity();
-      for (const Mode& mode : r.modes_) slowest = std::min(slowest, -mode.pole.real());
+      for (const Mode& mode : r.storage_.modes_) slowest = std::min(slowest, -mode.pole.real());
       horizon = options.horizon_factor / slowest;
     }
   }
@@ -198,13 +199,14 @@ struct RealModes {
   // z, f, v, s: four arrays of `capacity` rounded up to even, in one zeroed allocation.
   // Slots from `live` on stay zero, so the recurrence can take the modes two at a time
   // (a zero slot adds exactly 0 to either sum).
-  std::vector<double> storage;
   double *z = nullptr, *f = nullptr, *v = nullptr, *s = nullptr;
   int live = 0;
-  explicit RealModes(int capacity) {
-    const std::size_t even = static_cast<std::size_t>(capacity + (capacity & 1));
-    storage.assign(4 * even, 0.0);
-    z = storage.data(), f = z + even, v = f + even, s = v + even;
+  static std::size_t doubles(int capacity) { return 4 * static_cast<std::size_t>(capacity + (capacity & 1)); }
+  // `memory`: doubles(capacity) of them, zeroed here.
+  RealModes(int capacity, double* memory) {
+    const std::size_t even = doubles(capacity) / 4;
+    std::fill(memory, memory + 4 * even, 0.0);
+    z = memory, f = z + even, v = f + even, s = v + even;
   }
   void add(double factor, double value, double slope) {
     z[live] = 1.0;
@@ -221,12 +223,13 @@ struct RealModes {
 };
 
 struct ComplexModes {
-  std::vector<double> storage;  // eight arrays of `capacity` in one allocation
   double *zr = nullptr, *zi = nullptr, *fr = nullptr, *fi = nullptr, *vr = nullptr, *vi = nullptr,
          *sr = nullptr, *si = nullptr;
   int live = 0;
-  explicit ComplexModes(int capacity) : storage(8 * static_cast<std::size_t>(capacity)) {
-    zr = storage.data(), zi = zr + capacity, fr = zi + capacity, fi = fr + capacity;
+  static std::size_t doubles(int capacity) { return 8 * static_cast<std::size_t>(capacity); }
+  // `memory`: doubles(capacity) of them (eight arrays; a slot is written before it is read).
+  ComplexModes(int capacity, double* memory) {
+    zr = memory, zi = zr + capacity, fr = zi + capacity, fi = fr + capacity;
     vr = fi + capacity, vi = vr + capacity, sr = vi + capacity, si = sr + capacity;
   }
   void add(Complex factor, Complex value, Complex slope) {
@@ -247,17 +250,23 @@ struct ComplexModes {
 }  // namespace
 
 void ModalStepResponse::sample(const StepResponseOptions& options, double horizon, bool start_ladder) {
-  const int count = static_cast<int>(modes_.size());
+  const int count = static_cast<int>(storage_.modes_.size());
   const double scale = std::abs(final_value_);
   const double step_cap = horizon / options.min_samples;
+  int real_count = 0;
+  for (const Mode& mode : storage_.modes_) real_count += mode.pole.imag() == 0.0 ? 1 : 0;
+  // Per-mode arrays in the storage's scratch: the step limits, then the recurrences.
+  const std::size_t limits = 2 * static_cast<std::size_t>(count);
+  const std::size_t real_size = RealModes::doubles(real_count);
+  storage_.scratch_.resize(
+      std::max(storage_.scratch_.size(), limits + real_size + ComplexModes::doubles(count - real_count)));
   // Each mode limits the step until its amplitude falls below the inactive level.
-  std::vector<double> mode_scratch(2 * static_cast<std::size_t>(count));  // one allocation for both
-  double* const active_until = mode_scratch.data();
+  double* const active_until = storage_.scratch_.data();
   double* const speed = active_until + count;
   for (int i = 0; i < count; ++i) {
-    speed[i] = std::abs(modes_[i].pole);
-    const double ratio = std::abs(modes_[i].value) / (kInactiveAmplitude * scale);
-    active_until[i] = ratio > 1.0 ? std::log(ratio) / -modes_[i].pole.real() : 0.0;
+    speed[i] = std::abs(storage_.modes_[i].pole);
+    const double ratio = std::abs(storage_.modes_[i].value) / (kInactiveAmplitude * scale);
+    active_until[i] = ratio > 1.0 ? std::log(ratio) / -storage_.modes_[i].pole.real() : 0.0;
   }
   double next_change = 0.0;
   const auto allowed_step = [&](double t) {
@@ -273,11 +282,9 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
   };
 
   double h = allowed_step(0.0);
-  int real_count = 0;
-  for (const Mode& mode : modes_) real_count += mode.pole.imag() == 0.0 ? 1 : 0;
-  RealModes real(real_count);
-  ComplexModes pairs(count - real_count);
-  for (const Mode& mode : modes_) {
+  RealModes real(real_count, active_until + limits);
+  ComplexModes pairs(count - real_count, active_until + limits + real_size);
+  for (const Mode& mode : storage_.modes_) {
     if (mode.pole.imag() == 0.0) {
       real.add(std::exp(mode.pole.real() * h), mode.value.real(), mode.slope.real());
     } else {
@@ -287,21 +294,23 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
   const std::size_t estimate = static_cast<std::size_t>(std::min<double>(
       options.max_samples, 2.0 + horizon / step_cap + 64.0 * count));
   // Written through a cursor into arrays grown geometrically (push_back's per-element
-  // bookkeeping is a visible share of a ~300-sample loop).
+  // bookkeeping is a visible share of a ~300-sample loop) and never shrunk: reused
+  // storage is neither reallocated nor cleared.
+  std::vector<double>&out_times = storage_.times_, &out_values = storage_.values_, &out_slopes = storage_.slopes_;
   std::size_t size = 0;
   const auto ensure = [&](std::size_t needed) {
-    if (needed <= times_.size()) return;
-    const std::size_t grown = std::max(needed, 2 * times_.size());
-    times_.resize(grown);
-    values_.resize(grown);
-    slopes_.resize(grown);
+    if (needed <= out_times.size()) return;
+    const std::size_t grown = std::max(needed, 2 * out_times.size());
+    out_times.resize(grown);
+    out_values.resize(grown);
+    out_slopes.resize(grown);
   };
   ensure(estimate);
   const auto push = [&](double t, double value, double slope) {
     ensure(size + 1);
-    times_[size] = t;
-    values_[size] = value;
-    slopes_[size] = slope;
+    out_times[size] = t;
+    out_values[size] = value;
+    out_slopes[size] = slope;
     ++size;
   };
   // Advance every live mode by one step and store the sample at the new time. The order
@@ -389,7 +398,7 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
       }
     }
     if (t + h >= horizon * (1.0 - 1e-12)) {  // land exactly on the horizon
-      if (times_[size - 1] >= horizon) break;
+      if (out_times[size - 1] >= horizon) break;
       const SignalJet end = at(horizon);
       push(horizon, end.value, end.slope);
       break;
@@ -402,18 +411,21 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
           "step response needs more than {} samples (horizon {:.6g} s)", options.max_samples, horizon));
     }
   }
-  times_.resize(size);
-  values_.resize(size);
-  slopes_.resize(size);
+  size_ = size;
+}
+
+ModalStepResponse::Storage ModalStepResponse::release_storage() && {
+  size_ = 0;
+  return std::move(storage_);
 }
 
 bool ModalStepResponse::slope_is_rounding(int k) const {
   constexpr double kUlps = 16.0 * std::numeric_limits<double>::epsilon();
-  const double slope = std::abs(slopes_[static_cast<std::size_t>(k)]);
+  const double slope = std::abs(storage_.slopes_[static_cast<std::size_t>(k)]);
   if (slope > kUlps * slope_terms_) return false;  // above the bound at t = 0, the largest
-  const double t = times_[static_cast<std::size_t>(k)];
+  const double t = storage_.times_[static_cast<std::size_t>(k)];
   double terms = 0.0;
-  for (const Mode& mode : modes_) {
+  for (const Mode& mode : storage_.modes_) {
     const double exponent = mode.pole.real() * t;
     if (exponent >= kFlushExponent) terms += std::abs(mode.slope) * std::exp(exponent);
   }
@@ -422,7 +434,7 @@ bool ModalStepResponse::slope_is_rounding(int k) const {
 
 SignalJet ModalStepResponse::at(double t) const {
   SignalJet jet{final_value_, 0.0, 0.0};
-  for (const Mode& mode : modes_) {
+  for (const Mode& mode : storage_.modes_) {
     const double exponent = mode.pole.real() * t;
     if (exponent < kFlushExponent) continue;  // below 1e-200: under rounding, see above
     const double decay = std::exp(exponent);

@@ -40,29 +40,6 @@
 namespace ctrlsweep {
 
 class ModalStepResponse final : public SampledSignal {
- public:
-  // `poles`: the roots of tf's denominator (polished here by Newton steps). Uses
-  // options.horizon (> 0: exactly this long), resolution, min_samples and max_samples
-  // (settled_fraction is the zero-order-hold path's; horizon_factor serves only when every
-  // mode is negligible from the start). Throws InputError for an improper tf or an unstable pole,
-  // std::runtime_error beyond max_samples.
-  static std::optional<ModalStepResponse> simulate(const TransferFunction& tf,
-                                                   std::span<const std::complex<double>> poles,
-                                                   const StepResponseOptions& options = {});
-
-  double final_value() const { return final_value_; }
-  int modes() const { return static_cast<int>(modes_.size()); }
-
-  std::span<const double> times() const override { return times_; }
-  std::span<const double> values() const override { return values_; }
-  std::span<const double> slopes() const override { return slopes_; }
-  SignalJet at(double t) const override;
-  // |slopes()[k]| within 16 ulps of the sum of the modes' slope terms |w r_i p_i|
-  // e^{Re(p_i) t} at times()[k] (a compare against that sum at t = 0 first: no
-  // exponentials for the slopes that are clearly not).
-  bool slope_is_rounding(int k) const override;
-
- private:
   struct Mode {
     std::complex<double> pole;
     std::complex<double> value;      // w r   (w = 2 for a conjugate pair, else 1)
@@ -70,13 +47,51 @@ class ModalStepResponse final : public SampledSignal {
     std::complex<double> curvature;  // w r p^2
   };
 
+ public:
+  // The sample and mode arrays, handed from one response to the next by a caller that
+  // evaluates many transfer functions (one per thread: simulate's last argument, then
+  // release_storage()), so that they are allocated only while they grow. What they hold
+  // between uses is meaningless. Movable; default-constructed it is empty.
+  class Storage {
+    friend class ModalStepResponse;
+    std::vector<double> times_, values_, slopes_;  // capacity; the response's size is separate
+    std::vector<double> scratch_;                  // the sampler's per-mode arrays
+    std::vector<Mode> modes_;
+  };
+
+  // `poles`: the roots of tf's denominator (polished here by Newton steps). Uses
+  // options.horizon (> 0: exactly this long), resolution, min_samples and max_samples
+  // (settled_fraction is the zero-order-hold path's; horizon_factor serves only when every
+  // mode is negligible from the start). Throws InputError for an improper tf or an unstable pole,
+  // std::runtime_error beyond max_samples. `storage` is reused (its contents overwritten);
+  // where the result is std::nullopt it is dropped.
+  static std::optional<ModalStepResponse> simulate(const TransferFunction& tf,
+                                                   std::span<const std::complex<double>> poles,
+                                                   const StepResponseOptions& options = {},
+                                                   Storage storage = {});
+
+  double final_value() const { return final_value_; }
+  int modes() const { return static_cast<int>(storage_.modes_.size()); }
+  // The arrays back for the next simulate(); the response is empty afterwards.
+  Storage release_storage() &&;
+
+  std::span<const double> times() const override { return {storage_.times_.data(), size_}; }
+  std::span<const double> values() const override { return {storage_.values_.data(), size_}; }
+  std::span<const double> slopes() const override { return {storage_.slopes_.data(), size_}; }
+  SignalJet at(double t) const override;
+  // |slopes()[k]| within 16 ulps of the sum of the modes' slope terms |w r_i p_i|
+  // e^{Re(p_i) t} at times()[k] (a compare against that sum at t = 0 first: no
+  // exponentials for the slopes that are clearly not).
+  bool slope_is_rounding(int k) const override;
+
+ private:
   ModalStepResponse() = default;
   void sample(const StepResponseOptions& options, double horizon, bool start_ladder);
 
   double final_value_ = 0.0;
   double slope_terms_ = 0.0;  // sum of |w r_i p_i|: the slope terms' size at t = 0
-  std::vector<Mode> modes_;
-  std::vector<double> times_, values_, slopes_;
+  Storage storage_;
+  std::size_t size_ = 0;  // samples in use (the arrays may be longer)
 };
 
 }  // namespace ctrlsweep

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "modal_step_response.hpp"
 #include "state_space.hpp"
 
 namespace ctrlsweep {
@@ -29,16 +28,23 @@ TransientAnalysis analyze_transient(const TransferFunction& tf,
 
 TransientAnalysis analyze_transient(const TransferFunction& tf, std::vector<std::complex<double>> poles,
                                     const TransientAnalysisOptions& options) {
+  TransientAnalysisWorkspace workspace;
+  return analyze_transient(tf, std::move(poles), options, workspace);
+}
+
+TransientAnalysis analyze_transient(const TransferFunction& tf, std::vector<std::complex<double>> poles,
+                                    const TransientAnalysisOptions& options, TransientAnalysisWorkspace& workspace) {
   TransientAnalysis analysis;
   analysis.poles = std::move(poles);
   analysis.pole = pole_metrics(analysis.poles);
   if (options.method != StepMethod::kZeroOrderHold) {
-    const std::optional<ModalStepResponse> modal =
-        ModalStepResponse::simulate(tf, analysis.poles, options.step);
+    std::optional<ModalStepResponse> modal =
+        ModalStepResponse::simulate(tf, analysis.poles, options.step, std::move(workspace.modal));
     if (modal) {
       analysis.step = step_metrics(*modal, modal->final_value(), options.metrics);
       analysis.modal = true;
       analysis.samples = modal->samples();
+      workspace.modal = std::move(*modal).release_storage();
     }
   }
   if (!analysis.modal) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "frequency_metrics.hpp"
+#include "modal_step_response.hpp"
 #include "pole_metrics.hpp"
 #include "step_metrics.hpp"
 #include "step_response.hpp"
@@ -47,11 +48,21 @@ struct TransientAnalysis {
 // is improper or unstable.
 StepResponse simulate_step(const TransferFunction& tf, const StepResponseOptions& options = {});
 
+// Memory one thread reuses from one analysis to the next (the modal step response's
+// sample and mode arrays), so that a sweep allocates it only while it grows. Movable;
+// never shared between threads; its contents carry nothing from one analysis to the next.
+struct TransientAnalysisWorkspace {
+  ModalStepResponse::Storage modal;
+};
+
 // Throws InputError for an improper or unstable tf (the poles are named in the message).
 TransientAnalysis analyze_transient(const TransferFunction& tf,
                                     const TransientAnalysisOptions& options = {});
 // The same with the poles (roots of tf's denominator) already computed by the caller.
 TransientAnalysis analyze_transient(const TransferFunction& tf, std::vector<std::complex<double>> poles,
                                     const TransientAnalysisOptions& options = {});
+// The same, with memory reused through `workspace` (the results are identical).
+TransientAnalysis analyze_transient(const TransferFunction& tf, std::vector<std::complex<double>> poles,
+                                    const TransientAnalysisOptions& options, TransientAnalysisWorkspace& workspace);
 
 }  // namespace ctrlsweep

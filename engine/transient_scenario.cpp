@@ -177,6 +177,11 @@ TransientDesign build_design(const ParameterSet& v) {
   return {scaled, numerator};
 }
 
+// One thread's reusable memory for its points.
+struct TransientWorkspace final : ScenarioWorkspace {
+  TransientAnalysisWorkspace analysis;
+};
+
 class TransientScenario final : public Scenario {
  public:
   TransientScenario() : schema_(transient_schema()), columns_(transient_columns()) {}
@@ -202,10 +207,11 @@ class TransientScenario final : public Scenario {
     return true;
   }
   std::unique_ptr<ScenarioWorkspace> make_workspace() const override {
-    return std::make_unique<ScenarioWorkspace>();
+    return std::make_unique<TransientWorkspace>();
   }
 
-  PointOutcome evaluate(const ParameterSet& v, ScenarioWorkspace& /*workspace*/,
+  // `workspace` comes from this scenario's make_workspace().
+  PointOutcome evaluate(const ParameterSet& v, ScenarioWorkspace& workspace,
                         const EvaluateOptions& options) const override {
     const TransientDesign design = build_design(v);
     const Polynomial& p = design.denominator;
@@ -245,7 +251,8 @@ class TransientScenario final : public Scenario {
       out.cells = row.take();
       return out;
     }
-    const TransientAnalysis a = analyze_transient(tf, std::move(poles), TransientAnalysisOptions{});
+    const TransientAnalysis a = analyze_transient(tf, std::move(poles), TransientAnalysisOptions{},
+                                                  static_cast<TransientWorkspace&>(workspace).analysis);
     const StepMetrics& s = a.step;
     row.set("overshoot_pct", real_cell(s.overshoot_pct));
     row.set("undershoot_pct", real_cell(s.undershoot_pct));

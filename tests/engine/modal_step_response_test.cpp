@@ -1,5 +1,6 @@
 #include "engine/modal_step_response.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -126,6 +127,49 @@ TEST(ModalStepResponse, RatioScaledButterworthMatchesTheHoldPathAndTheDenseRefer
     EXPECT_NEAR(fast.step.overshoot_pct, r.overshoot_pct, 0.01);
     EXPECT_NEAR(fast.step.rise_time, r.rise_time, 1e-3 * r.rise_time);
     EXPECT_NEAR(fast.step.settling_time, r.settling_time, 1e-3 * r.settling_time);
+  }
+}
+
+TEST(ModalStepResponse, AReusedWorkspaceGivesTheResultsOfAFreshOne) {
+  // Long and short sample grids, more and fewer modes, a clustered case the hold path
+  // takes (its storage dropped), one after the other: the arrays handed from analysis to
+  // analysis hold longer stale samples and mode slots that must not show.
+  const Polynomial base = transient_base_polynomial("butterworth6");
+  std::vector<TransferFunction> systems;
+  for (double k : {3.0, 1.0, 2.5, 1.2}) systems.push_back(TransferFunction::all_pole(scale_ratios(base, k)));
+  systems.push_back(tf_of({1.0}, {1.0, 2.0, 1.0}));              // repeated pole: hold path
+  systems.push_back(tf_of({2.0, 1.0}, {1.0, 0.4, 1.0}));         // a zero, one complex pair
+  systems.push_back(tf_of({1.0}, {1.0, 1.0}));                   // one real mode
+  systems.push_back(TransferFunction::all_pole(scale_ratios(base, 3.0)));
+  ModalStepResponse::Storage storage;
+  TransientAnalysisWorkspace workspace;
+  for (std::size_t i = 0; i < systems.size(); ++i) {
+    SCOPED_TRACE(::testing::Message() << "system " << i);
+    // The samples themselves, bit for bit.
+    const auto fresh_response = modal_of(systems[i]);
+    auto reused_response = ModalStepResponse::simulate(systems[i], systems[i].poles(), {}, std::move(storage));
+    ASSERT_EQ(reused_response.has_value(), fresh_response.has_value());
+    if (fresh_response) {
+      const auto equal = [](std::span<const double> x, std::span<const double> y) {
+        return std::equal(x.begin(), x.end(), y.begin(), y.end());
+      };
+      EXPECT_TRUE(equal(reused_response->times(), fresh_response->times()));
+      EXPECT_TRUE(equal(reused_response->values(), fresh_response->values()));
+      EXPECT_TRUE(equal(reused_response->slopes(), fresh_response->slopes()));
+      storage = std::move(*reused_response).release_storage();
+    }
+    // And the analysis through a workspace.
+    const TransientAnalysis fresh = analyze_transient(systems[i], systems[i].poles());
+    const TransientAnalysis reused = analyze_transient(systems[i], systems[i].poles(), {}, workspace);
+    EXPECT_EQ(reused.modal, fresh.modal);
+    EXPECT_EQ(reused.samples, fresh.samples);
+    const StepMetrics &a = reused.step, &b = fresh.step;
+    for (auto [x, y] : {std::pair{a.rise_time, b.rise_time}, {a.settling_time, b.settling_time},
+                        {a.transient_time, b.transient_time}, {a.settling_min, b.settling_min},
+                        {a.settling_max, b.settling_max}, {a.overshoot_pct, b.overshoot_pct},
+                        {a.undershoot_pct, b.undershoot_pct}, {a.peak, b.peak}, {a.peak_time, b.peak_time}}) {
+      EXPECT_EQ(x, y);
+    }
   }
 }
 
