@@ -8,8 +8,9 @@
 //    power (-3.0103 dB).
 // 4: polynomial roots by the Francis QR iteration on the companion matrix's own
 //    Hessenberg form; the step response's mode sums in two partial sums; a sample slope
-//    at rounding level is no sign change for the extremum search. Metrics differ from
-//    version 3 at rounding level only.
+//    at rounding level is no sign change for the extremum search; the modal grid's
+//    floor 16 samples per horizon instead of 128 (its step is set by the live modes).
+//    Metrics differ from version 3 at rounding level only.
 
 #include <string_view>
 

@@ -252,7 +252,7 @@ struct ComplexModes {
 void ModalStepResponse::sample(const StepResponseOptions& options, double horizon, bool start_ladder) {
   const int count = static_cast<int>(storage_.modes_.size());
   const double scale = std::abs(final_value_);
-  const double step_cap = horizon / options.min_samples;
+  const double step_cap = horizon / options.modal_min_samples;
   int real_count = 0;
   for (const Mode& mode : storage_.modes_) real_count += mode.pole.imag() == 0.0 ? 1 : 0;
   // Per-mode arrays in the storage's scratch: the step limits, then the recurrences.

@@ -7,7 +7,7 @@
 // exact at any t (one complex exponential per mode; a conjugate pair is one mode), and
 // sampled on a grid that adapts to the modes. The step is resolution / |p| of the fastest
 // mode whose amplitude |r_i| e^{Re(p_i) t} is still above 1e-10 of |G(0)| (capped at
-// horizon / min_samples), and it doubles as fast modes die out: the sample count grows
+// horizon / modal_min_samples), and it doubles as fast modes die out: the sample count grows
 // with the number of modes, not with the spread max|p| / min|Re p| that a uniform grid
 // pays for. Samples advance by the exact recurrence z_i <- z_i e^{p_i h}; where G has
 // zeros, ten geometric samples h/1024 .. h/2 inside the first step catch a start that
@@ -60,7 +60,7 @@ class ModalStepResponse final : public SampledSignal {
   };
 
   // `poles`: the roots of tf's denominator (polished here by Newton steps). Uses
-  // options.horizon (> 0: exactly this long), resolution, min_samples and max_samples
+  // options.horizon (> 0: exactly this long), resolution, modal_min_samples and max_samples
   // (settled_fraction is the zero-order-hold path's; horizon_factor serves only when every
   // mode is negligible from the start). Throws InputError for an improper tf or an unstable pole,
   // std::runtime_error beyond max_samples. `storage` is reused (its contents overwritten);

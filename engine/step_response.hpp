@@ -34,6 +34,11 @@ struct StepResponseOptions {
   double horizon_factor = 12.0;  // initial horizon = factor / min |Re p| (e^-12 ~ 6e-6)
   double resolution = 0.5;       // h <= resolution / max |p| (12.6 samples per fastest period)
   int min_samples = 128;         // at least this many samples over the initial horizon
+  // The floor of the partial-fraction path (ModalStepResponse) over its horizon. Its step
+  // is set by the modes still alive, which is what makes every event visible; the floor
+  // bounds the step only once none is (a comparison over 46,000 systems found no metric
+  // that moved by more than 2e-10 between floors of 2 and 128).
+  int modal_min_samples = 16;
   int max_initial_samples = 4096;
   int max_samples = 400000;      // give up (std::runtime_error) beyond this
   // Tail band relative to the response scale: 2e-5 keeps any late excursion (a slow mode

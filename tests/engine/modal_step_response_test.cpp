@@ -173,6 +173,76 @@ TEST(ModalStepResponse, AReusedWorkspaceGivesTheResultsOfAFreshOne) {
   }
 }
 
+TEST(ModalStepResponse, TheGridFloorMovesNoMetric) {
+  // The live modes' step is what makes every crossing and extremum visible; the floor of
+  // samples per horizon only bounds the step once no mode is alive. Metrics with floors of
+  // 2 and 128 (the zero-order-hold path's) agree to rounding on ratio-scaled bases and on
+  // random systems: poles over four decades, damping down to 0.01, zeros on either side.
+  StepResponseOptions sparse, dense;
+  sparse.modal_min_samples = 2;
+  dense.modal_min_samples = 128;
+  std::vector<TransferFunction> systems;
+  for (const char* base : {"butterworth6", "chebyshev7", "ex1_4th", "arbitrary5"}) {
+    for (int i = 0; i <= 200; ++i) {
+      systems.push_back(TransferFunction::all_pole(scale_ratios(transient_base_polynomial(base), 1.0 + i / 100.0)));
+    }
+  }
+  std::mt19937 rng(20261215);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int i = 0; i < 2000; ++i) {
+    const int order = 1 + i % 10;
+    std::vector<Cplx> poles;
+    while (static_cast<int>(poles.size()) < order) {
+      const double magnitude = std::pow(10.0, 4.0 * unit(rng) - 1.5);
+      if (order - static_cast<int>(poles.size()) >= 2 && unit(rng) < 0.5) {
+        const double zeta = std::pow(10.0, -2.0 * unit(rng));
+        poles.emplace_back(-zeta * magnitude, magnitude * std::sqrt(1 - zeta * zeta));
+        poles.push_back(std::conj(poles.back()));
+      } else {
+        poles.emplace_back(-magnitude, 0.0);
+      }
+    }
+    const Polynomial den = Polynomial::from_roots(poles);
+    const double a0 = den.coefficient(0), z = std::pow(10.0, 3.0 * unit(rng) - 1.5);
+    std::vector<double> num{a0};  // highest first
+    if (i % 3 == 1) num = {a0 / z, a0};
+    if (i % 3 == 2) num = {-a0 / z, a0};
+    systems.emplace_back(Polynomial::from_highest_first(num), den);
+  }
+  int compared = 0;
+  for (std::size_t i = 0; i < systems.size(); ++i) {
+    const TransferFunction& tf = systems[i];
+    std::vector<Cplx> poles;
+    try {
+      poles = tf.poles();
+      require_stable_poles(poles);
+    } catch (const InputError&) {
+      continue;  // a ratio scaling past the stable range
+    }
+    const auto a = ModalStepResponse::simulate(tf, poles, sparse);
+    const auto b = ModalStepResponse::simulate(tf, poles, dense);
+    ASSERT_EQ(a.has_value(), b.has_value());
+    if (!a) continue;
+    ++compared;
+    SCOPED_TRACE(::testing::Message() << "system " << i << ": " << a->samples() << " and " << b->samples()
+                                      << " samples");
+    const StepMetrics x = step_metrics(*a, a->final_value()), y = step_metrics(*b, b->final_value());
+    const auto near = [](double u, double v) {
+      return u == v || std::abs(u - v) <= 1e-9 * std::max(std::abs(v), 1e-300);  // u == v: both infinite
+    };
+    EXPECT_TRUE(near(x.rise_time, y.rise_time)) << x.rise_time << " " << y.rise_time;
+    EXPECT_TRUE(near(x.settling_time, y.settling_time)) << x.settling_time << " " << y.settling_time;
+    EXPECT_TRUE(near(x.transient_time, y.transient_time)) << x.transient_time << " " << y.transient_time;
+    EXPECT_TRUE(near(x.settling_min, y.settling_min)) << x.settling_min << " " << y.settling_min;
+    EXPECT_TRUE(near(x.settling_max, y.settling_max)) << x.settling_max << " " << y.settling_max;
+    EXPECT_TRUE(near(x.peak, y.peak)) << x.peak << " " << y.peak;
+    EXPECT_TRUE(near(x.peak_time, y.peak_time)) << x.peak_time << " " << y.peak_time;
+    EXPECT_NEAR(x.overshoot_pct, y.overshoot_pct, 1e-9);
+    EXPECT_NEAR(x.undershoot_pct, y.undershoot_pct, 1e-9);
+  }
+  EXPECT_GT(compared, 2000);
+}
+
 TEST(ModalStepResponse, RandomSystemsMatchTheDenseReference) {
   // Poles over three decades, some lightly damped; a third with a left-half-plane zero, a
   // third with a right-half-plane zero (undershoot, dips before the first regular step).
