@@ -26,6 +26,25 @@ std::optional<ModalStepResponse> modal_of(const TransferFunction& tf) {
   return ModalStepResponse::simulate(tf, tf.poles());
 }
 
+// `order` stable poles with magnitudes 10^(lowest + decades u), u uniform in [0, 1); where
+// two or more remain, half of the draws are a conjugate pair of damping ratio damping().
+template <typename Damping>
+std::vector<Cplx> random_poles(std::mt19937& rng, int order, double lowest, double decades, Damping damping) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<Cplx> poles;
+  while (static_cast<int>(poles.size()) < order) {
+    const double magnitude = std::pow(10.0, decades * unit(rng) + lowest);
+    if (order - static_cast<int>(poles.size()) >= 2 && unit(rng) < 0.5) {
+      const double zeta = damping();
+      poles.emplace_back(-zeta * magnitude, magnitude * std::sqrt(1 - zeta * zeta));
+      poles.push_back(std::conj(poles.back()));
+    } else {
+      poles.emplace_back(-magnitude, 0.0);
+    }
+  }
+  return poles;
+}
+
 TEST(ModalStepResponse, SamplesAndDerivativesAreTheAnalyticSecondOrderResponse) {
   const double zeta = 0.3, wn = 2.0;
   const auto r = modal_of(tf_of({wn * wn}, {1.0, 2 * zeta * wn, wn * wn}));
@@ -191,17 +210,8 @@ TEST(ModalStepResponse, TheGridFloorMovesNoMetric) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int i = 0; i < 2000; ++i) {
     const int order = 1 + i % 10;
-    std::vector<Cplx> poles;
-    while (static_cast<int>(poles.size()) < order) {
-      const double magnitude = std::pow(10.0, 4.0 * unit(rng) - 1.5);
-      if (order - static_cast<int>(poles.size()) >= 2 && unit(rng) < 0.5) {
-        const double zeta = std::pow(10.0, -2.0 * unit(rng));
-        poles.emplace_back(-zeta * magnitude, magnitude * std::sqrt(1 - zeta * zeta));
-        poles.push_back(std::conj(poles.back()));
-      } else {
-        poles.emplace_back(-magnitude, 0.0);
-      }
-    }
+    const std::vector<Cplx> poles =
+        random_poles(rng, order, -1.5, 4.0, [&] { return std::pow(10.0, -2.0 * unit(rng)); });
     const Polynomial den = Polynomial::from_roots(poles);
     const double a0 = den.coefficient(0), z = std::pow(10.0, 3.0 * unit(rng) - 1.5);
     std::vector<double> num{a0};  // highest first
@@ -251,17 +261,7 @@ TEST(ModalStepResponse, RandomSystemsMatchTheDenseReference) {
   int modal = 0;
   for (int i = 0; i < 60; ++i) {
     const int order = 1 + i % 10;
-    std::vector<Cplx> poles;
-    while (static_cast<int>(poles.size()) < order) {
-      const double magnitude = std::pow(10.0, 3.0 * unit(rng) - 1.0);
-      if (order - static_cast<int>(poles.size()) >= 2 && unit(rng) < 0.5) {
-        const double zeta = 0.05 + 0.9 * unit(rng);
-        poles.emplace_back(-zeta * magnitude, magnitude * std::sqrt(1 - zeta * zeta));
-        poles.push_back(std::conj(poles.back()));
-      } else {
-        poles.emplace_back(-magnitude, 0.0);
-      }
-    }
+    const std::vector<Cplx> poles = random_poles(rng, order, -1.0, 3.0, [&] { return 0.05 + 0.9 * unit(rng); });
     const Polynomial den = Polynomial::from_roots(poles);
     const double z = std::pow(10.0, 2.0 * unit(rng) - 0.5);
     const double a0 = den.coefficient(0);
