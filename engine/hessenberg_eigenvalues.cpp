@@ -12,6 +12,9 @@ namespace {
 // were seen to need 54, and the extra room costs nothing when unused).
 constexpr int kMaxIterations = 60;
 constexpr int kExceptionalEvery = 10;
+// Squares of a bulge column within [kSafeSquares, 1 / kSafeSquares] lose nothing to
+// underflow or overflow (entries between ~1e-146 and ~1e146).
+constexpr double kSafeSquares = 1e-292;
 
 }  // namespace
 
@@ -127,19 +130,30 @@ bool hessenberg_eigenvalues(Eigen::Ref<Eigen::MatrixXd> a, std::vector<std::comp
     // Chase the bulge down the block with 3 x 3 (last: 2 x 2) Householder reflectors.
     for (int k = m; k <= nn - 1; ++k) {
       const bool three = k != nn - 1;
-      if (k != m) {
+      double squares = 0.0;
+      if (k == m) {
+        squares = p * p + q * q + r * r;  // (p, q, r) of unit 1-norm from the shift above
+      } else {
         p = a(k, k - 1);
         q = a(k + 1, k - 1);
         r = three ? a(k + 2, k - 1) : 0.0;
-        x = std::abs(p) + std::abs(q) + std::abs(r);
-        if (x != 0.0) {
-          const double inverse = 1.0 / x;
-          p *= inverse;
-          q *= inverse;
-          r *= inverse;
+        squares = p * p + q * q + r * r;
+        // The reflector depends only on the direction of (p, q, r): scaled to unit 1-norm
+        // (EISPACK) only where its squares could underflow or overflow, which keeps a
+        // division off the chase's critical path in the common case.
+        x = 1.0;
+        if (!(squares > kSafeSquares && squares < 1.0 / kSafeSquares)) {
+          x = std::abs(p) + std::abs(q) + std::abs(r);
+          if (x != 0.0) {
+            const double inverse = 1.0 / x;
+            p *= inverse;
+            q *= inverse;
+            r *= inverse;
+          }
+          squares = p * p + q * q + r * r;
         }
       }
-      const double s = std::copysign(std::sqrt(p * p + q * q + r * r), p);
+      const double s = std::copysign(std::sqrt(squares), p);
       if (s == 0.0) continue;
       if (k == m) {
         if (l != m) a(k, k - 1) = -a(k, k - 1);

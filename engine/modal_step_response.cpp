@@ -46,6 +46,17 @@ struct Cx {
 };
 inline Cx mul(Cx a, Cx b) { return {a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re}; }
 
+// a / b (b finite and nonzero) by Smith's method: std::complex's quotient calls libgcc's
+// __divdc3, which also rescues infinities and NaNs, at several times the cost.
+inline Complex divide(Complex a, Complex b) {
+  if (std::abs(b.real()) >= std::abs(b.imag())) {
+    const double r = b.imag() / b.real(), d = b.real() + b.imag() * r;
+    return {(a.real() + a.imag() * r) / d, (a.imag() - a.real() * r) / d};
+  }
+  const double r = b.real() / b.imag(), d = b.real() * r + b.imag();
+  return {(a.real() * r + a.imag()) / d, (a.imag() * r - a.real()) / d};
+}
+
 // Value and derivative of p at s in one Horner pass.
 std::pair<Complex, Complex> horner_with_derivative(const std::vector<double>& c, int degree, Complex s) {
   Cx value{c[degree], 0.0}, slope{0.0, 0.0};
@@ -70,7 +81,7 @@ struct PolishedPole {
 PolishedPole polish(const std::vector<double>& den, int degree, Complex p) {
   auto [value, slope] = horner_with_derivative(den, degree, p);
   for (int iteration = 0; iteration < 2 && value != 0.0 && slope != 0.0; ++iteration) {
-    const Complex next = p - value / slope;
+    const Complex next = p - divide(value, slope);
     const auto [next_value, next_slope] = horner_with_derivative(den, degree, next);
     if (!(std::norm(next_value) < std::norm(value))) break;  // |.|^2: no hypot
     p = next;
@@ -142,7 +153,7 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
       product *= (p - q);
     }
     if (!self_skipped) return std::nullopt;
-    const Complex residue = num.evaluate(p) / (p * product);
+    const Complex residue = divide(num.evaluate(p), p * product);
     const double weight = p.imag() > 0.0 ? 2.0 : 1.0;
     const Complex value = weight * residue;
     if (!std::isfinite(value.real()) || !std::isfinite(value.imag())) return std::nullopt;

@@ -167,5 +167,25 @@ TEST(HessenbergEigenvalues, ExtremeMagnitudesNeitherOverflowNorUnderflow) {
   EXPECT_LT(matched_distance(eigenvalues_of(1e-160 * unit), expected) / 1e-160, 1e-13);
 }
 
+TEST(HessenbergEigenvalues, TinyBulgesBesideUnitEntriesConverge) {
+  // Rows of t = 1e-150 .. 1e-160 under a row of O(1): the bulge columns chased through
+  // the lower rows have squares at or below the smallest normal double. The iteration
+  // converges, the large eigenvalue is exact to rounding and the small ones are within
+  // the rounding of the matrix (eps |H|, absolute, as for LAPACK, which returns them as 0),
+  // against Eigen's general solver.
+  for (double tiny : {1e-150, 1e-155, 1e-160}) {
+    SCOPED_TRACE(::testing::Message() << "tiny = " << tiny);
+    Eigen::MatrixXd h(4, 4);
+    h << 1.0, 2.0, -1.0, 0.5,  //
+        tiny, -tiny, 2.0 * tiny, tiny,  //
+        0.0, 0.5 * tiny, tiny, -tiny,  //
+        0.0, 0.0, 0.25 * tiny, 3.0 * tiny;
+    const Eigen::EigenSolver<Eigen::MatrixXd> reference(h, /*computeEigenvectors=*/false);
+    std::vector<C> expected;
+    for (int i = 0; i < 4; ++i) expected.emplace_back(reference.eigenvalues()(i));
+    EXPECT_LT(matched_distance(eigenvalues_of(h), expected), 1e-15);
+  }
+}
+
 }  // namespace
 }  // namespace ctrlsweep
