@@ -282,13 +282,21 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
   double next_change = 0.0;
   const auto allowed_step = [&](double t) {
     double fastest = 0.0;
+    int alive = 0, survivor = -1;
     next_change = std::numeric_limits<double>::infinity();
     for (int i = 0; i < count; ++i) {
       if (t < active_until[i]) {
         fastest = std::max(fastest, speed[i]);
         next_change = std::min(next_change, active_until[i]);
+        ++alive;
+        survivor = i;
       }
     }
+    // One real mode left: y - G(0) is a single exponential from here on, monotone, with
+    // no extremum or excursion for a sample to catch; only the floor limits the step. (A
+    // lone pair keeps the resolution step: its excursions between samples are screened by
+    // cubic Hermite estimates, which a coarser step blunts.)
+    if (alive == 1 && storage_.modes_[survivor].pole.imag() == 0.0) return step_cap;
     return fastest > 0.0 ? std::min(step_cap, options.resolution / fastest) : step_cap;
   };
 

@@ -9,9 +9,10 @@
 // mode whose amplitude |r_i| e^{Re(p_i) t} is still above 1e-10 of |G(0)| (capped at
 // horizon / modal_min_samples), and it doubles as fast modes die out: the sample count grows
 // with the number of modes, not with the spread max|p| / min|Re p| that a uniform grid
-// pays for. Samples advance by the exact recurrence z_i <- z_i e^{p_i h}; where G has
-// zeros, ten geometric samples h/1024 .. h/2 inside the first step catch a start that
-// dips or turns back there (zero slope at t = 0 with relative degree >= 2, fast zeros).
+// pays for. A lone real mode (monotone from then on) is limited by the cap alone.
+// Samples advance by the exact recurrence z_i <- z_i e^{p_i h}; where G has zeros, ten
+// geometric samples h/1024 .. h/2 inside the first step catch a start that dips or turns
+// back there (zero slope at t = 0 with relative degree >= 2, fast zeros).
 //
 // The horizon is the first time at which the sum of the mode amplitudes falls below
 // 1e-9 |G(0)|: a bound on |y - G(0)| for all later times (not a tail check), at the level
