@@ -10,7 +10,8 @@ the default, at each w_d; BM_DidfDithered: dopri5 and ARKODE's ERK at w_d = 100)
 measured in the same invocation (LSODA: the median of three runs); the
 ctrlsweep residuals at 50 and 150 come from `ctrlsweep simulate` with the defaults.
 
-Usage: bench/peer/scipy_didf.py BUILD_DIR   (e.g. build/release)
+Usage: bench/peer/scipy_didf.py BUILD_DIR [CPU]   (e.g. build/release; CPU: the one both sides
+run on, default the highest allowed -- see one_cpu.py)
 """
 import json
 import subprocess
@@ -19,6 +20,8 @@ import time
 
 import numpy as np
 from scipy.integrate import solve_ivp
+
+import one_cpu  # bench/peer/one_cpu.py
 
 W0, L, KP, KQ, HORIZON = 100.0, 1.0, -2.0, -1.0, 1.0
 W2 = 10 * np.pi * W0
@@ -52,6 +55,8 @@ def ctrlsweep_residual(build, w_d):
 
 def main():
     build = sys.argv[1] if len(sys.argv) > 1 else "build/release"
+    cpu = one_cpu.pin(sys.argv, 2)
+    print(f"both sides pinned to CPU {cpu}")
     bench = json.loads(subprocess.run(
         [f"{build}/bench/bench_disturbance", "--benchmark_filter=BM_DidfDithered(/[24]|At/.*)$",
          "--benchmark_format=json", "--benchmark_repetitions=5",

@@ -24,7 +24,8 @@ SciPy is timed two ways:
   ones, on a horizon of 1.5 x the exact settling time, step metrics only: a lower bound
   on SciPy's cost that no user reaches without the exact answer in hand.
 
-Usage: bench/peer/scipy_step.py BUILD_DIR   (e.g. build/release)
+Usage: bench/peer/scipy_step.py BUILD_DIR [CPU]   (e.g. build/release; CPU: the one both sides
+run on, default the highest allowed -- see one_cpu.py)
 Needs Debian's python3-scipy (installed by scripts/install_deps.sh).
 """
 import json
@@ -36,6 +37,8 @@ import timeit
 
 import numpy as np
 import scipy.signal as sg
+
+import one_cpu  # bench/peer/one_cpu.py
 
 OVERSHOOT_TOL = 0.01    # percentage points
 TIME_TOL = 1e-3         # relative
@@ -205,23 +208,25 @@ def exact_metrics(build, den):
 
 def main():
     build = sys.argv[1] if len(sys.argv) > 1 else "build/release"
-    zoh, unit = medians(build, "bench_step_response", "BM_StepResponseAndMetrics/./6$")
-    ours = {int(name.split("/")[1]): b["real_time"] * unit[b["time_unit"]] for name, b in zoh.items()}
-    points, unit = medians(build, "bench_step_response", "BM_TransientPoint")
-    ks = {int(name.split("/")[1]): b["real_time"] * unit[b["time_unit"]] for name, b in points.items()}
-    sweep, _ = medians(build, "bench_sweep", "BM_SweepButterworthRatio/threads:1/store:0")
-    sweep_us = next(iter(sweep.values()))["us_per_point_eval"]
-
-    problems = [("cra n=6 (zoh path)", cra(6), ours[0]), ("cdm n=6 (zoh path)", cdm(6), ours[1]),
-                ("butterworth n=6 (zoh path)", butterworth(6), ours[2])]
-    for k100 in sorted(ks):
-        problems.append((f"bw6 ratio k={k100 / 100:g} (point)", ratio_scaled(BUTTERWORTH6_PAPER, k100 / 100), ks[k100]))
+    cpu = one_cpu.pin(sys.argv, 2)
+    print(f"both sides pinned to CPU {cpu}")
+    # Each problem's ctrlsweep time is measured just before its SciPy time (the VM's speed
+    # drifts within minutes): (name, polynomial, bench program, benchmark filter).
+    problems = [("cra n=6 (zoh path)", cra(6), "BM_StepResponseAndMetrics/0/6$"),
+                ("cdm n=6 (zoh path)", cdm(6), "BM_StepResponseAndMetrics/1/6$"),
+                ("butterworth n=6 (zoh path)", butterworth(6), "BM_StepResponseAndMetrics/2/6$")]
+    for k100 in (100, 150, 200, 300):
+        problems.append((f"bw6 ratio k={k100 / 100:g} (point)", ratio_scaled(BUTTERWORTH6_PAPER, k100 / 100),
+                         f"BM_TransientPoint/{k100}$"))
     print("SciPy 'converged': poles, step and frequency metrics refined until they stop moving (no reference);")
     print("SciPy 'hindsight': the fewest samples meeting the tolerances, found with the exact answer, step only.")
     print("error: SciPy's worst metric error in units of its tolerance (<= 1 meets it).")
     print(f"{'problem':<28} {'ctrlsweep':>10} {'converged':>10} {'samples':>8} {'error':>12} {'speed-up':>9}"
           f" {'hindsight':>10} {'samples':>8} {'speed-up':>9}")
-    for name, den, our_time in problems:
+    for name, den, benchmark_filter in problems:
+        measured, unit = medians(build, "bench_step_response", benchmark_filter)
+        (ours,) = measured.values()
+        our_time = ours["real_time"] * unit[ours["time_unit"]]
         exact = exact_metrics(build, den)
         runs = 5
         converged = [scipy_converged(den) for _ in range(runs)]
@@ -233,22 +238,30 @@ def main():
               f"{seconds / our_time:>8.0f}x {hind_seconds * 1e3:>8.3f}ms {hind_samples:>8} {hind_seconds / our_time:>8.0f}x")
 
     # The whole sweep: SciPy 'converged' on 41 points spread over k in [1, 3] (their mean
-    # stands for the 20,000 of BM_SweepButterworthRatio), against the benchmark's mean.
-    total, worst = 0.0, (0.0, "", 0.0)
+    # stands for the 20,000 of BM_SweepButterworthRatio), against the benchmark's mean
+    # evaluation time per point. The VM's speed drifts by tens of per cent within minutes,
+    # so the two sides alternate over three rounds (each side a median of five there) and
+    # the ratio is given per round and as their median.
     grid = np.linspace(1.0, 3.0, 41)
-    for k in grid:
-        den = ratio_scaled(BUTTERWORTH6_PAPER, float(k))
-        metrics, seconds, _ = scipy_converged(den)
-        total += seconds
-        error, key = worst_error(metrics, exact_metrics(build, den))
+    dens = [ratio_scaled(BUTTERWORTH6_PAPER, float(k)) for k in grid]
+    worst = (0.0, "", 0.0)
+    for k, den in zip(grid, dens):
+        error, key = worst_error(scipy_converged(den)[0], exact_metrics(build, den))
         if error > worst[0]:
             worst = (error, key, float(k))
-    mean = total / len(grid)
-    print(f"\nButterworth-6 ratio sweep, k in [1, 3], one thread: ctrlsweep {sweep_us:.2f} us per point "
-          f"(BM_SweepButterworthRatio, evaluation), SciPy 'converged' {mean * 1e3:.2f} ms per point "
-          f"(mean of {len(grid)} points; worst error {worst[0]:.2f} x tolerance, {worst[1]} at k = {worst[2]:.2f}): "
-          f"speed-up {mean / (sweep_us * 1e-6):.0f}x")
-
+    rounds = []
+    for _ in range(3):
+        sweep, _ = medians(build, "bench_sweep", "BM_SweepButterworthRatio/threads:1/store:0")
+        sweep_us = next(iter(sweep.values()))["us_per_point_eval"]
+        runs = 5
+        mean = sum(sorted(scipy_converged(den)[1] for _ in range(runs))[runs // 2] for den in dens) / len(dens)
+        rounds.append((sweep_us, mean, mean / (sweep_us * 1e-6)))
+    print(f"\nButterworth-6 ratio sweep, k in [1, 3], one thread (ctrlsweep: BM_SweepButterworthRatio, evaluation "
+          f"per point; SciPy 'converged': mean over {len(grid)} values of k; worst SciPy error "
+          f"{worst[0]:.2f} x tolerance, {worst[1]} at k = {worst[2]:.2f}):")
+    for i, (ours_us, theirs, ratio) in enumerate(rounds, 1):
+        print(f"  round {i}: ctrlsweep {ours_us:.2f} us per point, SciPy {theirs * 1e3:.2f} ms per point: {ratio:.0f}x")
+    print(f"  speed-up (median of the rounds): {sorted(r[2] for r in rounds)[1]:.0f}x")
 
 if __name__ == "__main__":
     main()
