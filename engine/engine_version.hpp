@@ -8,14 +8,17 @@
 //    power (-3.0103 dB).
 // 4: polynomial roots by the Francis QR iteration on the companion matrix's own
 //    Hessenberg form; the step response's mode sums in two partial sums; a sample slope
-//    at rounding level is no sign change for the extremum search; the modal grid's
-//    floor 16 samples per horizon instead of 128 (its step is set by the live modes).
-//    Metrics differ from version 3 at rounding level only.
+//    at rounding level is no sign change for the extremum search. Metrics differ from
+//    version 3 at rounding level only.
+// 5: the modal grid's floor 16 samples per horizon instead of 128, and only the floor
+//    once a single real mode is alive; the QR's bulge columns rescaled only where their
+//    squares could underflow; complex quotients by Smith's method. Metrics differ from
+//    version 4 by at most ~2e-10 (relative, or percentage points).
 
 #include <string_view>
 
 namespace ctrlsweep {
 
-inline constexpr std::string_view kEngineVersion = "4";
+inline constexpr std::string_view kEngineVersion = "5";
 
 }  // namespace ctrlsweep

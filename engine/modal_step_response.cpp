@@ -95,7 +95,14 @@ PolishedPole polish(const std::vector<double>& den, int degree, Complex p) {
 
 std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunction& tf,
                                                              std::span<const Complex> poles,
-                                                             const StepResponseOptions& options, Storage storage) {
+                                                             const StepResponseOptions& options) {
+  Storage storage;
+  return simulate(tf, poles, options, storage);
+}
+
+std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunction& tf,
+                                                             std::span<const Complex> poles,
+                                                             const StepResponseOptions& options, Storage& storage) {
   const Polynomial& num = tf.numerator();
   const Polynomial& den = tf.denominator();
   const int n = den.degree();
@@ -137,6 +144,10 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
   r.storage_ = std::move(storage);
   r.final_value_ = y_final;
   r.storage_.modes_.clear();
+  const auto declined = [&]() -> std::optional<ModalStepResponse> {  // the arrays back to the caller
+    storage = std::move(r.storage_);
+    return std::nullopt;
+  };
   const double lead = d[n];
   double amplitude_sum = 0.0, y0 = y_final, pole_error = 0.0;
   for (std::size_t index = 0; index < representatives.size(); ++index) {
@@ -152,11 +163,11 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
       }
       product *= (p - q);
     }
-    if (!self_skipped) return std::nullopt;
+    if (!self_skipped) return declined();
     const Complex residue = divide(num.evaluate(p), p * product);
     const double weight = p.imag() > 0.0 ? 2.0 : 1.0;
     const Complex value = weight * residue;
-    if (!std::isfinite(value.real()) || !std::isfinite(value.imag())) return std::nullopt;
+    if (!std::isfinite(value.real()) || !std::isfinite(value.imag())) return declined();
     amplitude_sum += std::abs(value);
     // A computed pole is uncertain by ~ max(|D(p)|, rounding of D near p) / |D'(p)|, and
     // moving a pole by dp changes its term w r e^{pt} by at most |w r| |dp| t e^{Re(p) t}
@@ -172,11 +183,11 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
   }
   const double scale = std::abs(y_final);
   if (amplitude_sum > kMaxCancellation * scale || !(pole_error <= kMaxPoleError * scale)) {
-    return std::nullopt;
+    return declined();
   }
   const double feedthrough = m == n ? b[n] / lead : 0.0;
   if (std::abs(y0 - feedthrough) > kIdentityTolerance * std::max(scale, std::abs(feedthrough))) {
-    return std::nullopt;
+    return declined();
   }
 
   double horizon = options.horizon;
@@ -207,7 +218,8 @@ namespace {
 // below kFlushToZero is removed (swap with the last live one): its term is under
 // rounding from then on, and the loop stays out of subnormal arithmetic.
 struct RealModes {
-  // z, f, v, s: four arrays of `capacity` rounded up to even, in one zeroed allocation.
+  // z, f, v, s: four arrays of `capacity` rounded up to even, in the caller's memory
+  // (zeroed here).
   // Slots from `live` on stay zero, so the recurrence can take the modes two at a time
   // (a zero slot adds exactly 0 to either sum).
   double *z = nullptr, *f = nullptr, *v = nullptr, *s = nullptr;
@@ -292,10 +304,11 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
         survivor = i;
       }
     }
-    // One real mode left: y - G(0) is a single exponential from here on, monotone, with
-    // no extremum or excursion for a sample to catch; only the floor limits the step. (A
-    // lone pair keeps the resolution step: its excursions between samples are screened by
-    // cubic Hermite estimates, which a coarser step blunts.)
+    // One real mode left: y - G(0) is a single exponential from here on, monotone up to
+    // the inactive modes (each below 1e-10 |G(0)|: whatever extremum they make is at the
+    // metrics' noise floor, and any grid brackets it), so only the floor limits the step.
+    // (A lone pair keeps the resolution step: its excursions between samples are screened
+    // by cubic Hermite estimates, which a coarser step blunts.)
     if (alive == 1 && storage_.modes_[survivor].pole.imag() == 0.0) return step_cap;
     return fastest > 0.0 ? std::min(step_cap, options.resolution / fastest) : step_cap;
   };
@@ -430,13 +443,10 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
           "step response needs more than {} samples (horizon {:.6g} s)", options.max_samples, horizon));
     }
   }
-  size_ = size;
+  storage_.size_ = size;
 }
 
-ModalStepResponse::Storage ModalStepResponse::release_storage() && {
-  size_ = 0;
-  return std::move(storage_);
-}
+ModalStepResponse::Storage ModalStepResponse::release_storage() && { return std::move(storage_); }
 
 bool ModalStepResponse::slope_is_rounding(int k) const {
   constexpr double kUlps = 16.0 * std::numeric_limits<double>::epsilon();

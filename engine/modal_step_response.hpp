@@ -9,7 +9,8 @@
 // mode whose amplitude |r_i| e^{Re(p_i) t} is still above 1e-10 of |G(0)| (capped at
 // horizon / modal_min_samples), and it doubles as fast modes die out: the sample count grows
 // with the number of modes, not with the spread max|p| / min|Re p| that a uniform grid
-// pays for. A lone real mode (monotone from then on) is limited by the cap alone.
+// pays for. Once a single real mode is alive (y - G(0) is then one exponential, monotone up
+// to the inactive modes' residue below the metrics' noise floor) only the cap limits it.
 // Samples advance by the exact recurrence z_i <- z_i e^{p_i h}; where G has zeros, ten
 // geometric samples h/1024 .. h/2 inside the first step catch a start that dips or turns
 // back there (zero slope at t = 0 with relative degree >= 2, fast zeros).
@@ -32,6 +33,7 @@
 #include <complex>
 #include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "sampled_signal.hpp"
@@ -50,35 +52,55 @@ class ModalStepResponse final : public SampledSignal {
 
  public:
   // The sample and mode arrays, handed from one response to the next by a caller that
-  // evaluates many transfer functions (one per thread: simulate's last argument, then
-  // release_storage()), so that they are allocated only while they grow. What they hold
-  // between uses is meaningless. Movable; default-constructed it is empty.
+  // evaluates many transfer functions (one per thread: simulate() takes them over, and
+  // release_storage() gives them back once the response has been read), so that they are
+  // allocated only while they grow. What they hold between uses is meaningless. Copyable
+  // and movable; default-constructed it is empty.
   class Storage {
+   public:
+    Storage() = default;
+    Storage(const Storage&) = default;
+    Storage& operator=(const Storage&) = default;
+    // A moved-from Storage is empty (no arrays, no samples in use).
+    Storage(Storage&& other) noexcept { *this = std::move(other); }
+    Storage& operator=(Storage&& other) noexcept {
+      times_ = std::move(other.times_), values_ = std::move(other.values_), slopes_ = std::move(other.slopes_);
+      scratch_ = std::move(other.scratch_);
+      modes_ = std::move(other.modes_);
+      size_ = std::exchange(other.size_, 0);
+      return *this;
+    }
+
+   private:
     friend class ModalStepResponse;
-    std::vector<double> times_, values_, slopes_;  // capacity; the response's size is separate
+    std::vector<double> times_, values_, slopes_;  // capacity; samples in use: size_
     std::vector<double> scratch_;                  // the sampler's per-mode arrays
     std::vector<Mode> modes_;
+    std::size_t size_ = 0;
   };
 
   // `poles`: the roots of tf's denominator (polished here by Newton steps). Uses
   // options.horizon (> 0: exactly this long), resolution, modal_min_samples and max_samples
   // (settled_fraction is the zero-order-hold path's; horizon_factor serves only when every
   // mode is negligible from the start). Throws InputError for an improper tf or an unstable pole,
-  // std::runtime_error beyond max_samples. `storage` is reused (its contents overwritten);
-  // where the result is std::nullopt it is dropped.
+  // std::runtime_error beyond max_samples. The arrays of `storage` are taken over and
+  // overwritten; where the result is std::nullopt they are left in `storage` for the
+  // next call (where simulate() throws, they are dropped).
   static std::optional<ModalStepResponse> simulate(const TransferFunction& tf,
                                                    std::span<const std::complex<double>> poles,
-                                                   const StepResponseOptions& options = {},
-                                                   Storage storage = {});
+                                                   const StepResponseOptions& options, Storage& storage);
+  static std::optional<ModalStepResponse> simulate(const TransferFunction& tf,
+                                                   std::span<const std::complex<double>> poles,
+                                                   const StepResponseOptions& options = {});
 
   double final_value() const { return final_value_; }
   int modes() const { return static_cast<int>(storage_.modes_.size()); }
   // The arrays back for the next simulate(); the response is empty afterwards.
   Storage release_storage() &&;
 
-  std::span<const double> times() const override { return {storage_.times_.data(), size_}; }
-  std::span<const double> values() const override { return {storage_.values_.data(), size_}; }
-  std::span<const double> slopes() const override { return {storage_.slopes_.data(), size_}; }
+  std::span<const double> times() const override { return {storage_.times_.data(), storage_.size_}; }
+  std::span<const double> values() const override { return {storage_.values_.data(), storage_.size_}; }
+  std::span<const double> slopes() const override { return {storage_.slopes_.data(), storage_.size_}; }
   SignalJet at(double t) const override;
   // |slopes()[k]| within 16 ulps of the sum of the modes' slope terms |w r_i p_i|
   // e^{Re(p_i) t} at times()[k] (a compare against that sum at t = 0 first: no
@@ -92,7 +114,6 @@ class ModalStepResponse final : public SampledSignal {
   double final_value_ = 0.0;
   double slope_terms_ = 0.0;  // sum of |w r_i p_i|: the slope terms' size at t = 0
   Storage storage_;
-  std::size_t size_ = 0;  // samples in use (the arrays may be longer)
 };
 
 }  // namespace ctrlsweep

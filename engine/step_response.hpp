@@ -36,8 +36,8 @@ struct StepResponseOptions {
   int min_samples = 128;         // at least this many samples over the initial horizon
   // The floor of the partial-fraction path (ModalStepResponse) over its horizon. Its step
   // is set by the modes still alive, which is what makes every event visible; the floor
-  // bounds the step only once none is (a comparison over 46,000 systems found no metric
-  // that moved by more than 2e-10 between floors of 2 and 128).
+  // bounds the step once a single real mode or none is alive (with floors of 2 and 128,
+  // no metric of 46,000 systems moved by more than 2e-10).
   int modal_min_samples = 16;
   int max_initial_samples = 4096;
   int max_samples = 400000;      // give up (std::runtime_error) beyond this

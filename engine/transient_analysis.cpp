@@ -39,7 +39,7 @@ TransientAnalysis analyze_transient(const TransferFunction& tf, std::vector<std:
   analysis.pole = pole_metrics(analysis.poles);
   if (options.method != StepMethod::kZeroOrderHold) {
     std::optional<ModalStepResponse> modal =
-        ModalStepResponse::simulate(tf, analysis.poles, options.step, std::move(workspace.modal));
+        ModalStepResponse::simulate(tf, analysis.poles, options.step, workspace.modal);
     if (modal) {
       analysis.step = step_metrics(*modal, modal->final_value(), options.metrics);
       analysis.modal = true;

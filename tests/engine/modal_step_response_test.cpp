@@ -166,7 +166,7 @@ TEST(ModalStepResponse, AReusedWorkspaceGivesTheResultsOfAFreshOne) {
     SCOPED_TRACE(::testing::Message() << "system " << i);
     // The samples themselves, bit for bit.
     const auto fresh_response = modal_of(systems[i]);
-    auto reused_response = ModalStepResponse::simulate(systems[i], systems[i].poles(), {}, std::move(storage));
+    auto reused_response = ModalStepResponse::simulate(systems[i], systems[i].poles(), {}, storage);
     ASSERT_EQ(reused_response.has_value(), fresh_response.has_value());
     if (fresh_response) {
       const auto equal = [](std::span<const double> x, std::span<const double> y) {
@@ -176,6 +176,7 @@ TEST(ModalStepResponse, AReusedWorkspaceGivesTheResultsOfAFreshOne) {
       EXPECT_TRUE(equal(reused_response->values(), fresh_response->values()));
       EXPECT_TRUE(equal(reused_response->slopes(), fresh_response->slopes()));
       storage = std::move(*reused_response).release_storage();
+      EXPECT_EQ(reused_response->samples(), 0);  // a released response is empty
     }
     // And the analysis through a workspace.
     const TransientAnalysis fresh = analyze_transient(systems[i], systems[i].poles());
@@ -194,7 +195,8 @@ TEST(ModalStepResponse, AReusedWorkspaceGivesTheResultsOfAFreshOne) {
 
 TEST(ModalStepResponse, TheGridFloorMovesNoMetric) {
   // The live modes' step is what makes every crossing and extremum visible; the floor of
-  // samples per horizon only bounds the step once no mode is alive. Metrics with floors of
+  // samples per horizon bounds the step only once a single real mode (monotone) or none
+  // is alive, which a floor of 2 stretches to half the horizon. Metrics with floors of
   // 2 and 128 (the zero-order-hold path's) agree to rounding on ratio-scaled bases and on
   // random systems: poles over four decades, damping down to 0.01, zeros on either side.
   StepResponseOptions sparse, dense;
