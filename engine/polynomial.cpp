@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <utility>
 
 #include <unsupported/Eigen/Polynomials>
 
@@ -77,8 +79,8 @@ BasicPolynomial<T> BasicPolynomial<T>::from_roots(const std::vector<Complex>& ro
 
 template <typename T>
 std::vector<T> BasicPolynomial<T>::highest_first() const {
-  const BasicPolynomial trimmed_polynomial = trimmed();
-  return {trimmed_polynomial.coefficients_.rbegin(), trimmed_polynomial.coefficients_.rend()};
+  const auto end = coefficients_.begin() + degree() + 1;
+  return {std::make_reverse_iterator(end), coefficients_.rend()};
 }
 
 template <typename T>
@@ -95,8 +97,14 @@ bool BasicPolynomial<T>::is_zero() const {
 }
 
 template <typename T>
-BasicPolynomial<T> BasicPolynomial<T>::trimmed() const {
+BasicPolynomial<T> BasicPolynomial<T>::trimmed() const& {
   return BasicPolynomial(std::vector<T>(coefficients_.begin(), coefficients_.begin() + degree() + 1));
+}
+
+template <typename T>
+BasicPolynomial<T> BasicPolynomial<T>::trimmed() && {
+  coefficients_.resize(static_cast<std::size_t>(degree()) + 1);
+  return std::move(*this);
 }
 
 template <typename T>

@@ -44,7 +44,8 @@ class BasicPolynomial {
   T leading_coefficient() const { return coefficients_[degree()]; }
   bool is_zero() const;
 
-  BasicPolynomial trimmed() const;
+  BasicPolynomial trimmed() const&;
+  BasicPolynomial trimmed() &&;  // the coefficients moved, the leading zeros dropped in place
   BasicPolynomial monic() const;  // throws InputError for the zero polynomial
   BasicPolynomial derivative() const;
 

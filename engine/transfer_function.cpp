@@ -1,24 +1,14 @@
 #include "transfer_function.hpp"
 
 #include <limits>
+#include <utility>
 
 #include "input_error.hpp"
 
 namespace ctrlsweep {
 
-namespace {
-
-// The polynomial without stored leading zeros; moved, not copied, when it has none.
-Polynomial without_leading_zeros(Polynomial p) {
-  if (p.coefficients().size() == static_cast<std::size_t>(p.degree()) + 1) return p;
-  return p.trimmed();
-}
-
-}  // namespace
-
 TransferFunction::TransferFunction(Polynomial numerator, Polynomial denominator)
-    : numerator_(without_leading_zeros(std::move(numerator))),
-      denominator_(without_leading_zeros(std::move(denominator))) {
+    : numerator_(std::move(numerator).trimmed()), denominator_(std::move(denominator).trimmed()) {
   if (denominator_.is_zero()) throw InputError("transfer function denominator is zero");
 }
 
