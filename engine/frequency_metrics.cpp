@@ -1,93 +1,182 @@
 #include "frequency_metrics.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <span>
+#include <stdexcept>
+#include <vector>
 
 #include "real_roots.hpp"
 
 namespace ctrlsweep {
 namespace {
 
+// Doubles for one call, carved in order: on the stack up to kStackDoubles (any degree a
+// sweep meets), on the heap beyond.
+class Scratch {
+ public:
+  explicit Scratch(std::size_t total) : total_(total) {
+    if (total > stack_.size()) heap_.resize(total);
+    base_ = total > stack_.size() ? heap_.data() : stack_.data();
+  }
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
+  std::span<double> take(std::size_t n) {
+    if (n > total_ - used_) throw std::logic_error("frequency_metrics: scratch block too small");
+    const std::span<double> out(base_ + used_, n);
+    used_ += n;
+    return out;
+  }
+
+ private:
+  static constexpr std::size_t kStackDoubles = 768;
+  std::array<double, kStackDoubles> stack_;
+  std::vector<double> heap_;
+  double* base_ = nullptr;
+  std::size_t total_ = 0;
+  std::size_t used_ = 0;
+};
+
 // Coefficients of p(w s) for a frequency normalisation w.
-std::vector<double> rescaled(const Polynomial& p, double w) {
-  std::vector<double> c = p.coefficients();
+void rescale(std::span<const double> p, double w, std::span<double> out) {
   double factor = 1.0;
-  for (double& ci : c) {
-    ci *= factor;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    out[i] = p[i] * factor;
     factor *= w;
   }
-  return c;
 }
 
-// |p(jw)|^2 in x = w^2; with `bound`, the same sums taken over absolute values, which
-// bounds the size of what cancelled in each coefficient (the scale of its rounding).
+// |p(jw)|^2 in x = w^2 (as many coefficients as p; the upper half zero); with `bound`,
+// the same sums taken over absolute values, which bounds the size of what cancelled in
+// each coefficient (the scale of its rounding).
 // p(jw) p(-jw) = sum_{i,j} c_i c_j j^i (-j)^j w^{i+j}: odd i + j cancel, and the
 // coefficient of x^k = w^{2k} is (-1)^k sum_{i + j = 2k} (-1)^j c_i c_j.
-Polynomial magnitude_squared_impl(const std::vector<double>& c, bool bound) {
+void magnitude_squared_into(std::span<const double> c, bool bound, std::span<double> x) {
   const int n = static_cast<int>(c.size()) - 1;
-  std::vector<double> x(static_cast<std::size_t>(n) + 1, 0.0);
   for (int k = 0; k <= n; ++k) {
     double sum = 0.0;
     for (int i = std::max(0, 2 * k - n); i <= std::min(2 * k, n); ++i) {
-      const double term = c[i] * c[2 * k - i];
+      const double term = c[static_cast<std::size_t>(i)] * c[static_cast<std::size_t>(2 * k - i)];
       sum += bound ? std::abs(term) : ((2 * k - i) % 2 == 0 ? term : -term);
     }
-    x[k] = bound || k % 2 == 0 ? sum : -sum;
+    x[static_cast<std::size_t>(k)] = bound || k % 2 == 0 ? sum : -sum;
   }
-  return Polynomial(std::move(x));
+}
+
+// p' (one coefficient fewer; a constant's derivative is {0}), as Polynomial::derivative.
+std::size_t derivative_size(std::size_t size) { return size <= 1 ? 1 : size - 1; }
+void derivative_into(std::span<const double> c, std::span<double> out) {
+  if (c.size() <= 1) {
+    out[0] = 0.0;
+    return;
+  }
+  for (std::size_t i = 1; i < c.size(); ++i) out[i - 1] = c[i] * static_cast<double>(i);
+}
+
+// a b - c d, each product and the difference summed in Polynomial's own order.
+void product_difference(std::span<const double> a, std::span<const double> b, std::span<const double> c,
+                        std::span<const double> d, std::span<double> out, std::span<double> scratch) {
+  const std::size_t ab = a.size() + b.size() - 1, cd = c.size() + d.size() - 1;
+  const std::span<double> first = scratch.first(ab), second = scratch.subspan(ab, cd);
+  const auto convolve = [](std::span<const double> x, std::span<const double> y, std::span<double> r) {
+    std::fill(r.begin(), r.end(), 0.0);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      for (std::size_t j = 0; j < y.size(); ++j) r[i + j] += x[i] * y[j];
+    }
+  };
+  convolve(a, b, first);
+  convolve(c, d, second);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    double sum = 0.0;
+    if (i < ab) sum += first[i];
+    if (i < cd) sum += -second[i];
+    out[i] = sum;
+  }
+}
+
+bool degree_at_least_one(std::span<const double> c) {
+  for (std::size_t i = 1; i < c.size(); ++i) {
+    if (c[i] != 0.0) return true;
+  }
+  return false;
 }
 
 }  // namespace
 
-Polynomial magnitude_squared(const Polynomial& p) { return magnitude_squared_impl(p.coefficients(), false); }
+Polynomial magnitude_squared(const Polynomial& p) {
+  std::vector<double> x(p.coefficients().size());
+  magnitude_squared_into(p.coefficients(), false, x);
+  return Polynomial(std::move(x));
+}
 
 FrequencyMetrics frequency_metrics(const TransferFunction& tf, const FrequencyMetricsOptions& options) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   FrequencyMetrics m;
   const Polynomial& den = tf.denominator();
+  const std::span<const double> num_c(tf.numerator().coefficients()), den_c(den.coefficients());
   const int n = den.degree();
   const double w_scale =
       n > 0 ? std::pow(std::abs(den.coefficient(0) / den.leading_coefficient()), 1.0 / n) : 1.0;
   const double scale = (w_scale > 0.0 && std::isfinite(w_scale)) ? w_scale : 1.0;
-  const std::vector<double> num_scaled = rescaled(tf.numerator(), scale);
-  const std::vector<double> den_scaled = rescaled(den, scale);
-  const Polynomial num_x = magnitude_squared_impl(num_scaled, false);
-  const Polynomial den_x = magnitude_squared_impl(den_scaled, false);
-  const Polynomial num_dx = num_x.derivative(), den_dx = den_x.derivative();
-  const Polynomial num_bound = magnitude_squared_impl(num_scaled, true);
-  const Polynomial den_bound = magnitude_squared_impl(den_scaled, true);
-  const Polynomial num_dbound = num_bound.derivative(), den_dbound = den_bound.derivative();
-  const auto gain2 = [&](double x) { return num_x(x) / den_x(x); };
+
+  // Every polynomial below lives in one scratch block: |N|^2, |D|^2, their derivatives and
+  // rounding bounds, the slope numerator N'D - ND', the bandwidth's drop polynomial, and
+  // the root finder's memory.
+  const std::size_t nn = num_c.size(), nd = den_c.size();
+  const std::size_t dnn = derivative_size(nn), dnd = derivative_size(nd);
+  const std::size_t slope_size = std::max(dnn + nd - 1, nn + dnd - 1);
+  const std::size_t drop_size = std::max(nn, nd);
+  const std::size_t widest = std::max(slope_size, drop_size);
+  Scratch scratch(3 * (nn + nd) + 2 * (dnn + dnd) + slope_size + drop_size + (dnn + nd - 1) + (nn + dnd - 1) +
+                  real_roots_scratch_size(widest - 1) + 3 * widest + 1);
+  const std::span<double> num_scaled = scratch.take(nn), den_scaled = scratch.take(nd);
+  rescale(num_c, scale, num_scaled);
+  rescale(den_c, scale, den_scaled);
+  const std::span<double> num_x = scratch.take(nn), den_x = scratch.take(nd);
+  const std::span<double> num_bound = scratch.take(nn), den_bound = scratch.take(nd);
+  magnitude_squared_into(num_scaled, false, num_x);
+  magnitude_squared_into(den_scaled, false, den_x);
+  magnitude_squared_into(num_scaled, true, num_bound);
+  magnitude_squared_into(den_scaled, true, den_bound);
+  const std::span<double> num_dx = scratch.take(dnn), den_dx = scratch.take(dnd);
+  const std::span<double> num_dbound = scratch.take(dnn), den_dbound = scratch.take(dnd);
+  derivative_into(num_x, num_dx);
+  derivative_into(den_x, den_dx);
+  derivative_into(num_bound, num_dbound);
+  derivative_into(den_bound, den_dbound);
+  const auto at = [](std::span<const double> c, double x) { return evaluate_lowest_first(c, x); };
+  const auto gain2 = [&](double x) { return at(num_x, x) / at(den_x, x); };
   // Sign of d|G|^2/dx = (N'D - ND')/D^2, zero inside a dead zone scaled by the rounding
   // bound of the cancelled coefficients (exact maximally flat responses stay monotone).
   const auto slope_sign = [&](double x) {
-    const double s = num_dx(x) * den_x(x) - num_x(x) * den_dx(x);
-    const double noise = num_dbound(x) * den_bound(x) + num_bound(x) * den_dbound(x);
+    const double s = at(num_dx, x) * at(den_x, x) - at(num_x, x) * at(den_dx, x);
+    const double noise = at(num_dbound, x) * at(den_bound, x) + at(num_bound, x) * at(den_dbound, x);
     return std::abs(s) <= 1e-12 * noise ? 0.0 : s;
   };
 
-  const Polynomial slope_numerator = num_dx * den_x - num_x * den_dx;
-  const std::vector<double> critical =
-      slope_numerator.degree() >= 1
-          ? real_roots_in(slope_numerator, 0.0, root_magnitude_bound(slope_numerator))
-          : std::vector<double>{};
+  const std::span<double> slope_numerator = scratch.take(slope_size);
+  product_difference(num_dx, den_x, num_x, den_dx, slope_numerator,
+                     scratch.take((dnn + nd - 1) + (nn + dnd - 1)));
+  const std::span<double> root_scratch = scratch.take(real_roots_scratch_size(widest - 1));
+  const std::span<double> critical_memory = scratch.take(widest);
+  const std::size_t critical_count =
+      degree_at_least_one(slope_numerator)
+          ? real_roots_in(slope_numerator, 0.0, root_magnitude_bound(slope_numerator), root_scratch, critical_memory)
+          : 0;
+  const std::span<const double> critical = critical_memory.first(critical_count);
   // One test point inside each interval between consecutive critical points (the slope
-  // numerator keeps its sign there) and one beyond the last.
-  std::vector<double> tests;
-  tests.reserve(critical.size() + 1);
+  // numerator keeps its sign there) and one beyond the last; its slope's sign.
+  const std::span<double> signs = scratch.take(critical.size() + 1);
   if (critical.empty()) {
-    tests.push_back(1.0);
+    signs[0] = slope_sign(1.0);
   } else {
-    tests.push_back(0.5 * critical.front());
-    for (std::size_t i = 0; i + 1 < critical.size(); ++i) tests.push_back(std::sqrt(critical[i] * critical[i + 1]));
-    tests.push_back(2.0 * critical.back());
+    signs[0] = slope_sign(0.5 * critical.front());
+    for (std::size_t i = 0; i + 1 < critical.size(); ++i) signs[i + 1] = slope_sign(std::sqrt(critical[i] * critical[i + 1]));
+    signs[critical.size()] = slope_sign(2.0 * critical.back());
   }
-  std::vector<double> signs(tests.size());
-  for (std::size_t i = 0; i < tests.size(); ++i) {
-    signs[i] = slope_sign(tests[i]);
-    m.monotone_magnitude &= !(signs[i] > 0.0);
-  }
+  for (const double sign : signs) m.monotone_magnitude &= !(sign > 0.0);
 
   const double g0 = gain2(0.0);
   if (!(g0 > 0.0) || !std::isfinite(g0)) {
@@ -106,14 +195,23 @@ FrequencyMetrics frequency_metrics(const TransferFunction& tf, const FrequencyMe
   m.resonant_frequency = std::sqrt(best_x) * scale;
   // Bandwidth: the first root of N - level g0 D where the gain drops below the level
   // (B(0) = (1 - level) N(0) > 0; a root without a sign change is a touch, not a drop).
-  const Polynomial drop = num_x - den_x * (options.bandwidth_level * g0);
+  const std::span<double> drop = scratch.take(drop_size);
+  const double level = options.bandwidth_level * g0;
+  for (std::size_t i = 0; i < drop_size; ++i) {
+    double sum = 0.0;  // N + (D level)(-1), in Polynomial's order
+    if (i < nn) sum += num_x[i];
+    if (i < nd) sum += -(den_x[i] * level);
+    drop[i] = sum;
+  }
   m.bandwidth = std::numeric_limits<double>::infinity();
-  if (drop.degree() >= 1) {
-    const std::vector<double> crossings = real_roots_in(drop, 0.0, root_magnitude_bound(drop));
+  if (degree_at_least_one(drop)) {
+    const std::span<double> crossing_memory = scratch.take(widest);
+    const std::size_t count = real_roots_in(drop, 0.0, root_magnitude_bound(drop), root_scratch, crossing_memory);
+    const std::span<const double> crossings = crossing_memory.first(count);
     for (std::size_t i = 0; i < crossings.size(); ++i) {
       const double after = i + 1 < crossings.size() ? std::sqrt(crossings[i] * crossings[i + 1])
                                                     : 2.0 * crossings[i];
-      if (drop(after) < 0.0) {
+      if (at(drop, after) < 0.0) {
         m.bandwidth = std::sqrt(crossings[i]) * scale;
         break;
       }

@@ -10,10 +10,17 @@
 namespace ctrlsweep {
 namespace {
 
-double evaluate(std::span<const double> c, double x) {
-  double value = 0.0;
-  for (auto it = c.rbegin(); it != c.rend(); ++it) value = value * x + *it;
-  return value;
+// The trimmed degree: exact zeros above it are not coefficients.
+int trimmed_degree(std::span<const double> c) {
+  int d = static_cast<int>(c.size()) - 1;
+  while (d > 0 && c[static_cast<std::size_t>(d)] == 0.0) --d;
+  return d;
+}
+
+// Level j of the chain of derivatives (the j-th derivative, degree - j + 1 coefficients,
+// lowest first) starts at chain_offset(degree, j); the levels run down to the linear one.
+std::size_t chain_offset(int degree, int j) {
+  return static_cast<std::size_t>(j) * static_cast<std::size_t>(degree + 1) - static_cast<std::size_t>(j * (j - 1) / 2);
 }
 
 // The root of c in [a, b], where c(a) and c(b) have opposite signs and c is monotone.
@@ -24,7 +31,7 @@ double solve_monotone(std::span<const double> c, std::span<const double> dc, dou
   };
   double x = midpoint(a, b);
   for (int iteration = 0; iteration < 200; ++iteration) {
-    const double f = evaluate(c, x);
+    const double f = evaluate_lowest_first(c, x);
     if (f == 0.0) return x;
     if ((f < 0.0) == (fa < 0.0)) {
       a = x;
@@ -33,7 +40,7 @@ double solve_monotone(std::span<const double> c, std::span<const double> dc, dou
       b = x;
     }
     if (b - a <= 4.0 * kEps * std::max(std::abs(a), std::abs(b))) return 0.5 * (a + b);
-    const double df = evaluate(dc, x);
+    const double df = evaluate_lowest_first(dc, x);
     double next = df != 0.0 ? x - f / df : std::numeric_limits<double>::quiet_NaN();
     if (!(next > a && next < b)) next = midpoint(a, b);
     if (std::abs(next - x) <= 2.0 * kEps * std::abs(next)) return next;
@@ -44,65 +51,76 @@ double solve_monotone(std::span<const double> c, std::span<const double> dc, dou
 
 }  // namespace
 
-double root_magnitude_bound(const Polynomial& p) {
-  const Polynomial& q = p;  // degree() and coefficient() read past stored leading zeros
-  const int n = q.degree();
+double root_magnitude_bound(std::span<const double> coefficients) {
+  const int n = trimmed_degree(coefficients);
   if (n < 1) throw InputError("root bound needs a polynomial of degree >= 1");
-  const double lead = std::abs(q.leading_coefficient());
+  const double lead = std::abs(coefficients[static_cast<std::size_t>(n)]);
   double bound = 0.0;
   for (int i = 0; i < n; ++i) {
-    const double ratio = std::abs(q.coefficient(i)) / lead;
+    const double ratio = std::abs(coefficients[static_cast<std::size_t>(i)]) / lead;
     if (ratio == 0.0) continue;
     bound = std::max(bound, std::pow(i == 0 ? ratio / 2.0 : ratio, 1.0 / (n - i)));
   }
   return 2.0 * bound * (1.0 + 1e-12) + std::numeric_limits<double>::min();
 }
 
-std::vector<double> real_roots_in(const Polynomial& p, double lo, double hi) {
-  if (p.is_zero()) throw InputError("the zero polynomial has no defined roots");
-  const int degree = p.degree();
-  if (degree < 1) return {};  // a nonzero constant
-  // The chain of derivatives in one array: level j (the j-th derivative, degree - j + 1
-  // coefficients, lowest first) starts at offset(j); down to the linear one.
-  const auto offset = [degree](int j) { return static_cast<std::size_t>(j) * (degree + 1) - j * (j - 1) / 2; };
-  const auto level_of = [&](std::vector<double>& chain, int j) {
-    return std::span<double>(chain.data() + offset(j), static_cast<std::size_t>(degree - j + 1));
+double root_magnitude_bound(const Polynomial& p) { return root_magnitude_bound(std::span(p.coefficients())); }
+
+std::size_t real_roots_scratch_size(std::size_t stored_degree) {
+  const int degree = static_cast<int>(stored_degree);
+  return chain_offset(degree, degree) + stored_degree + 2;  // the chain, then the breaks
+}
+
+std::size_t real_roots_in(std::span<const double> coefficients, double lo, double hi, std::span<double> scratch,
+                          std::span<double> roots_out) {
+  const int degree = trimmed_degree(coefficients);
+  if (degree == 0 && coefficients[0] == 0.0) throw InputError("the zero polynomial has no defined roots");
+  if (degree < 1) return 0;  // a nonzero constant
+  const auto level_of = [&](int j) {
+    return scratch.subspan(chain_offset(degree, j), static_cast<std::size_t>(degree - j + 1));
   };
   const int last = degree - 1;  // the linear level
-  std::vector<double> chain(offset(last + 1));
-  for (int i = 0; i <= degree; ++i) chain[i] = p.coefficient(i);
+  for (int i = 0; i <= degree; ++i) scratch[static_cast<std::size_t>(i)] = coefficients[static_cast<std::size_t>(i)];
   for (int j = 1; j <= last; ++j) {
-    const std::span<double> c = level_of(chain, j - 1), d = level_of(chain, j);
+    const std::span<double> c = level_of(j - 1), d = level_of(j);
     for (std::size_t i = 1; i < c.size(); ++i) d[i - 1] = c[i] * static_cast<double>(i);
   }
-
-  std::vector<double> roots;  // roots of the current level, ascending
-  std::vector<double> breaks;
-  roots.reserve(static_cast<std::size_t>(degree));
-  breaks.reserve(static_cast<std::size_t>(degree) + 2);
+  // The roots of the current level, ascending, at the front of roots_out; the breaks of
+  // the next level (lo, those roots, hi) after the chain.
+  const std::span<double> breaks = scratch.subspan(chain_offset(degree, degree), static_cast<std::size_t>(degree) + 2);
+  std::size_t count = 0;
   {
-    const std::span<const double> linear = level_of(chain, last);
+    const std::span<const double> linear = level_of(last);
     const double root = -linear[0] / linear[1];
-    if (root > lo && root < hi) roots.push_back(root);
+    if (root > lo && root < hi) roots_out[count++] = root;
   }
   for (int level = last - 1; level >= 0; --level) {
-    const std::span<const double> c = level_of(chain, level), dc = level_of(chain, level + 1);
-    breaks.assign(1, lo);
-    breaks.insert(breaks.end(), roots.begin(), roots.end());
-    breaks.push_back(hi);
-    roots.clear();
-    double f_left = evaluate(c, lo);
-    for (std::size_t i = 0; i + 1 < breaks.size(); ++i) {
+    const std::span<const double> c = level_of(level), dc = level_of(level + 1);
+    std::size_t break_count = 0;
+    breaks[break_count++] = lo;
+    for (std::size_t i = 0; i < count; ++i) breaks[break_count++] = roots_out[i];
+    breaks[break_count++] = hi;
+    count = 0;
+    double f_left = evaluate_lowest_first(c, lo);
+    for (std::size_t i = 0; i + 1 < break_count; ++i) {
       const double a = breaks[i], b = breaks[i + 1];
-      const double f_right = evaluate(c, b);
+      const double f_right = evaluate_lowest_first(c, b);
       if (i > 0 && f_left == 0.0) {
-        if (roots.empty() || roots.back() != a) roots.push_back(a);
+        if (count == 0 || roots_out[count - 1] != a) roots_out[count++] = a;
       } else if (f_right != 0.0 && (f_left < 0.0) != (f_right < 0.0) && f_left != 0.0) {
-        roots.push_back(solve_monotone(c, dc, a, b, f_left));
+        roots_out[count++] = solve_monotone(c, dc, a, b, f_left);
       }
       f_left = f_right;
     }
   }
+  return count;
+}
+
+std::vector<double> real_roots_in(const Polynomial& p, double lo, double hi) {
+  const std::vector<double>& c = p.coefficients();
+  std::vector<double> scratch(real_roots_scratch_size(c.size() - 1));
+  std::vector<double> roots(std::max<std::size_t>(c.size() - 1, 1));
+  roots.resize(real_roots_in(std::span(c), lo, hi, scratch, roots));
   return roots;
 }
 

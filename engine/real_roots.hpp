@@ -7,7 +7,13 @@
 // in log scale across decades). Exact: no sampling grid, nothing between two samples can
 // be missed. A root without a sign change (even multiplicity) is reported only where p
 // vanishes exactly at a piece end. Cost ~ degree^3 evaluations at worst.
+//
+// Two forms with one algorithm: on a Polynomial (allocates its result), and on a span of
+// coefficients with caller-provided memory (allocates nothing; the frequency metrics of
+// every sweep point use it).
 
+#include <cstddef>
+#include <span>
 #include <vector>
 
 #include "polynomial.hpp"
@@ -17,8 +23,26 @@ namespace ctrlsweep {
 // Ascending roots of p in (lo, hi); lo < hi finite. The zero polynomial throws InputError.
 std::vector<double> real_roots_in(const Polynomial& p, double lo, double hi);
 
+// The same on coefficients lowest power first (exact zeros above the degree are skipped,
+// as Polynomial::degree() does). `scratch` holds at least
+// real_roots_scratch_size(coefficients.size() - 1) doubles and `roots` at least
+// coefficients.size() - 1; the roots land ascending at the front of `roots` and their
+// count is returned.
+std::size_t real_roots_scratch_size(std::size_t stored_degree);
+std::size_t real_roots_in(std::span<const double> coefficients, double lo, double hi, std::span<double> scratch,
+                          std::span<double> roots);
+
 // A bound B with every root z of p satisfying |z| < B (Fujiwara's bound, doubled margin
-// free). Requires degree >= 1.
+// free). Requires degree >= 1 (InputError otherwise); the span form reads coefficients
+// lowest power first, exact zeros above the degree skipped.
 double root_magnitude_bound(const Polynomial& p);
+double root_magnitude_bound(std::span<const double> coefficients);
+
+// p(x) by Horner's rule from the highest stored coefficient (as Polynomial::operator()).
+inline double evaluate_lowest_first(std::span<const double> coefficients, double x) {
+  double value = 0.0;
+  for (auto it = coefficients.rbegin(); it != coefficients.rend(); ++it) value = value * x + *it;
+  return value;
+}
 
 }  // namespace ctrlsweep
