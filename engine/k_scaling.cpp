@@ -1,6 +1,7 @@
 #include "k_scaling.hpp"
 
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -23,7 +24,7 @@ Polynomial scale_coefficients(const Polynomial& p, double k, Exponent exponent) 
   const int n = q.degree();
   std::vector<double> a(n + 1);
   for (int i = 0; i <= n; ++i) a[i] = q.coefficient(i) * std::pow(k, exponent(n, i));
-  return Polynomial(a);
+  return Polynomial(std::move(a));
 }
 
 }  // namespace

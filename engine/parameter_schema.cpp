@@ -45,8 +45,12 @@ const ParameterSpec* ParameterSchema::find(std::string_view name) const {
 }
 
 int ParameterSchema::index_of(std::string_view name) const {
-  const auto it = index_.find(name);
-  return it == index_.end() ? -1 : it->second;
+  // A scan, not the map: a scenario has a few dozen parameters at most, and a sweep point
+  // reads a dozen of them by name (the map's node walk compared every name in full).
+  for (std::size_t i = 0; i < specs_.size(); ++i) {
+    if (specs_[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
 }
 
 ParameterSet ParameterSchema::defaults() const {

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -213,17 +214,20 @@ class TransientScenario final : public Scenario {
   // `workspace` comes from this scenario's make_workspace().
   PointOutcome evaluate(const ParameterSet& v, ScenarioWorkspace& workspace,
                         const EvaluateOptions& options) const override {
-    const TransientDesign design = build_design(v);
-    const Polynomial& p = design.denominator;
+    TransientDesign design = build_design(v);
+    const TransferFunction tf(std::move(design.numerator), std::move(design.denominator));
+    const Polynomial& p = tf.denominator();
     // The ratios are defined for coefficients of one sign, which stability needs: a
     // polynomial with a zero coefficient or a change of sign has none, and is unstable,
     // as its poles show (a status with the pole columns, not an invalid point).
     const double lead = p.coefficient(p.degree());
     bool one_sign = true;
     for (int i = 0; i <= p.degree(); ++i) one_sign = one_sign && p.coefficient(i) * lead > 0.0;
-    const CoefficientRatios ratios = one_sign ? coefficient_ratios(lead > 0.0 ? p : p * -1.0) : CoefficientRatios{};
+    // (A conditional between p and a temporary would copy p: the negated one only where needed.)
+    const CoefficientRatios ratios = !one_sign   ? CoefficientRatios{}
+                                     : lead > 0.0 ? coefficient_ratios(p)
+                                                  : coefficient_ratios(p * -1.0);
     const LipatovSokolovTest ls = one_sign ? lipatov_sokolov(ratios.alpha) : LipatovSokolovTest{};
-    const TransferFunction tf(design.numerator, p);
 
     PointOutcome out;
     CellRow row(columns_);
