@@ -28,26 +28,6 @@ void balance_by_powers_of_two(Matrix& a, Vector* scale) {
       if (column_norm == 0.0 || row_norm == 0.0) continue;
       double factor = 1.0;
       const double total = column_norm + row_norm;
-      // The loops below move one power of two per turn; norms decades apart (k-scaled
-      // companion matrices) are first moved most of the way at once. Exactly the turns
-      // the loops would take: each turn j < jump passes its test (c 2^(2j+1) < r, or the
-      // mirror), as the exponents show, and the scalings are exact while nothing leaves
-      // the normal range (checked, else the loops do it all).
-      const auto jump_towards = [&](double& small, double& large, double direction) {
-        if (!std::isfinite(small) || !std::isfinite(large)) return;
-        const int gap = std::ilogb(large) - std::ilogb(small);
-        if (gap <= 3) return;
-        const int jump = (gap - 2) / 2;
-        if (std::ilogb(small) + jump > 1000 || std::ilogb(large) - jump < -1000) return;
-        small = std::ldexp(small, jump);
-        large = std::ldexp(large, -jump);
-        factor = std::ldexp(1.0, direction > 0.0 ? jump : -jump);
-      };
-      if (column_norm < row_norm) {
-        jump_towards(column_norm, row_norm, 1.0);
-      } else {
-        jump_towards(row_norm, column_norm, -1.0);
-      }
       while (column_norm < row_norm / kRadix) {
         column_norm *= kRadix;
         row_norm /= kRadix;
@@ -61,7 +41,7 @@ void balance_by_powers_of_two(Matrix& a, Vector* scale) {
       if (column_norm + row_norm < 0.95 * total) {
         converged = false;
         if (scale != nullptr) (*scale)[i] *= factor;
-        a.row(i) /= factor;
+        a.row(i) *= 1.0 / factor;  // exact: a power of two (the quotients, bit for bit)
         a.col(i) *= factor;
       }
     }

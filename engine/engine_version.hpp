@@ -14,11 +14,16 @@
 //    once a single real mode is alive; the QR's bulge columns rescaled only where their
 //    squares could underflow; complex quotients by Smith's method. Metrics differ from
 //    version 4 by at most ~2e-10 (relative, or percentage points).
+// 6: the frequency metrics' root finder bisects (in log scale, from a lower bound of the
+//    roots) where Newton does not halve its steps: high-order designs (CRA of order 16-20
+//    with alpha above ~3.3) had bandwidths wrong by up to three orders of magnitude; the
+//    search interval's bound rounded up to a power of two. Elsewhere the metrics differ
+//    from version 5 at rounding level (bandwidth ~4e-15, resonant peak < 6e-9 dB).
 
 #include <string_view>
 
 namespace ctrlsweep {
 
-inline constexpr std::string_view kEngineVersion = "5";
+inline constexpr std::string_view kEngineVersion = "6";
 
 }  // namespace ctrlsweep

@@ -23,13 +23,53 @@ std::size_t chain_offset(int degree, int j) {
   return static_cast<std::size_t>(j) * static_cast<std::size_t>(degree + 1) - static_cast<std::size_t>(j * (j - 1) / 2);
 }
 
+// Fujiwara: |z| < 2 max_i (|a_i / a_n|, halved for i = 0)^(1 / (n - i)), each term
+// rounded up to a power of two: with |a_i / a_n| = m 2^e (1 <= m < 2) the term is below
+// 2^((e + 1) / (n - i)), so 2^ceil((e + 1) / (n - i)) bounds it (at most twice the
+// term; the bound only closes a search interval) without a pow per coefficient. With
+// `reversed`, the bound for the reversed polynomial s^n p(1/s), whose reciprocal bounds
+// the roots of p from below (p(0) != 0 required then).
+double fujiwara_bound(std::span<const double> coefficients, int n, bool reversed) {
+  const auto at = [&](int i) { return coefficients[static_cast<std::size_t>(reversed ? n - i : i)]; };
+  const double lead = std::abs(at(n));
+  const auto ceil_div = [](int a, int b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); };
+  int exponent = std::numeric_limits<int>::min();
+  for (int i = 0; i < n; ++i) {
+    double ratio = std::abs(at(i)) / lead;
+    if (i == 0) ratio /= 2.0;
+    if (ratio == 0.0) continue;
+    if (!std::isfinite(ratio)) return std::numeric_limits<double>::infinity();
+    exponent = std::max(exponent, ceil_div(std::ilogb(ratio) + 1, n - i));
+  }
+  if (exponent == std::numeric_limits<int>::min()) return std::numeric_limits<double>::min();  // a_n s^n
+  return std::ldexp(2.0, exponent) + std::numeric_limits<double>::min();
+}
+
 // The root of c in [a, b], where c(a) and c(b) have opposite signs and c is monotone.
+// Newton inside the bracket, with a bisection step (in log scale across decades) whenever
+// Newton leaves the bracket or fails to halve the step before last (rtsafe's rule): far
+// from the root of a high-degree polynomial Newton shrinks x only by a factor ~ 1 - 1/n
+// per step, and without the rule it ran out of iterations decades away from the root.
 double solve_monotone(std::span<const double> c, std::span<const double> dc, double a, double b, double fa) {
   constexpr double kEps = std::numeric_limits<double>::epsilon();
   const auto midpoint = [](double lo, double hi) {
     return lo > 0.0 && hi > 4.0 * lo ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
   };
+  // From 0 the bisection would be linear (a halving per decade and a third); above the
+  // roots' lower bound it runs in log scale. c has no root in (0, that bound).
+  if (a == 0.0 && fa != 0.0) {
+    const int n = static_cast<int>(c.size()) - 1;
+    const double below = 1.0 / fujiwara_bound(c, n, true);
+    if (below > 0.0 && below < b) {
+      const double f_below = evaluate_lowest_first(c, below);
+      if (f_below != 0.0 && (f_below < 0.0) == (fa < 0.0)) {
+        a = below;
+        fa = f_below;
+      }
+    }
+  }
   double x = midpoint(a, b);
+  double step_before_last = b - a, last_step = b - a;
   for (int iteration = 0; iteration < 200; ++iteration) {
     const double f = evaluate_lowest_first(c, x);
     if (f == 0.0) return x;
@@ -42,8 +82,10 @@ double solve_monotone(std::span<const double> c, std::span<const double> dc, dou
     if (b - a <= 4.0 * kEps * std::max(std::abs(a), std::abs(b))) return 0.5 * (a + b);
     const double df = evaluate_lowest_first(dc, x);
     double next = df != 0.0 ? x - f / df : std::numeric_limits<double>::quiet_NaN();
-    if (!(next > a && next < b)) next = midpoint(a, b);
+    if (!(next > a && next < b) || std::abs(next - x) > 0.5 * step_before_last) next = midpoint(a, b);
     if (std::abs(next - x) <= 2.0 * kEps * std::abs(next)) return next;
+    step_before_last = last_step;
+    last_step = std::abs(next - x);
     x = next;
   }
   return x;
@@ -54,14 +96,7 @@ double solve_monotone(std::span<const double> c, std::span<const double> dc, dou
 double root_magnitude_bound(std::span<const double> coefficients) {
   const int n = trimmed_degree(coefficients);
   if (n < 1) throw InputError("root bound needs a polynomial of degree >= 1");
-  const double lead = std::abs(coefficients[static_cast<std::size_t>(n)]);
-  double bound = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const double ratio = std::abs(coefficients[static_cast<std::size_t>(i)]) / lead;
-    if (ratio == 0.0) continue;
-    bound = std::max(bound, std::pow(i == 0 ? ratio / 2.0 : ratio, 1.0 / (n - i)));
-  }
-  return 2.0 * bound * (1.0 + 1e-12) + std::numeric_limits<double>::min();
+  return fujiwara_bound(coefficients, n, false);
 }
 
 double root_magnitude_bound(const Polynomial& p) { return root_magnitude_bound(std::span(p.coefficients())); }

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/cra.hpp"
 #include "engine/k_scaling.hpp"
 #include "engine/transient_scenario.hpp"
 
@@ -133,6 +134,25 @@ TEST(FrequencyMetrics, RatioScaledButterworthWithPolesOverThreeDecades) {
     EXPECT_NEAR(m.bandwidth, s.bandwidth, 1e-9 * s.bandwidth);
     EXPECT_TRUE(m.monotone_magnitude);  // real poles only
     EXPECT_EQ(m.resonant_peak_db, 0.0);
+  }
+}
+
+TEST(FrequencyMetrics, HighOrderCraDesignsAgreeWithTheScan) {
+  // CRA polynomials of order 16-20 with a large alpha: |D(jw)|^2's coefficients span ~35
+  // decades, and the bandwidth lies ~6 decades (in w^2) below the root bound of the drop
+  // polynomial. The root finder's Newton steps once crept down from the bound by a factor
+  // 1 - 1/n each and stopped at the iteration cap far from the root (bandwidths of
+  // 3.6 ... 5,000 rad/s instead of ~1.4); each is now held to the scan.
+  for (int order : {16, 18, 20}) {
+    for (double alpha : {2.45, 3.3, 3.9}) {
+      SCOPED_TRACE(::testing::Message() << "order " << order << ", alpha " << alpha);
+      const TransferFunction tf =
+          TransferFunction::all_pole(cra_polynomial(CraDesignOptions{.order = order, .alpha = alpha, .tau = 1.0}));
+      const ScannedResponse s = scan(tf, 1e-1, 1e1);
+      const FrequencyMetrics m = metrics_of(tf);
+      EXPECT_NEAR(m.bandwidth, s.bandwidth, 1e-9 * s.bandwidth);
+      EXPECT_GE(m.resonant_peak_db, 20 * std::log10(s.peak_gain / std::abs(tf.frequency_response(0.0))) - 1e-9);
+    }
   }
 }
 

@@ -1,6 +1,7 @@
 #include "engine/real_roots.hpp"
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -39,6 +40,26 @@ TEST(RealRoots, DoubleRootWithoutSignChangeIsReportedOnlyWhenExact) {
   EXPECT_NEAR(found[1], 4.0, 1e-12);
 }
 
+TEST(RealRoots, RootFarBelowTheBoundOfAHighDegreePolynomial) {
+  // 1 - sum_{k=1}^{15} (1e6 x)^k / k! - x^16: monotone on x > 0, its root at
+  // y = 1e6 x with e^y = 2 (the truncation is ~1e-16 there), the root bound ~1e77.
+  // Newton from the far end shrinks x by ~1 - 1/16 per step; bisection has to take over.
+  std::vector<double> c(17);
+  c[0] = 1.0;
+  double term = 1.0;
+  for (int k = 1; k <= 15; ++k) {
+    term *= 1e6 / k;
+    c[k] = -term;
+  }
+  c[16] = -1.0;
+  const Polynomial p(c);
+  const double bound = root_magnitude_bound(p);
+  EXPECT_GT(bound, 1e70);
+  const std::vector<double> found = real_roots_in(p, 0.0, bound);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_NEAR(found[0], std::log(2.0) / 1e6, 1e-12 * std::log(2.0) / 1e6);
+}
+
 TEST(RealRoots, BoundEnclosesEveryRoot) {
   std::mt19937 rng(7);
   std::normal_distribution<double> normal;
@@ -48,6 +69,15 @@ TEST(RealRoots, BoundEnclosesEveryRoot) {
     const Polynomial p(c);
     const double bound = root_magnitude_bound(p);
     for (const auto& z : p.roots()) EXPECT_LT(std::abs(z), bound * (1 + 1e-9));
+    // Fujiwara's bound itself, by pow: the power-of-two form lies between it and twice it.
+    const int n = p.degree();
+    double fujiwara = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double ratio = std::abs(c[i] / c[n]) / (i == 0 ? 2.0 : 1.0);
+      if (ratio > 0.0) fujiwara = std::max(fujiwara, 2.0 * std::pow(ratio, 1.0 / (n - i)));
+    }
+    EXPECT_GE(bound, fujiwara);
+    EXPECT_LE(bound, 2.0 * fujiwara * (1 + 1e-12) + std::numeric_limits<double>::min());
     // Every real root found in (-bound, bound) is a root, and none is missed.
     std::size_t real = 0;
     for (const auto& z : p.roots()) real += std::abs(z.imag()) <= 1e-9 * std::abs(z);
