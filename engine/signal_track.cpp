@@ -148,40 +148,58 @@ double SignalTrack::hermite_extreme_estimate(int k, int sense) const {
   return best;
 }
 
-Extremum SignalTrack::extreme(double t_from, int sense) const {
+template <std::size_t N>
+std::array<Extremum, N> SignalTrack::extremes_from(double t_from, const std::array<int, N>& senses) const {
   const int last = static_cast<int>(values_.size()) - 1;
-  Extremum best{t_from, t_from == 0.0 ? values_[0] : signal_.at(t_from).value};
+  std::array<Extremum, N> best;
+  best.fill(Extremum{t_from, t_from == 0.0 ? values_[0] : signal_.at(t_from).value});
   // First sample at or after t_from (up to rounding of the grid times).
   const double t_key = t_from - 1e-12 * std::max(std::abs(t_from), times_[std::min(1, last)]);
   const int first_full = std::min(
       last, static_cast<int>(std::lower_bound(times_.begin(), times_.end(), t_key) - times_.begin()));
   // Sample candidates.
   for (int k = first_full; k <= last; ++k) {
-    if (sense * values_[k] > sense * best.value) best = Extremum{times_[k], values_[k]};
+    for (std::size_t i = 0; i < N; ++i) {
+      if (senses[i] * values_[k] > senses[i] * best[i].value) best[i] = Extremum{times_[k], values_[k]};
+    }
   }
   // Interior candidates: slope changes from +sense to -sense inside an interval.
-  int best_interval = -1;
-  double best_estimate = sense * best.value;
+  std::array<int, N> best_interval;
+  std::array<double, N> best_estimate;
+  for (std::size_t i = 0; i < N; ++i) {
+    best_interval[i] = -1;
+    best_estimate[i] = senses[i] * best[i].value;
+  }
   for (int k = std::max(0, first_full - 1); k < last; ++k) {
-    // A sign change, unless one of the two slopes is rounding (asked only then).
-    if (sense * slopes_[k] > 0.0 && sense * slopes_[k + 1] < 0.0 && !signal_.slope_is_rounding(k) &&
-        !signal_.slope_is_rounding(k + 1)) {
-      const double estimate = sense * hermite_extreme_estimate(k, sense);
-      if (estimate >= best_estimate) {
-        best_estimate = estimate;
-        best_interval = k;
+    for (std::size_t i = 0; i < N; ++i) {
+      const int sense = senses[i];
+      // A sign change, unless one of the two slopes is rounding (asked only then).
+      if (sense * slopes_[k] > 0.0 && sense * slopes_[k + 1] < 0.0 && !signal_.slope_is_rounding(k) &&
+          !signal_.slope_is_rounding(k + 1)) {
+        const double estimate = sense * hermite_extreme_estimate(k, sense);
+        if (estimate >= best_estimate[i]) {
+          best_estimate[i] = estimate;
+          best_interval[i] = k;
+        }
       }
     }
   }
-  if (best_interval >= 0) {
-    const Extremum candidate = extremum_in_interval(best_interval);
-    if (candidate.time >= t_from && sense * candidate.value > sense * best.value) best = candidate;
+  for (std::size_t i = 0; i < N; ++i) {
+    if (best_interval[i] >= 0) {
+      const Extremum candidate = extremum_in_interval(best_interval[i]);
+      if (candidate.time >= t_from && senses[i] * candidate.value > senses[i] * best[i].value) best[i] = candidate;
+    }
   }
   return best;
 }
 
-Extremum SignalTrack::maximum(double t_from) const { return extreme(t_from, +1); }
-Extremum SignalTrack::minimum(double t_from) const { return extreme(t_from, -1); }
+Extremum SignalTrack::maximum(double t_from) const { return extremes_from<1>(t_from, {+1})[0]; }
+Extremum SignalTrack::minimum(double t_from) const { return extremes_from<1>(t_from, {-1})[0]; }
+
+SignalTrack::Extremes SignalTrack::extremes() const {
+  const std::array<Extremum, 2> both = extremes_from<2>(0.0, {+1, -1});
+  return {both[0], both[1]};
+}
 
 double SignalTrack::last_exit(double center, double band) const {
   const int last = static_cast<int>(values_.size()) - 1;

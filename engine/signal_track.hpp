@@ -8,6 +8,8 @@
 // sampling density. The grid may be non-uniform. A SignalTrack borrows the signal: it
 // must not outlive it.
 
+#include <array>
+#include <cstddef>
 #include <span>
 
 #include "sampled_signal.hpp"
@@ -34,6 +36,12 @@ class SignalTrack {
   // bisect down to the time tolerance.
   Extremum maximum(double t_from = 0.0) const;
   Extremum minimum(double t_from = 0.0) const;
+  // Both over the whole signal in one pass over the samples; the same results as
+  // maximum() and minimum().
+  struct Extremes {
+    Extremum highest, lowest;
+  };
+  Extremes extremes() const;
 
   // Smallest T such that |signal(t) - center| <= band for all t in [T, horizon]; NaN when
   // the signal is outside the band at the horizon.
@@ -47,7 +55,10 @@ class SignalTrack {
   // Largest (sense = +1) or smallest (sense = -1) value of the Hermite interpolant in
   // interval k, used to rank candidate extrema before the exact solve.
   double hermite_extreme_estimate(int k, int sense) const;
-  Extremum extreme(double t_from, int sense) const;
+  // The extreme of each sense (+1 largest, -1 smallest) over [t_from, horizon], the
+  // senses in one pass over the samples.
+  template <std::size_t N>
+  std::array<Extremum, N> extremes_from(double t_from, const std::array<int, N>& senses) const;
 
   const SampledSignal& signal_;
   std::span<const double> times_, values_, slopes_;

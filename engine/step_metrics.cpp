@@ -27,8 +27,7 @@ StepMetrics step_metrics(const SampledSignal& y, double y_final, const StepMetri
   StepMetrics m;
   m.final_value = y_final;
 
-  const Extremum highest = track.maximum();
-  const Extremum lowest = track.minimum();
+  const auto [highest, lowest] = track.extremes();
   const double max_error = std::max(highest.value - y_final, y_final - lowest.value);
   m.transient_time = track.last_exit(y_final, options.settling_threshold * max_error);
   const auto set_peak = [&m](const Extremum& a, const Extremum& b) {
