@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
@@ -18,6 +19,9 @@ using Complex = std::complex<double>;
 // Mode amplitude below which a mode no longer limits the sampling step, relative to
 // |G(0)|: far below every metric tolerance and the 1e-9 overshoot noise floor.
 constexpr double kInactiveAmplitude = 1e-10;
+// ln 16: a real mode's step limit doubles for each fall of its amplitude by 16 below
+// StepResponseOptions::modal_graded_amplitude (sample()).
+constexpr double kLn16 = 2.772588722239781;
 // Largest sum |r_i| / |G(0)| accepted: rounding in the cancelling sum stays ~1e-10.
 constexpr double kMaxCancellation = 1e6;
 constexpr double kIdentityTolerance = 1e-9;
@@ -279,26 +283,51 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
   int real_count = 0;
   for (const Mode& mode : storage_.modes_) real_count += mode.pole.imag() == 0.0 ? 1 : 0;
   // Per-mode arrays in the storage's scratch: the step limits, then the recurrences.
-  const std::size_t limits = 2 * static_cast<std::size_t>(count);
+  const std::size_t limits = 4 * static_cast<std::size_t>(count);
   const std::size_t real_size = RealModes::doubles(real_count);
   storage_.scratch_.resize(
       std::max(storage_.scratch_.size(), limits + real_size + ComplexModes::doubles(count - real_count)));
-  // Each mode limits the step until its amplitude falls below the inactive level.
+  // Each mode limits the step until its amplitude falls below the inactive level, to
+  // resolution / |p| while its amplitude a(t) is above options.modal_graded_amplitude
+  // |G(0)|; a real mode below that to 2^j times as much once a(t) has fallen by 16^j more:
+  // the cubic Hermite screen's error ~ a (h |p|)^4 / 384 then stays at its value at the
+  // grade's start (~1.6e-8 |G(0)| for 1e-4) instead of falling with a, which no event
+  // search needs. A real mode is monotone, and the 46,000-system comparison behind the
+  // tests moved no metric beyond the tolerances (three of them by ~1e-5 points, events both
+  // grids resolve differently); a pair's turning points would be skipped by coarser steps.
   double* const active_until = storage_.scratch_.data();
   double* const speed = active_until + count;
+  double* const graded_from = speed + count;
+  double* const grade_period = graded_from + count;
   for (int i = 0; i < count; ++i) {
+    const double decay_rate = -storage_.modes_[i].pole.real();
+    const double amplitude = std::abs(storage_.modes_[i].value);
     speed[i] = std::abs(storage_.modes_[i].pole);
-    const double ratio = std::abs(storage_.modes_[i].value) / (kInactiveAmplitude * scale);
-    active_until[i] = ratio > 1.0 ? std::log(ratio) / -storage_.modes_[i].pole.real() : 0.0;
+    const double ratio = amplitude / (kInactiveAmplitude * scale);
+    active_until[i] = ratio > 1.0 ? std::log(ratio) / decay_rate : 0.0;
+    const bool graded = options.modal_graded_amplitude > 0.0 && storage_.modes_[i].pole.imag() == 0.0;
+    const double graded_ratio = amplitude / (options.modal_graded_amplitude * scale);
+    graded_from[i] = !graded ? std::numeric_limits<double>::infinity()
+                     : graded_ratio > 1.0 ? std::log(graded_ratio) / decay_rate
+                                          : 0.0;
+    grade_period[i] = kLn16 / decay_rate;
   }
   double next_change = 0.0;
   const auto allowed_step = [&](double t) {
-    double fastest = 0.0;
+    double smallest = std::numeric_limits<double>::infinity();
     int alive = 0, survivor = -1;
     next_change = std::numeric_limits<double>::infinity();
     for (int i = 0; i < count; ++i) {
       if (t < active_until[i]) {
-        fastest = std::max(fastest, speed[i]);
+        double limit = options.resolution / speed[i];
+        if (t >= graded_from[i]) {  // 2^j, j the grades passed; the next one is a change
+          const int grades = static_cast<int>(std::min((t - graded_from[i]) / grade_period[i], 60.0));
+          limit *= static_cast<double>(std::uint64_t{1} << grades);  // exact: a power of two
+          next_change = std::min(next_change, graded_from[i] + (grades + 1) * grade_period[i]);
+        } else {
+          next_change = std::min(next_change, graded_from[i]);  // infinite: not graded
+        }
+        smallest = std::min(smallest, limit);
         next_change = std::min(next_change, active_until[i]);
         ++alive;
         survivor = i;
@@ -310,7 +339,7 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
     // (A lone pair keeps the resolution step: its excursions between samples are screened
     // by cubic Hermite estimates, which a coarser step blunts.)
     if (alive == 1 && storage_.modes_[survivor].pole.imag() == 0.0) return step_cap;
-    return fastest > 0.0 ? std::min(step_cap, options.resolution / fastest) : step_cap;
+    return std::min(step_cap, smallest);
   };
 
   double h = allowed_step(0.0);

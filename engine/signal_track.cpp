@@ -163,31 +163,55 @@ std::array<Extremum, N> SignalTrack::extremes_from(double t_from, const std::arr
       if (senses[i] * values_[k] > senses[i] * best[i].value) best[i] = Extremum{times_[k], values_[k]};
     }
   }
-  // Interior candidates: slope changes from +sense to -sense inside an interval.
-  std::array<int, N> best_interval;
-  std::array<double, N> best_estimate;
-  for (std::size_t i = 0; i < N; ++i) {
-    best_interval[i] = -1;
-    best_estimate[i] = senses[i] * best[i].value;
-  }
-  for (int k = std::max(0, first_full - 1); k < last; ++k) {
+  // Interior candidates: slope changes from +sense to -sense inside an interval, ranked by
+  // their cubic Hermite estimates. The estimate's error is up to ~2e-4 of the signal's
+  // scale (resolution 0.5: (h |p|)^4 / 384): every candidate within that of the best
+  // estimate is solved exactly, not only the best (which missed the true extremum where
+  // two turning points of the same sense were that close).
+  const double scale = std::max(std::abs(values_[last]), std::abs(values_[0]));
+  const auto candidate_estimate = [&](int k, int sense) {
+    // A sign change, unless one of the two slopes is rounding (asked only then).
+    if (sense * slopes_[k] > 0.0 && sense * slopes_[k + 1] < 0.0 && !signal_.slope_is_rounding(k) &&
+        !signal_.slope_is_rounding(k + 1)) {
+      return sense * hermite_extreme_estimate(k, sense);
+    }
+    return -std::numeric_limits<double>::infinity();
+  };
+  // The two best estimates and where the best is; a second pass only where the runner-up
+  // is within the margin too (rare: two turning points of one sense nearly level).
+  constexpr double kNone = -std::numeric_limits<double>::infinity();
+  std::array<double, N> top, runner_up;
+  std::array<int, N> top_interval;
+  top.fill(kNone);
+  runner_up.fill(kNone);
+  top_interval.fill(-1);
+  const int first_interval = std::max(0, first_full - 1);
+  for (int k = first_interval; k < last; ++k) {
     for (std::size_t i = 0; i < N; ++i) {
-      const int sense = senses[i];
-      // A sign change, unless one of the two slopes is rounding (asked only then).
-      if (sense * slopes_[k] > 0.0 && sense * slopes_[k + 1] < 0.0 && !signal_.slope_is_rounding(k) &&
-          !signal_.slope_is_rounding(k + 1)) {
-        const double estimate = sense * hermite_extreme_estimate(k, sense);
-        if (estimate >= best_estimate[i]) {
-          best_estimate[i] = estimate;
-          best_interval[i] = k;
-        }
+      const double estimate = candidate_estimate(k, senses[i]);
+      if (estimate > top[i]) {
+        runner_up[i] = top[i];
+        top[i] = estimate;
+        top_interval[i] = k;
+      } else if (estimate > runner_up[i]) {
+        runner_up[i] = estimate;
       }
     }
   }
   for (std::size_t i = 0; i < N; ++i) {
-    if (best_interval[i] >= 0) {
-      const Extremum candidate = extremum_in_interval(best_interval[i]);
+    const double margin = 2e-4 * std::max(scale, std::abs(best[i].value));
+    const double threshold = std::max(top[i], senses[i] * best[i].value) - margin;
+    const auto consider = [&](int k) {
+      const Extremum candidate = extremum_in_interval(k);
       if (candidate.time >= t_from && senses[i] * candidate.value > senses[i] * best[i].value) best[i] = candidate;
+    };
+    if (!(top[i] >= threshold)) continue;
+    if (!(runner_up[i] >= threshold)) {
+      consider(top_interval[i]);
+      continue;
+    }
+    for (int k = first_interval; k < last; ++k) {
+      if (candidate_estimate(k, senses[i]) >= threshold) consider(k);
     }
   }
   return best;

@@ -39,6 +39,12 @@ struct StepResponseOptions {
   // bounds the step once a single real mode or none is alive (with floors of 2 and 128,
   // no metric of 46,000 systems moved by more than 2e-10).
   int modal_min_samples = 16;
+  // A real mode limits the partial-fraction path's step to resolution / |p| while its
+  // amplitude is above this share of |G(0)|, and below it to twice as much for each
+  // further fall by 16 (the cubic Hermite screen's error, ~ amplitude (h |p|)^4 / 384, stays
+  // at its value at this level). Complex pairs keep the resolution step until inactive.
+  // 0: no grading (every live mode keeps its resolution step).
+  double modal_graded_amplitude = 1e-4;
   int max_initial_samples = 4096;
   int max_samples = 400000;      // give up (std::runtime_error) beyond this
   // Tail band relative to the response scale: 2e-5 keeps any late excursion (a slow mode

@@ -193,24 +193,18 @@ TEST(ModalStepResponse, AReusedWorkspaceGivesTheResultsOfAFreshOne) {
   }
 }
 
-TEST(ModalStepResponse, TheGridFloorMovesNoMetric) {
-  // The live modes' step is what makes every crossing and extremum visible; the floor of
-  // samples per horizon bounds the step only once a single real mode (monotone) or none
-  // is alive, which a floor of 2 stretches to half the horizon. Metrics with floors of
-  // 2 and 128 (the zero-order-hold path's) agree to rounding on ratio-scaled bases and on
-  // random systems: poles over four decades, damping down to 0.01, zeros on either side.
-  StepResponseOptions sparse, dense;
-  sparse.modal_min_samples = 2;
-  dense.modal_min_samples = 128;
+// Ratio-scaled bases (k = 1 ... 3) and `random_count` random systems: poles over four
+// decades, damping down to 0.01, zeros on either side (a third each).
+std::vector<TransferFunction> grid_test_systems(unsigned seed, int random_count) {
   std::vector<TransferFunction> systems;
   for (const char* base : {"butterworth6", "chebyshev7", "ex1_4th", "arbitrary5"}) {
     for (int i = 0; i <= 200; ++i) {
       systems.push_back(TransferFunction::all_pole(scale_ratios(transient_base_polynomial(base), 1.0 + i / 100.0)));
     }
   }
-  std::mt19937 rng(20261215);
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  for (int i = 0; i < 2000; ++i) {
+  for (int i = 0; i < random_count; ++i) {
     const int order = 1 + i % 10;
     const std::vector<Cplx> poles =
         random_poles(rng, order, -1.5, 4.0, [&] { return std::pow(10.0, -2.0 * unit(rng)); });
@@ -221,7 +215,19 @@ TEST(ModalStepResponse, TheGridFloorMovesNoMetric) {
     if (i % 3 == 2) num = {-a0 / z, a0};
     systems.emplace_back(Polynomial::from_highest_first(num), den);
   }
+  return systems;
+}
+
+// The metrics of two grids for each system, to 1e-9 (relative, or percentage points).
+// Returns how many systems took the modal path, and the samples each grid took on the
+// first `counted` systems.
+struct GridComparison {
   int compared = 0;
+  long samples_a = 0, samples_b = 0;
+};
+GridComparison compare_grids(const std::vector<TransferFunction>& systems, const StepResponseOptions& options_a,
+                             const StepResponseOptions& options_b, std::size_t counted) {
+  GridComparison out;
   for (std::size_t i = 0; i < systems.size(); ++i) {
     const TransferFunction& tf = systems[i];
     std::vector<Cplx> poles;
@@ -231,11 +237,15 @@ TEST(ModalStepResponse, TheGridFloorMovesNoMetric) {
     } catch (const InputError&) {
       continue;  // a ratio scaling past the stable range
     }
-    const auto a = ModalStepResponse::simulate(tf, poles, sparse);
-    const auto b = ModalStepResponse::simulate(tf, poles, dense);
-    ASSERT_EQ(a.has_value(), b.has_value());
-    if (!a) continue;
-    ++compared;
+    const auto a = ModalStepResponse::simulate(tf, poles, options_a);
+    const auto b = ModalStepResponse::simulate(tf, poles, options_b);
+    EXPECT_EQ(a.has_value(), b.has_value());
+    if (!a || !b) continue;
+    ++out.compared;
+    if (i < counted) {
+      out.samples_a += a->samples();
+      out.samples_b += b->samples();
+    }
     SCOPED_TRACE(::testing::Message() << "system " << i << ": " << a->samples() << " and " << b->samples()
                                       << " samples");
     const StepMetrics x = step_metrics(*a, a->final_value()), y = step_metrics(*b, b->final_value());
@@ -252,7 +262,59 @@ TEST(ModalStepResponse, TheGridFloorMovesNoMetric) {
     EXPECT_NEAR(x.overshoot_pct, y.overshoot_pct, 1e-9);
     EXPECT_NEAR(x.undershoot_pct, y.undershoot_pct, 1e-9);
   }
-  EXPECT_GT(compared, 2000);
+  return out;
+}
+
+TEST(ModalStepResponse, TheGridFloorMovesNoMetric) {
+  // The live modes' step is what makes every crossing and extremum visible; the floor of
+  // samples per horizon bounds the step only once a single real mode (monotone) or none
+  // is alive, which a floor of 2 stretches to half the horizon. Metrics with floors of
+  // 2 and 128 (the zero-order-hold path's) agree to rounding on ratio-scaled bases and on
+  // random systems: poles over four decades, damping down to 0.01, zeros on either side.
+  StepResponseOptions sparse, dense;
+  sparse.modal_min_samples = 2;
+  dense.modal_min_samples = 128;
+  EXPECT_GT(compare_grids(grid_test_systems(20261215, 2000), sparse, dense, 0).compared, 2000);
+}
+
+TEST(ModalStepResponse, TheGradedStepMovesNoMetric) {
+  // A real mode's step limit doubles for each fall of its amplitude by 16 below 1e-4
+  // |G(0)|; without grading every live mode keeps resolution / |p| until it is inactive.
+  // The metrics agree on the ratio-scaled bases (all-real poles from k ~ 1.25 on) and on
+  // random systems, and the graded grid takes far fewer samples on the bases.
+  StepResponseOptions ungraded;
+  ungraded.modal_graded_amplitude = 0.0;
+  const GridComparison c = compare_grids(grid_test_systems(20261216, 1500), StepResponseOptions{}, ungraded, 4 * 201);
+  EXPECT_GT(c.compared, 1800);
+  EXPECT_LT(static_cast<double>(c.samples_a), 0.8 * static_cast<double>(c.samples_b));
+}
+
+TEST(ModalStepResponse, NearlyLevelTurningPointsAreAllSolved) {
+  // Two systems (from a 46,000-system comparison) whose highest (lowest) turning point is
+  // not the one with the best cubic Hermite estimate between samples: solving only that
+  // one gave overshoot 6.492 % instead of 6.505 % and undershoot 192.743 % instead of
+  // 192.767 %, both beyond the 0.01-point tolerance. Held to the dense reference.
+  struct Case {
+    std::vector<double> num, den;  // highest power first
+  };
+  const Case cases[] = {
+      {{-662368.68866987177, 59281.662628208054}, {1.0, 5.7940924274700567, 30062.280631251979, 59281.662628208054}},
+      {{3.5381805690090897e-07, 2.3522545953281508e-06},
+       {1.0, 0.01047121376951462, 0.003083688718799596, 1.6333106724634184e-05, 2.3522545953281508e-06}},
+  };
+  for (const Case& c : cases) {
+    const TransferFunction tf = tf_of(c.num, c.den);
+    const std::vector<Cplx> poles = tf.poles();
+    const auto response = ModalStepResponse::simulate(tf, poles);
+    ASSERT_TRUE(response.has_value());
+    const StepMetrics m = step_metrics(*response, response->final_value());
+    const testing::ReferenceStep reference(c.num, poles);
+    const testing::ReferenceInfo r =
+        testing::reference_stepinfo(reference, reference.dc, response->horizon(), 2000000);
+    EXPECT_NEAR(m.overshoot_pct, r.overshoot_pct, 1e-3);
+    EXPECT_NEAR(m.undershoot_pct, r.undershoot_pct, 1e-3);
+    EXPECT_NEAR(m.peak_time, r.peak_time, 1e-3 * r.peak_time);
+  }
 }
 
 TEST(ModalStepResponse, RandomSystemsMatchTheDenseReference) {
