@@ -30,8 +30,15 @@ bool hessenberg_eigenvalues(Eigen::Ref<Eigen::MatrixXd> a, std::vector<std::comp
     for (int j = std::max(i - 1, 0); j < n; ++j) largest = std::max(largest, std::abs(a(i, j)));
   }
   const int exponent = largest > 0.0 && std::isfinite(largest) ? std::ilogb(largest) : 0;
-  const auto unscaled = [exponent](std::complex<double> z) {
-    return std::complex<double>(std::ldexp(z.real(), exponent), std::ldexp(z.imag(), exponent));
+  // Products with exact powers of two: correctly rounded as ldexp is, bit for bit, without
+  // a call per entry (where both powers are normal; ldexp itself otherwise).
+  const bool normal_powers = exponent >= -1022 && exponent <= 1022;
+  const double down = std::ldexp(1.0, -exponent), up = std::ldexp(1.0, exponent);
+  const auto scaled_by = [normal_powers](double x, double power, int e) {
+    return normal_powers ? x * power : std::ldexp(x, e);
+  };
+  const auto unscaled = [&](std::complex<double> z) {
+    return std::complex<double>(scaled_by(z.real(), up, exponent), scaled_by(z.imag(), up, exponent));
   };
   // The scaled matrix's 1-norm stands in for a zero pair of diagonal entries in the
   // deflation test (as eps * norm there: a subdiagonal entry is negligible below
@@ -39,7 +46,7 @@ bool hessenberg_eigenvalues(Eigen::Ref<Eigen::MatrixXd> a, std::vector<std::comp
   double norm = 0.0;
   for (int i = 0; i < n; ++i) {
     for (int j = std::max(i - 1, 0); j < n; ++j) {
-      a(i, j) = std::ldexp(a(i, j), -exponent);
+      a(i, j) = scaled_by(a(i, j), down, -exponent);
       norm += std::abs(a(i, j));
     }
   }
