@@ -20,10 +20,12 @@ void require_positive_k(double k) {
 template <typename Exponent>
 Polynomial scale_coefficients(const Polynomial& p, double k, Exponent exponent) {
   require_positive_k(k);
-  const Polynomial q = p.monic();
-  const int n = q.degree();
-  std::vector<double> a(n + 1);
-  for (int i = 0; i <= n; ++i) a[i] = q.coefficient(i) * std::pow(k, exponent(n, i));
+  if (p.is_zero()) throw InputError("cannot normalise the zero polynomial");
+  // On the monic form, its coefficients divided as Polynomial::monic() divides them (no copy).
+  const int n = p.degree();
+  const double lead = p.leading_coefficient();
+  std::vector<double> a(static_cast<std::size_t>(n) + 1);
+  for (int i = 0; i <= n; ++i) a[i] = p.coefficient(i) / lead * std::pow(k, exponent(n, i));
   return Polynomial(std::move(a));
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <span>
 #include <utility>
 
 #include <unsupported/Eigen/Polynomials>
@@ -36,7 +37,7 @@ T from_complex(const std::complex<double>& value) {
 constexpr int kStackDegree = 24;
 
 template <typename Matrix>
-void companion_roots(const std::vector<double>& c, std::vector<std::complex<double>>& roots) {
+void companion_roots(std::span<const double> c, std::vector<std::complex<double>>& roots) {
   const int n = static_cast<int>(c.size()) - 1;
   Matrix a = Matrix::Zero(n, n);
   for (int i = 1; i < n; ++i) a(i, i - 1) = 1.0;
@@ -191,13 +192,13 @@ std::vector<std::complex<double>> BasicPolynomial<T>::roots() const {
   const int reduced_degree = d - zeros_at_origin;
   if constexpr (std::is_same_v<T, double>) {
     if (reduced_degree > 0 && reduced_degree <= kStackDegree) {
-      const std::vector<double> reduced(coefficients_.begin() + zeros_at_origin,
-                                        coefficients_.begin() + d + 1);
+      const std::span<const double> reduced(coefficients_.data() + zeros_at_origin,
+                                            static_cast<std::size_t>(reduced_degree) + 1);
       using Stack = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kStackDegree, kStackDegree>;
       companion_roots<Stack>(reduced, result);
     } else if (reduced_degree > 0) {
-      const std::vector<double> reduced(coefficients_.begin() + zeros_at_origin,
-                                        coefficients_.begin() + d + 1);
+      const std::span<const double> reduced(coefficients_.data() + zeros_at_origin,
+                                            static_cast<std::size_t>(reduced_degree) + 1);
       companion_roots<Eigen::MatrixXd>(reduced, result);
     }
   } else if (reduced_degree > 0) {
