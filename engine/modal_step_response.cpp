@@ -158,31 +158,38 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
     const Complex p = representatives[index];
     // D'(p) = a_n prod_{j != i} (p - p_j), from the (polished) roots: accurate where the
     // coefficients span many decades.
-    Complex product = lead;
+    // (Products written out, as mul() does: std::complex's operator* guards NaN results
+    // with a library call; the same arithmetic for finite values.)
+    const Cx pc{p.real(), p.imag()};
+    Cx product{lead, 0.0};
     bool self_skipped = false;
     for (const Complex& q : all) {
       if (!self_skipped && std::norm(q - p) <= 1e-24 * std::norm(p)) {  // |q - p| <= 1e-12 |p|
         self_skipped = true;
         continue;
       }
-      product *= (p - q);
+      product = mul(product, Cx{p.real() - q.real(), p.imag() - q.imag()});
     }
     if (!self_skipped) return declined();
-    const Complex residue = divide(num.evaluate(p), p * product);
+    const Cx denominator = mul(pc, product);
+    const Complex residue = divide(num.evaluate(p), {denominator.re, denominator.im});
     const double weight = p.imag() > 0.0 ? 2.0 : 1.0;
     const Complex value = weight * residue;
     if (!std::isfinite(value.real()) || !std::isfinite(value.imag())) return declined();
-    amplitude_sum += std::abs(value);
+    const double value_magnitude = std::abs(value), pole_magnitude = std::abs(p);
+    amplitude_sum += value_magnitude;
     // A computed pole is uncertain by ~ max(|D(p)|, rounding of D near p) / |D'(p)|, and
     // moving a pole by dp changes its term w r e^{pt} by at most |w r| |dp| t e^{Re(p) t}
     // <= |w r| |dp| / (e |Re p|). Near-repeated poles make both |r| and dp large.
     double rounding = 0.0, power = 1.0;
-    for (int i = 0; i <= n; ++i, power *= std::abs(p)) rounding += std::abs(d[i]) * power;
+    for (int i = 0; i <= n; ++i, power *= pole_magnitude) rounding += std::abs(d[i]) * power;
     rounding *= 4.0 * n * std::numeric_limits<double>::epsilon();
-    const double pole_uncertainty = std::max(residuals[index], rounding) / std::abs(product);
-    pole_error += std::abs(value) * pole_uncertainty / (std::exp(1.0) * -p.real());
+    const double pole_uncertainty =
+        std::max(residuals[index], rounding) / std::abs(Complex(product.re, product.im));
+    pole_error += value_magnitude * pole_uncertainty / (std::exp(1.0) * -p.real());
     y0 += value.real();
-    r.storage_.modes_.push_back(Mode{p, value, value * p, value * p * p});
+    const Cx slope = mul({value.real(), value.imag()}, pc), curvature = mul(slope, pc);
+    r.storage_.modes_.push_back(Mode{p, value, {slope.re, slope.im}, {curvature.re, curvature.im}});
     r.slope_terms_ += std::abs(r.storage_.modes_.back().slope);
   }
   const double scale = std::abs(y_final);
