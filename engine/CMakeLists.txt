@@ -18,6 +18,7 @@ add_library(ctrlsweep_engine
   signal_track.cpp
   step_metrics.cpp
   frequency_metrics.cpp
+  significant_digits.cpp
   pole_metrics.cpp
   pendubot.cpp
   transient_analysis.cpp

@@ -1,6 +1,5 @@
 #include "transient_scenario.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -14,6 +13,7 @@
 #include "input_error.hpp"
 #include "k_scaling.hpp"
 #include "parameter_schema.hpp"
+#include "significant_digits.hpp"
 #include "transient_analysis.hpp"
 
 namespace ctrlsweep {
@@ -100,18 +100,16 @@ std::vector<ResultColumn> transient_columns() {
 
 // Display text: the exact coefficients follow from the point's parameters (and
 // `ctrlsweep design` prints them); 10 digits keep a results row short. The text of
-// printf's %.10g, by std::to_chars: fmt's precision path falls back to Dragon4 for the
-// large exponents of ratio-scaled coefficients (k^15 ~ 1e7 at k = 3), 6 % of a point.
+// printf's %.10g (append_significant: std::to_chars' precision path is a visible share
+// of a point, and fmt's falls back to Dragon4 for the large exponents of ratio-scaled
+// coefficients).
 std::string join_highest_first(const Polynomial& p) {
   const int degree = p.degree();
   std::string text;
-  char buffer[32];
+  text.reserve(static_cast<std::size_t>(degree + 1) * 17);
   for (int i = degree; i >= 0; --i) {
-    const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, p.coefficient(i),
-                                            std::chars_format::general, 10);
-    (void)error;  // 32 characters hold any double at 10 significant digits
     if (i != degree) text += ',';
-    text.append(buffer, end);
+    append_significant(text, p.coefficient(i), 10);
   }
   return text;
 }

@@ -13,6 +13,7 @@ set(engine_tests
   modal_step_response
   real_roots
   frequency_metrics
+  significant_digits
   pendubot
   pole_metrics
   number_list
