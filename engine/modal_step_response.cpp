@@ -120,9 +120,10 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
   const double y_final = b[0] / d[0];
   if (!(y_final != 0.0) || !std::isfinite(y_final)) return std::nullopt;
 
-  // Representatives: real poles and the upper member of each conjugate pair.
-  std::vector<Complex> representatives;
-  representatives.reserve(n);
+  // Representatives: real poles and the upper member of each conjugate pair. (The arrays
+  // are the storage's, which the response takes over below.)
+  std::vector<Complex>& representatives = storage.representatives_;
+  representatives.clear();
   int lower = 0, upper = 0;
   for (const Complex& p : poles) {
     if (p.imag() > 0.0) ++upper, representatives.push_back(p);
@@ -130,22 +131,22 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
     else representatives.push_back(p);
   }
   if (lower != upper) return std::nullopt;
-  std::vector<double> residuals;  // |D| at each polished representative
-  residuals.reserve(representatives.size());
+  std::vector<double>& residuals = storage.residuals_;  // |D| at each polished representative
+  residuals.clear();
   for (Complex& p : representatives) {
     const PolishedPole polished = polish(d, n, p);
     p = polished.pole;
     residuals.push_back(polished.residual);
   }
-  std::vector<Complex> all;
-  all.reserve(n);
+  storage.all_poles_.clear();
   for (const Complex& p : representatives) {
-    all.push_back(p);
-    if (p.imag() > 0.0) all.push_back(std::conj(p));
+    storage.all_poles_.push_back(p);
+    if (p.imag() > 0.0) storage.all_poles_.push_back(std::conj(p));
   }
 
   ModalStepResponse r;
   r.storage_ = std::move(storage);
+  const std::vector<Complex>& all = r.storage_.all_poles_;
   r.final_value_ = y_final;
   r.storage_.modes_.clear();
   const auto declined = [&]() -> std::optional<ModalStepResponse> {  // the arrays back to the caller
@@ -154,8 +155,8 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
   };
   const double lead = d[n];
   double amplitude_sum = 0.0, y0 = y_final, pole_error = 0.0;
-  for (std::size_t index = 0; index < representatives.size(); ++index) {
-    const Complex p = representatives[index];
+  for (std::size_t index = 0; index < r.storage_.representatives_.size(); ++index) {
+    const Complex p = r.storage_.representatives_[index];
     // D'(p) = a_n prod_{j != i} (p - p_j), from the (polished) roots: accurate where the
     // coefficients span many decades.
     // (Products written out, as mul() does: std::complex's operator* guards NaN results
@@ -185,7 +186,7 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
     for (int i = 0; i <= n; ++i, power *= pole_magnitude) rounding += std::abs(d[i]) * power;
     rounding *= 4.0 * n * std::numeric_limits<double>::epsilon();
     const double pole_uncertainty =
-        std::max(residuals[index], rounding) / std::abs(Complex(product.re, product.im));
+        std::max(r.storage_.residuals_[index], rounding) / std::abs(Complex(product.re, product.im));
     pole_error += value_magnitude * pole_uncertainty / (std::exp(1.0) * -p.real());
     y0 += value.real();
     const Cx slope = mul({value.real(), value.imag()}, pc), curvature = mul(slope, pc);

@@ -67,6 +67,8 @@ class ModalStepResponse final : public SampledSignal {
       times_ = std::move(other.times_), values_ = std::move(other.values_), slopes_ = std::move(other.slopes_);
       scratch_ = std::move(other.scratch_);
       modes_ = std::move(other.modes_);
+      representatives_ = std::move(other.representatives_), all_poles_ = std::move(other.all_poles_);
+      residuals_ = std::move(other.residuals_);
       size_ = std::exchange(other.size_, 0);
       return *this;
     }
@@ -76,6 +78,9 @@ class ModalStepResponse final : public SampledSignal {
     std::vector<double> times_, values_, slopes_;  // capacity; samples in use: size_
     std::vector<double> scratch_;                  // the sampler's per-mode arrays
     std::vector<Mode> modes_;
+    // simulate()'s per-pole arrays: one pole per mode (polished), all poles, |D| at each.
+    std::vector<std::complex<double>> representatives_, all_poles_;
+    std::vector<double> residuals_;
     std::size_t size_ = 0;
   };
 

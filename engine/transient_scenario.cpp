@@ -114,6 +114,22 @@ std::string join_highest_first(const Polynomial& p) {
   return text;
 }
 
+// The CRA paper's example polynomials: immutable constants, built once.
+const Polynomial& base_polynomial(std::string_view name) {
+  static const Polynomial ex1_4th = Polynomial::from_highest_first({0.01154, 0.08877, 0.3593, 0.909, 1});
+  static const Polynomial butterworth6 =
+      Polynomial::from_highest_first({1, 3.8637, 7.4641, 9.1416, 7.4641, 3.8637, 1});
+  static const Polynomial chebyshev7 =
+      Polynomial::from_highest_first({1, 1.6932, 3.1835, 3.1692, 2.7051, 1.4829, 0.5618, 0.1024});
+  static const Polynomial arbitrary5 = Polynomial::from_highest_first({1.71, 2.97, 2.78, 2.05, 0.90, 0.21});
+  if (name == "ex1_4th") return ex1_4th;
+  if (name == "butterworth6") return butterworth6;
+  if (name == "chebyshev7") return chebyshev7;
+  if (name == "arbitrary5") return arbitrary5;
+  throw InputError(fmt::format(
+      "unknown base polynomial '{}' (expected ex1_4th, butterworth6, chebyshev7 or arbitrary5)", name));
+}
+
 struct TransientDesign {
   Polynomial denominator;
   Polynomial numerator;
@@ -126,6 +142,7 @@ TransientDesign build_design(const ParameterSet& v) {
     if (v.given(key)) throw InputError(fmt::format("{} is not used by design = {}", key, design));
   };
   Polynomial p;
+  const Polynomial* source = &p;  // p, or one of the base polynomials (not copied)
   std::vector<double> num;
   if (design == "cra") {
     p = cra_polynomial(CraDesignOptions{.order = order, .alpha = v.number("alpha"), .tau = v.number("tau")});
@@ -156,20 +173,20 @@ TransientDesign build_design(const ParameterSet& v) {
     }
     if (design == "scaled") reject("num");
     if (base != "none") {
-      p = transient_base_polynomial(base);
+      source = &base_polynomial(base);
     } else {
       if (den.front() == 0.0) throw InputError("den: leading coefficient is zero");
       p = Polynomial::from_highest_first(den);
     }
-    if (p.degree() < 1) throw InputError("den: P(s) must have degree >= 1");
-    if (v.given("order") && p.degree() != order) {
-      throw InputError(fmt::format("order = {} but P(s) has degree {}", order, p.degree()));
+    if (source->degree() < 1) throw InputError("den: P(s) must have degree >= 1");
+    if (v.given("order") && source->degree() != order) {
+      throw InputError(fmt::format("order = {} but P(s) has degree {}", order, source->degree()));
     }
     num = v.list("num");
   }
   const double k = v.number("k");
   if (!num.empty() && k != 1.0) throw InputError("k-scaling applies to all-pole G = a_0/P(s): drop num or use k = 1");
-  const Polynomial scaled = apply_k_scaling(p, k, parse_k_scaling(v.choice("scaling")));
+  const Polynomial scaled = apply_k_scaling(*source, k, parse_k_scaling(v.choice("scaling")));
   if (scaled.coefficient(0) == 0.0) throw InputError("P(0) = 0: G = a_0/P(s) has no DC gain");
   Polynomial numerator = num.empty() ? Polynomial{scaled.coefficient(0)} : Polynomial::from_highest_first(num);
   if (numerator.degree() > scaled.degree()) throw InputError("num: improper transfer function");
@@ -288,18 +305,7 @@ class TransientScenario final : public Scenario {
 
 }  // namespace
 
-Polynomial transient_base_polynomial(std::string_view name) {
-  if (name == "ex1_4th") return Polynomial::from_highest_first({0.01154, 0.08877, 0.3593, 0.909, 1});
-  if (name == "butterworth6") {
-    return Polynomial::from_highest_first({1, 3.8637, 7.4641, 9.1416, 7.4641, 3.8637, 1});
-  }
-  if (name == "chebyshev7") {
-    return Polynomial::from_highest_first({1, 1.6932, 3.1835, 3.1692, 2.7051, 1.4829, 0.5618, 0.1024});
-  }
-  if (name == "arbitrary5") return Polynomial::from_highest_first({1.71, 2.97, 2.78, 2.05, 0.90, 0.21});
-  throw InputError(fmt::format(
-      "unknown base polynomial '{}' (expected ex1_4th, butterworth6, chebyshev7 or arbitrary5)", name));
-}
+Polynomial transient_base_polynomial(std::string_view name) { return base_polynomial(name); }
 
 std::unique_ptr<Scenario> make_transient_scenario() { return std::make_unique<TransientScenario>(); }
 
