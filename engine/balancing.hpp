@@ -41,7 +41,12 @@ void balance_by_powers_of_two(Matrix& a, Vector* scale) {
       if (column_norm + row_norm < 0.95 * total) {
         converged = false;
         if (scale != nullptr) (*scale)[i] *= factor;
-        a.row(i) *= 1.0 / factor;  // exact: a power of two (the quotients, bit for bit)
+        // The reciprocal of a power of two is exact (the quotients bit for bit) unless it
+        // overflows, for factors below 2^-1023.
+        // The reciprocal of a power of two is exact (the quotients bit for bit); below
+        // 2^-1022 it would overflow, and the quotients are taken instead.
+        a.row(i) *= factor >= 0x1p-1022 ? 1.0 / factor : 1.0;
+        if (factor < 0x1p-1022) a.row(i) /= factor;
         a.col(i) *= factor;
       }
     }

@@ -18,7 +18,7 @@
 //    roots) where Newton does not halve its steps: high-order designs (CRA of order 16-20
 //    with alpha above ~3.3) had bandwidths wrong by up to three orders of magnitude; the
 //    search interval's bound rounded up to a power of two. Elsewhere the frequency
-//    metrics differ from version 5 at rounding level (bandwidth ~4e-15, peak < 6e-9 dB).
+//    metrics differ from version 5 at rounding level (bandwidth ~4e-15, peak < 6e-8 dB).
 //    The modal grid grades a real mode's step below 1e-4 |G(0)|, and every turning point
 //    whose Hermite estimate is within 2e-4 of the best is solved (not only the best):
 //    step metrics move by rounding where no event was mis-ranked, and some overshoots

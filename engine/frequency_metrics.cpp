@@ -48,7 +48,7 @@ void rescale(std::span<const double> p, double w, std::span<double> out) {
   }
 }
 
-// |p(jw)|^2 in x = w^2 (as many coefficients as p; the upper half zero); with `bound`,
+// |p(jw)|^2 in x = w^2 (degree n in x: as many coefficients as p); with `bound`,
 // the same sums taken over absolute values, which bounds the size of what cancelled in
 // each coefficient (the scale of its rounding).
 // p(jw) p(-jw) = sum_{i,j} c_i c_j j^i (-j)^j w^{i+j}: odd i + j cancel, and the

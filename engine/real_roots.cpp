@@ -24,25 +24,32 @@ std::size_t chain_offset(int degree, int j) {
 }
 
 // Fujiwara: |z| < 2 max_i (|a_i / a_n|, halved for i = 0)^(1 / (n - i)), each term
-// rounded up to a power of two: with |a_i / a_n| = m 2^e (1 <= m < 2) the term is below
-// 2^((e + 1) / (n - i)), so 2^ceil((e + 1) / (n - i)) bounds it (at most twice the
+// rounded up to a power of two: with |a_i / a_n| < 2^(e + 1) the term is below
+// 2^((e + 1) / (n - i)), so 2^ceil((e + 1) / (n - i)) bounds it (at most eight times the
 // term; the bound only closes a search interval) without a pow per coefficient. With
 // `reversed`, the bound for the reversed polynomial s^n p(1/s), whose reciprocal bounds
 // the roots of p from below (p(0) != 0 required then).
 double fujiwara_bound(std::span<const double> coefficients, int n, bool reversed) {
   const auto at = [&](int i) { return coefficients[static_cast<std::size_t>(reversed ? n - i : i)]; };
-  const double lead = std::abs(at(n));
+  // From the binary exponents, not the quotients (which could underflow to 0 and drop a
+  // term): |a_i / a_n| < 2^(e_i - e_n + 1), halved once more for i = 0.
+  const double lead = at(n);
+  if (!std::isfinite(lead)) return std::numeric_limits<double>::infinity();
+  const int lead_exponent = std::ilogb(lead);
   const auto ceil_div = [](int a, int b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); };
   int exponent = std::numeric_limits<int>::min();
   for (int i = 0; i < n; ++i) {
-    double ratio = std::abs(at(i)) / lead;
-    if (i == 0) ratio /= 2.0;
-    if (ratio == 0.0) continue;
-    if (!std::isfinite(ratio)) return std::numeric_limits<double>::infinity();
-    exponent = std::max(exponent, ceil_div(std::ilogb(ratio) + 1, n - i));
+    const double c = at(i);
+    if (c == 0.0) continue;
+    if (!std::isfinite(c)) return std::numeric_limits<double>::infinity();
+    const int ratio_exponent = std::ilogb(c) - lead_exponent - (i == 0 ? 1 : 0);
+    exponent = std::max(exponent, ceil_div(ratio_exponent + 1, n - i));
   }
   if (exponent == std::numeric_limits<int>::min()) return std::numeric_limits<double>::min();  // a_n s^n
-  return std::ldexp(2.0, exponent) + std::numeric_limits<double>::min();
+  // 2^(exponent + 1) bounds the roots; beyond the finite range, the largest double does
+  // (no finite root is larger).
+  return exponent >= 1023 ? std::numeric_limits<double>::max()
+                          : std::ldexp(2.0, exponent) + std::numeric_limits<double>::min();
 }
 
 // The root of c in [a, b], where c(a) and c(b) have opposite signs and c is monotone.

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace ctrlsweep {
 namespace {
@@ -38,6 +39,9 @@ void append_significant(std::string& out, double value, int digits) {
     (void)error;  // 64 characters hold any double at 12 or more digits' worth of text
     out.append(buffer, end);
   };
+  // The error analysis below needs the x87 format's 64-bit mantissa (where long double is
+  // double, 10^23 and up are inexact and the margin too thin): std::to_chars elsewhere.
+  if constexpr (std::numeric_limits<long double>::digits < 64) return exact();
   if (digits < 1 || digits > kMaxFastDigits || !std::isfinite(value) || value == 0.0) return exact();
   const long double magnitude = std::abs(value);
   // The decimal exponent from the binary one (floor(e2 log10 2), off by at most one),
@@ -60,8 +64,8 @@ void append_significant(std::string& out, double value, int digits) {
     }
   }
   if (!(scaled >= lowest && scaled < highest)) return exact();
-  // One rounding of the product or quotient: a relative error below 2^-63, i.e. below
-  // 10^P 2^-63 in units of the last digit. Within 2^-56 10^P of a tie, to_chars decides.
+  // One rounding of the product or quotient: a relative error of at most 2^-64, i.e. below
+  // 10^P 2^-64 in units of the last digit. Within 2^-56 10^P of a tie, to_chars decides.
   const long double whole = std::floor(scaled);
   const long double fraction = scaled - whole;  // exact: scaled < 10^12 < 2^40
   const long double margin = highest * 0x1p-56L;

@@ -186,11 +186,11 @@ TransientDesign build_design(const ParameterSet& v) {
   }
   const double k = v.number("k");
   if (!num.empty() && k != 1.0) throw InputError("k-scaling applies to all-pole G = a_0/P(s): drop num or use k = 1");
-  const Polynomial scaled = apply_k_scaling(*source, k, parse_k_scaling(v.choice("scaling")));
+  Polynomial scaled = apply_k_scaling(*source, k, parse_k_scaling(v.choice("scaling")));
   if (scaled.coefficient(0) == 0.0) throw InputError("P(0) = 0: G = a_0/P(s) has no DC gain");
   Polynomial numerator = num.empty() ? Polynomial{scaled.coefficient(0)} : Polynomial::from_highest_first(num);
   if (numerator.degree() > scaled.degree()) throw InputError("num: improper transfer function");
-  return {scaled, numerator};
+  return {std::move(scaled), std::move(numerator)};
 }
 
 // One thread's reusable memory for its points.

@@ -60,6 +60,17 @@ TEST(RealRoots, RootFarBelowTheBoundOfAHighDegreePolynomial) {
   EXPECT_NEAR(found[0], std::log(2.0) / 1e6, 1e-12 * std::log(2.0) / 1e6);
 }
 
+TEST(RealRoots, BoundKeepsATermWhoseQuotientUnderflows) {
+  // 1e10 x^2 - 1e-320: |a_0 / a_2| = 1e-330 underflows to 0 as a quotient, which dropped
+  // the only term and gave a bound of DBL_MIN; the root is at 1e-165.
+  const Polynomial p(std::vector<double>{-1e-320, 0.0, 1e10});
+  const double bound = root_magnitude_bound(p);
+  EXPECT_GT(bound, 1e-165);
+  const std::vector<double> found = real_roots_in(p, 0.0, bound);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_NEAR(found[0], 1e-165, 1e-3 * 1e-165);  // a subnormal constant: 2 digits of it exact
+}
+
 TEST(RealRoots, BoundEnclosesEveryRoot) {
   std::mt19937 rng(7);
   std::normal_distribution<double> normal;
@@ -69,7 +80,8 @@ TEST(RealRoots, BoundEnclosesEveryRoot) {
     const Polynomial p(c);
     const double bound = root_magnitude_bound(p);
     for (const auto& z : p.roots()) EXPECT_LT(std::abs(z), bound * (1 + 1e-9));
-    // Fujiwara's bound itself, by pow: the power-of-two form lies between it and twice it.
+    // Fujiwara's bound itself, by pow: the power-of-two form (from the coefficients' binary
+    // exponents) lies between it and eight times it.
     const int n = p.degree();
     double fujiwara = 0.0;
     for (int i = 0; i < n; ++i) {
@@ -77,7 +89,7 @@ TEST(RealRoots, BoundEnclosesEveryRoot) {
       if (ratio > 0.0) fujiwara = std::max(fujiwara, 2.0 * std::pow(ratio, 1.0 / (n - i)));
     }
     EXPECT_GE(bound, fujiwara);
-    EXPECT_LE(bound, 2.0 * fujiwara * (1 + 1e-12) + std::numeric_limits<double>::min());
+    EXPECT_LE(bound, 8.0 * fujiwara * (1 + 1e-12) + std::numeric_limits<double>::min());
     // Every real root found in (-bound, bound) is a root, and none is missed.
     std::size_t real = 0;
     for (const auto& z : p.roots()) real += std::abs(z.imag()) <= 1e-9 * std::abs(z);
