@@ -96,13 +96,6 @@ void product_difference(std::span<const double> a, std::span<const double> b, st
   }
 }
 
-bool degree_at_least_one(std::span<const double> c) {
-  for (std::size_t i = 1; i < c.size(); ++i) {
-    if (c[i] != 0.0) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 Polynomial magnitude_squared(const Polynomial& p) {
@@ -162,7 +155,7 @@ FrequencyMetrics frequency_metrics(const TransferFunction& tf, const FrequencyMe
   const std::span<double> root_scratch = scratch.take(real_roots_scratch_size(widest - 1));
   const std::span<double> critical_memory = scratch.take(widest);
   const std::size_t critical_count =
-      degree_at_least_one(slope_numerator)
+      trimmed_degree(slope_numerator) >= 1
           ? real_roots_in(slope_numerator, 0.0, root_magnitude_bound(slope_numerator), root_scratch, critical_memory)
           : 0;
   const std::span<const double> critical = critical_memory.first(critical_count);
@@ -204,7 +197,7 @@ FrequencyMetrics frequency_metrics(const TransferFunction& tf, const FrequencyMe
     drop[i] = sum;
   }
   m.bandwidth = std::numeric_limits<double>::infinity();
-  if (degree_at_least_one(drop)) {
+  if (trimmed_degree(drop) >= 1) {
     const std::span<double> crossing_memory = scratch.take(widest);
     const std::size_t count = real_roots_in(drop, 0.0, root_magnitude_bound(drop), root_scratch, crossing_memory);
     const std::span<const double> crossings = crossing_memory.first(count);

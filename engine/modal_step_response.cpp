@@ -307,17 +307,21 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
   double* const speed = active_until + count;
   double* const graded_from = speed + count;
   double* const grade_period = graded_from + count;
+  // ln(graded / inactive): a graded mode reaches the grade that much earlier than it
+  // goes inactive (one logarithm per mode, not two).
+  const double grade_lead =
+      options.modal_graded_amplitude > 0.0 ? std::log(options.modal_graded_amplitude / kInactiveAmplitude) : 0.0;
   for (int i = 0; i < count; ++i) {
     const double decay_rate = -storage_.modes_[i].pole.real();
     const double amplitude = std::abs(storage_.modes_[i].value);
     speed[i] = std::abs(storage_.modes_[i].pole);
     const double ratio = amplitude / (kInactiveAmplitude * scale);
-    active_until[i] = ratio > 1.0 ? std::log(ratio) / decay_rate : 0.0;
+    const double log_ratio = ratio > 1.0 ? std::log(ratio) : 0.0;  // a mode at or below 1: never alive
+    active_until[i] = log_ratio / decay_rate;
     const bool graded = options.modal_graded_amplitude > 0.0 && storage_.modes_[i].pole.imag() == 0.0;
-    const double graded_ratio = amplitude / (options.modal_graded_amplitude * scale);
-    graded_from[i] = !graded ? std::numeric_limits<double>::infinity()
-                     : graded_ratio > 1.0 ? std::log(graded_ratio) / decay_rate
-                                          : 0.0;
+    graded_from[i] = !graded                     ? std::numeric_limits<double>::infinity()
+                     : log_ratio > grade_lead ? (log_ratio - grade_lead) / decay_rate
+                                              : 0.0;
     grade_period[i] = kLn16 / decay_rate;
   }
   double next_change = 0.0;

@@ -10,13 +10,6 @@
 namespace ctrlsweep {
 namespace {
 
-// The trimmed degree: exact zeros above it are not coefficients.
-int trimmed_degree(std::span<const double> c) {
-  int d = static_cast<int>(c.size()) - 1;
-  while (d > 0 && c[static_cast<std::size_t>(d)] == 0.0) --d;
-  return d;
-}
-
 // Level j of the chain of derivatives (the j-th derivative, degree - j + 1 coefficients,
 // lowest first) starts at chain_offset(degree, j); the levels run down to the linear one.
 std::size_t chain_offset(int degree, int j) {
@@ -99,6 +92,12 @@ double solve_monotone(std::span<const double> c, std::span<const double> dc, dou
 }
 
 }  // namespace
+
+int trimmed_degree(std::span<const double> c) {
+  int d = static_cast<int>(c.size()) - 1;
+  while (d > 0 && c[static_cast<std::size_t>(d)] == 0.0) --d;
+  return d;
+}
 
 double root_magnitude_bound(std::span<const double> coefficients) {
   const int n = trimmed_degree(coefficients);

@@ -38,6 +38,10 @@ std::size_t real_roots_in(std::span<const double> coefficients, double lo, doubl
 double root_magnitude_bound(const Polynomial& p);
 double root_magnitude_bound(std::span<const double> coefficients);
 
+// The degree of coefficients lowest power first, exact zeros above it skipped (as
+// Polynomial::degree()); 0 for a constant or the zero polynomial.
+int trimmed_degree(std::span<const double> coefficients);
+
 // p(x) by Horner's rule from the highest stored coefficient (as Polynomial::operator()).
 inline double evaluate_lowest_first(std::span<const double> coefficients, double x) {
   double value = 0.0;
