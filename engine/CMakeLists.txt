@@ -15,6 +15,7 @@ add_library(ctrlsweep_engine
   step_response_signal.cpp
   modal_step_response.cpp
   real_roots.cpp
+  separated_real_roots.cpp
   signal_track.cpp
   step_metrics.cpp
   frequency_metrics.cpp

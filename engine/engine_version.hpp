@@ -24,11 +24,18 @@
 //    step metrics move by rounding where no event was mis-ranked, and some overshoots
 //    and undershoots by up to ~0.02 percentage points where one was (toward the dense
 //    reference).
+// 7: real, negative roots that the coefficients separate (proven by sign changes at
+//    break points from the Newton polygon, after up to two Graeffe squarings) are solved
+//    by bracketed Newton instead of the QR iteration (separated_real_roots.hpp; closer
+//    to the exact roots than the QR in 98 % of 366,000 tested roots); the bracketed
+//    Newton returns once its step falls below rounding instead of bisecting from the far
+//    end. Metrics differ from version 6 by at most ~1e-10 (relative, or percentage
+//    points) over 49,030 systems; bandwidths by ~3e-15.
 
 #include <string_view>
 
 namespace ctrlsweep {
 
-inline constexpr std::string_view kEngineVersion = "6";
+inline constexpr std::string_view kEngineVersion = "7";
 
 }  // namespace ctrlsweep

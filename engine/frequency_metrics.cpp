@@ -48,23 +48,6 @@ void rescale(std::span<const double> p, double w, std::span<double> out) {
   }
 }
 
-// |p(jw)|^2 in x = w^2 (degree n in x: as many coefficients as p); with `bound`,
-// the same sums taken over absolute values, which bounds the size of what cancelled in
-// each coefficient (the scale of its rounding).
-// p(jw) p(-jw) = sum_{i,j} c_i c_j j^i (-j)^j w^{i+j}: odd i + j cancel, and the
-// coefficient of x^k = w^{2k} is (-1)^k sum_{i + j = 2k} (-1)^j c_i c_j.
-void magnitude_squared_into(std::span<const double> c, bool bound, std::span<double> x) {
-  const int n = static_cast<int>(c.size()) - 1;
-  for (int k = 0; k <= n; ++k) {
-    double sum = 0.0;
-    for (int i = std::max(0, 2 * k - n); i <= std::min(2 * k, n); ++i) {
-      const double term = c[static_cast<std::size_t>(i)] * c[static_cast<std::size_t>(2 * k - i)];
-      sum += bound ? std::abs(term) : ((2 * k - i) % 2 == 0 ? term : -term);
-    }
-    x[static_cast<std::size_t>(k)] = bound || k % 2 == 0 ? sum : -sum;
-  }
-}
-
 // p' (one coefficient fewer; a constant's derivative is {0}), as Polynomial::derivative.
 std::size_t derivative_size(std::size_t size) { return size <= 1 ? 1 : size - 1; }
 void derivative_into(std::span<const double> c, std::span<double> out) {
@@ -97,6 +80,20 @@ void product_difference(std::span<const double> a, std::span<const double> b, st
 }
 
 }  // namespace
+
+// p(jw) p(-jw) = sum_{i,j} c_i c_j j^i (-j)^j w^{i+j}: odd i + j cancel, and the
+// coefficient of x^k = w^{2k} is (-1)^k sum_{i + j = 2k} (-1)^j c_i c_j.
+void magnitude_squared_into(std::span<const double> c, bool bound, std::span<double> x) {
+  const int n = static_cast<int>(c.size()) - 1;
+  for (int k = 0; k <= n; ++k) {
+    double sum = 0.0;
+    for (int i = std::max(0, 2 * k - n); i <= std::min(2 * k, n); ++i) {
+      const double term = c[static_cast<std::size_t>(i)] * c[static_cast<std::size_t>(2 * k - i)];
+      sum += bound ? std::abs(term) : ((2 * k - i) % 2 == 0 ? term : -term);
+    }
+    x[static_cast<std::size_t>(k)] = bound || k % 2 == 0 ? sum : -sum;
+  }
+}
 
 Polynomial magnitude_squared(const Polynomial& p) {
   std::vector<double> x(p.coefficients().size());

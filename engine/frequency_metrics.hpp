@@ -15,6 +15,7 @@
 // zero inside a dead zone scaled by the rounding of the cancelled coefficients, so an
 // exactly maximally flat response stays monotone.
 
+#include <span>
 #include <complex>
 #include <vector>
 
@@ -41,6 +42,11 @@ struct FrequencyMetricsOptions {
 
 // |p(jw)|^2 as a polynomial in x = w^2.
 Polynomial magnitude_squared(const Polynomial& p);
+// The same on coefficients lowest power first, into `x` (as many coefficients as `c`);
+// with `bound`, each coefficient's sum taken over the terms' absolute values (the scale of
+// its rounding). For roots -r_i of p the coefficients' magnitudes are those of
+// prod (x + r_i^2): one Graeffe root squaring.
+void magnitude_squared_into(std::span<const double> c, bool bound, std::span<double> x);
 
 // Requires a stable, proper tf with nonzero DC gain for bandwidth and peak (NaN otherwise).
 FrequencyMetrics frequency_metrics(const TransferFunction& tf, const FrequencyMetricsOptions& options = {});

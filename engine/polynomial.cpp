@@ -11,6 +11,7 @@
 #include "balancing.hpp"
 #include "hessenberg_eigenvalues.hpp"
 #include "input_error.hpp"
+#include "separated_real_roots.hpp"
 
 namespace ctrlsweep {
 namespace {
@@ -194,8 +195,15 @@ std::vector<std::complex<double>> BasicPolynomial<T>::roots() const {
     if (reduced_degree > 0 && reduced_degree <= kStackDegree) {
       const std::span<const double> reduced(coefficients_.data() + zeros_at_origin,
                                             static_cast<std::size_t>(reduced_degree) + 1);
-      using Stack = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kStackDegree, kStackDegree>;
-      companion_roots<Stack>(reduced, result);
+      // Real, negative roots that the coefficients separate are proven and solved directly
+      // (separated_real_roots.hpp); everything else goes to the QR iteration.
+      const std::size_t first = result.size();
+      result.resize(first + static_cast<std::size_t>(reduced_degree));
+      if (!separated_real_roots(reduced, std::span(result).subspan(first))) {
+        result.resize(first);
+        using Stack = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kStackDegree, kStackDegree>;
+        companion_roots<Stack>(reduced, result);
+      }
     } else if (reduced_degree > 0) {
       const std::span<const double> reduced(coefficients_.data() + zeros_at_origin,
                                             static_cast<std::size_t>(reduced_degree) + 1);

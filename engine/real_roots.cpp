@@ -45,19 +45,23 @@ double fujiwara_bound(std::span<const double> coefficients, int n, bool reversed
                           : std::ldexp(2.0, exponent) + std::numeric_limits<double>::min();
 }
 
-// The root of c in [a, b], where c(a) and c(b) have opposite signs and c is monotone.
+// The root of c in [a, b], where c(a) and c(b) have opposite signs and the bracket holds
+// exactly one root (c is monotone there, or the caller has proven it otherwise).
 // Newton inside the bracket, with a bisection step (in log scale across decades) whenever
 // Newton leaves the bracket or fails to halve the step before last (rtsafe's rule): far
 // from the root of a high-degree polynomial Newton shrinks x only by a factor ~ 1 - 1/n
 // per step, and without the rule it ran out of iterations decades away from the root.
-double solve_monotone(std::span<const double> c, std::span<const double> dc, double a, double b, double fa) {
+// `start`, where inside (a, b), replaces the first midpoint (a caller's estimate of the root).
+double solve_monotone(std::span<const double> c, std::span<const double> dc, double a, double b, double fa,
+                      double start = std::numeric_limits<double>::quiet_NaN()) {
+  const bool started = start > a && start < b;
   constexpr double kEps = std::numeric_limits<double>::epsilon();
   const auto midpoint = [](double lo, double hi) {
     return lo > 0.0 && hi > 4.0 * lo ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
   };
   // From 0 the bisection would be linear (a halving per decade and a third); above the
   // roots' lower bound it runs in log scale. c has no root in (0, that bound).
-  if (a == 0.0 && fa != 0.0) {
+  if (a == 0.0 && fa != 0.0 && !started) {
     const int n = static_cast<int>(c.size()) - 1;
     const double below = 1.0 / fujiwara_bound(c, n, true);
     if (below > 0.0 && below < b) {
@@ -68,7 +72,7 @@ double solve_monotone(std::span<const double> c, std::span<const double> dc, dou
       }
     }
   }
-  double x = midpoint(a, b);
+  double x = started ? start : midpoint(a, b);
   double step_before_last = b - a, last_step = b - a;
   for (int iteration = 0; iteration < 200; ++iteration) {
     const double f = evaluate_lowest_first(c, x);
@@ -81,7 +85,12 @@ double solve_monotone(std::span<const double> c, std::span<const double> dc, dou
     }
     if (b - a <= 4.0 * kEps * std::max(std::abs(a), std::abs(b))) return 0.5 * (a + b);
     const double df = evaluate_lowest_first(dc, x);
-    double next = df != 0.0 ? x - f / df : std::numeric_limits<double>::quiet_NaN();
+    const double step = df != 0.0 ? f / df : std::numeric_limits<double>::quiet_NaN();
+    // A Newton step below x's rounding: converged. (x is an end of the bracket by now, and
+    // x - step, rounding to x or a neighbour, would fail the bracket test below and send a
+    // converged iterate into bisection from the far end.)
+    if (std::abs(step) <= 2.0 * kEps * std::abs(x)) return std::clamp(x - step, a, b);
+    double next = x - step;
     if (!(next > a && next < b) || std::abs(next - x) > 0.5 * step_before_last) next = midpoint(a, b);
     if (std::abs(next - x) <= 2.0 * kEps * std::abs(next)) return next;
     step_before_last = last_step;
@@ -92,6 +101,11 @@ double solve_monotone(std::span<const double> c, std::span<const double> dc, dou
 }
 
 }  // namespace
+
+double root_in_bracket(std::span<const double> c, std::span<const double> dc, double a, double b, double fa,
+                       double start) {
+  return solve_monotone(c, dc, a, b, fa, start);
+}
 
 int trimmed_degree(std::span<const double> c) {
   int d = static_cast<int>(c.size()) - 1;

@@ -32,6 +32,14 @@ std::size_t real_roots_scratch_size(std::size_t stored_degree);
 std::size_t real_roots_in(std::span<const double> coefficients, double lo, double hi, std::span<double> scratch,
                           std::span<double> roots);
 
+// The root of c (lowest power first, c' = dc) in [a, b], 0 <= a < b, where c(a) = fa and
+// c(b) are nonzero and of opposite signs and the bracket holds exactly one root (as each
+// piece of real_roots_in does): the safeguarded Newton above, to ~4 eps relative, from
+// `start` where it lies inside (a, b) (an estimate of the root), else from the bracket's
+// (geometric) midpoint.
+double root_in_bracket(std::span<const double> c, std::span<const double> dc, double a, double b, double fa,
+                       double start);
+
 // A bound B with every root z of p satisfying |z| < B (Fujiwara's bound, doubled margin
 // free). Requires degree >= 1 (InputError otherwise); the span form reads coefficients
 // lowest power first, exact zeros above the degree skipped.

@@ -12,6 +12,7 @@ set(engine_tests
   step_metrics
   modal_step_response
   real_roots
+  separated_real_roots
   frequency_metrics
   significant_digits
   pendubot
