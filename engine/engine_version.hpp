@@ -29,8 +29,9 @@
 //    by bracketed Newton instead of the QR iteration (separated_real_roots.hpp; closer
 //    to the exact roots than the QR in 98 % of 366,000 tested roots); the bracketed
 //    Newton returns once its step falls below rounding instead of bisecting from the far
-//    end. Metrics differ from version 6 by at most ~1e-10 (relative, or percentage
-//    points) over 49,030 systems; bandwidths by ~3e-15.
+//    end, and a bracket from 0 starts at the estimate |c_0 / c_1| of the smallest root
+//    (4.6 instead of 12 steps per bandwidth on the Butterworth-6 ratio sweep). Metrics differ from version 6 by at most ~1e-10 (relative, or percentage
+//    points) over 49,030 systems; bandwidths by ~3e-15, resonant peaks by ~4e-14 dB.
 
 #include <string_view>
 

@@ -61,6 +61,7 @@ double solve_monotone(std::span<const double> c, std::span<const double> dc, dou
   };
   // From 0 the bisection would be linear (a halving per decade and a third); above the
   // roots' lower bound it runs in log scale. c has no root in (0, that bound).
+  double x = started ? start : std::numeric_limits<double>::quiet_NaN();
   if (a == 0.0 && fa != 0.0 && !started) {
     const int n = static_cast<int>(c.size()) - 1;
     const double below = 1.0 / fujiwara_bound(c, n, true);
@@ -71,8 +72,13 @@ double solve_monotone(std::span<const double> c, std::span<const double> dc, dou
         fa = f_below;
       }
     }
+    // Newton from the Newton polygon's estimate of the smallest root, |c_0 / c_1|, where it
+    // lies inside: for a root well below the others it is close, and the bracket's log
+    // midpoint may be decades away.
+    const double estimate = n >= 1 && c[1] != 0.0 ? std::abs(c[0] / c[1]) : 0.0;
+    if (estimate > a && estimate < b) x = estimate;
   }
-  double x = started ? start : midpoint(a, b);
+  if (!(x > a && x < b)) x = midpoint(a, b);
   double step_before_last = b - a, last_step = b - a;
   for (int iteration = 0; iteration < 200; ++iteration) {
     const double f = evaluate_lowest_first(c, x);
