@@ -304,8 +304,8 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
   // tests moved no metric beyond the tolerances (three of them by ~1e-5 points, events both
   // grids resolve differently); a pair's turning points would be skipped by coarser steps.
   double* const active_until = storage_.scratch_.data();
-  double* const speed = active_until + count;
-  double* const graded_from = speed + count;
+  double* const resolution_step = active_until + count;  // resolution / |p|, once per mode
+  double* const graded_from = resolution_step + count;
   double* const grade_period = graded_from + count;
   // ln(graded / inactive): a graded mode reaches the grade that much earlier than it
   // goes inactive (one logarithm per mode, not two).
@@ -314,7 +314,7 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
   for (int i = 0; i < count; ++i) {
     const double decay_rate = -storage_.modes_[i].pole.real();
     const double amplitude = std::abs(storage_.modes_[i].value);
-    speed[i] = std::abs(storage_.modes_[i].pole);
+    resolution_step[i] = options.resolution / std::abs(storage_.modes_[i].pole);
     const double ratio = amplitude / (kInactiveAmplitude * scale);
     const double log_ratio = ratio > 1.0 ? std::log(ratio) : 0.0;  // a mode at or below 1: never alive
     active_until[i] = log_ratio / decay_rate;
@@ -331,7 +331,7 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
     next_change = std::numeric_limits<double>::infinity();
     for (int i = 0; i < count; ++i) {
       if (t < active_until[i]) {
-        double limit = options.resolution / speed[i];
+        double limit = resolution_step[i];
         if (t >= graded_from[i]) {  // 2^j, j the grades passed; the next one is a change
           const int grades = static_cast<int>(std::min((t - graded_from[i]) / grade_period[i], 60.0));
           limit *= static_cast<double>(std::uint64_t{1} << grades);  // exact: a power of two

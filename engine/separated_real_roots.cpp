@@ -30,8 +30,8 @@ bool graeffe_squaring(std::span<double> g, Array& squared) {
 
 // Root estimates e_i = |g_{i-1} / g_i|^(1 / 2^squarings) and the break points between
 // them; true where they increase and q's signs at the breaks are certain and alternate.
-bool brackets(std::span<const double> q, const Array& g, int squarings, double bound, Array& estimates,
-              Array& breaks, Array& values) {
+bool brackets(std::span<const double> q, const Array& g, int squarings, Array& estimates, Array& breaks,
+              Array& values) {
   constexpr double kEps = std::numeric_limits<double>::epsilon();
   const int n = static_cast<int>(q.size()) - 1;
   for (int i = 1; i <= n; ++i) {
@@ -42,8 +42,10 @@ bool brackets(std::span<const double> q, const Array& g, int squarings, double b
   breaks[0] = 0.0;
   values[0] = q[0];
   for (int i = 1; i <= n; ++i) {
-    double x = bound;
-    if (i < n) {
+    double x = 0.0;
+    if (i == n) {
+      x = root_magnitude_bound(q);  // Fujiwara: above every root
+    } else {
       const double e = estimates[static_cast<std::size_t>(i)], next = estimates[static_cast<std::size_t>(i + 1)];
       if (!(next > e)) return false;  // the estimates do not separate the roots
       x = std::sqrt(e * next);
@@ -78,6 +80,16 @@ bool separated_real_roots(std::span<const double> c, std::span<std::complex<doub
     if (!std::isfinite(ci) || ci == 0.0 || (ci > 0.0) != positive) return false;
     q[static_cast<std::size_t>(i)] = i % 2 == 0 ? ci : -ci;
   }
+  // Newton's inequalities hold for every polynomial with real roots:
+  // c_i^2 >= c_{i-1} c_{i+1} (i + 1)(n - i + 1) / (i (n - i)). One that fails clearly (beyond
+  // rounding) has complex roots: no squaring will bracket them.
+  for (int i = 1; i < n; ++i) {
+    const double ci = c[static_cast<std::size_t>(i)];
+    const double factor = static_cast<double>((i + 1) * (n - i + 1)) / static_cast<double>(i * (n - i));
+    if (ci * ci < 0.999 * factor * (c[static_cast<std::size_t>(i - 1)] * c[static_cast<std::size_t>(i + 1)])) {
+      return false;
+    }
+  }
   for (int i = 1; i <= n; ++i) dq[static_cast<std::size_t>(i - 1)] = q[static_cast<std::size_t>(i)] * i;
   const std::span<const double> qs(q.data(), static_cast<std::size_t>(n) + 1);
   const std::span<const double> dqs(dq.data(), static_cast<std::size_t>(n));
@@ -88,11 +100,10 @@ bool separated_real_roots(std::span<const double> c, std::span<std::complex<doub
   // roots, and with them the ratios that the quotients resolve.
   Array breaks{}, values{}, estimates{}, g{}, squared{};
   for (int i = 0; i <= n; ++i) g[static_cast<std::size_t>(i)] = std::abs(c[static_cast<std::size_t>(i)]);
-  const double bound = root_magnitude_bound(qs);
   bool bracketed = false;
   for (int squarings = 0; squarings <= kMaxSquarings && !bracketed; ++squarings) {
     if (squarings > 0 && !graeffe_squaring(std::span(g.data(), static_cast<std::size_t>(n) + 1), squared)) return false;
-    bracketed = brackets(qs, g, squarings, bound, estimates, breaks, values);
+    bracketed = brackets(qs, g, squarings, estimates, breaks, values);
   }
   if (!bracketed) return false;
   // One root per interval; p's roots are their negatives, ascending from the fastest.
