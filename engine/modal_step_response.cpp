@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <fmt/format.h>
 
+#include "complex_magnitude.hpp"
 #include "input_error.hpp"
 
 namespace ctrlsweep {
@@ -92,7 +93,7 @@ PolishedPole polish(const std::vector<double>& den, int degree, Complex p) {
     value = next_value;
     slope = next_slope;
   }
-  return {p, std::abs(value)};
+  return {p, magnitude(value)};
 }
 
 }  // namespace
@@ -177,7 +178,7 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
     const double weight = p.imag() > 0.0 ? 2.0 : 1.0;
     const Complex value = weight * residue;
     if (!std::isfinite(value.real()) || !std::isfinite(value.imag())) return declined();
-    const double value_magnitude = std::abs(value), pole_magnitude = std::abs(p);
+    const double value_magnitude = magnitude(value), pole_magnitude = magnitude(p);
     amplitude_sum += value_magnitude;
     // A computed pole is uncertain by ~ max(|D(p)|, rounding of D near p) / |D'(p)|, and
     // moving a pole by dp changes its term w r e^{pt} by at most |w r| |dp| t e^{Re(p) t}
@@ -186,12 +187,12 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
     for (int i = 0; i <= n; ++i, power *= pole_magnitude) rounding += std::abs(d[i]) * power;
     rounding *= 4.0 * n * std::numeric_limits<double>::epsilon();
     const double pole_uncertainty =
-        std::max(r.storage_.residuals_[index], rounding) / std::abs(Complex(product.re, product.im));
+        std::max(r.storage_.residuals_[index], rounding) / magnitude(Complex(product.re, product.im));
     pole_error += value_magnitude * pole_uncertainty / (std::exp(1.0) * -p.real());
     y0 += value.real();
     const Cx slope = mul({value.real(), value.imag()}, pc), curvature = mul(slope, pc);
     r.storage_.modes_.push_back(Mode{p, value, {slope.re, slope.im}, {curvature.re, curvature.im}});
-    r.slope_terms_ += std::abs(r.storage_.modes_.back().slope);
+    r.slope_terms_ += magnitude(r.storage_.modes_.back().slope);
   }
   const double scale = std::abs(y_final);
   if (amplitude_sum > kMaxCancellation * scale || !(pole_error <= kMaxPoleError * scale)) {
@@ -313,8 +314,8 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
       options.modal_graded_amplitude > 0.0 ? std::log(options.modal_graded_amplitude / kInactiveAmplitude) : 0.0;
   for (int i = 0; i < count; ++i) {
     const double decay_rate = -storage_.modes_[i].pole.real();
-    const double amplitude = std::abs(storage_.modes_[i].value);
-    resolution_step[i] = options.resolution / std::abs(storage_.modes_[i].pole);
+    const double amplitude = magnitude(storage_.modes_[i].value);
+    resolution_step[i] = options.resolution / magnitude(storage_.modes_[i].pole);
     const double ratio = amplitude / (kInactiveAmplitude * scale);
     const double log_ratio = ratio > 1.0 ? std::log(ratio) : 0.0;  // a mode at or below 1: never alive
     active_until[i] = log_ratio / decay_rate;

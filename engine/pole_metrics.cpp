@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "complex_magnitude.hpp"
+
 namespace ctrlsweep {
 
 PoleMetrics pole_metrics(const std::vector<std::complex<double>>& poles) {
@@ -11,9 +13,9 @@ PoleMetrics pole_metrics(const std::vector<std::complex<double>>& poles) {
   m.max_real_part = -std::numeric_limits<double>::infinity();
   for (const auto& p : poles) {
     m.max_real_part = std::max(m.max_real_part, p.real());
-    const double magnitude = std::abs(p);
-    m.max_natural_frequency = std::max(m.max_natural_frequency, magnitude);
-    const double zeta = magnitude > 0.0 ? -p.real() / magnitude : 0.0;
+    const double natural_frequency = magnitude(p);
+    m.max_natural_frequency = std::max(m.max_natural_frequency, natural_frequency);
+    const double zeta = natural_frequency > 0.0 ? -p.real() / natural_frequency : 0.0;
     m.min_damping_ratio = std::min(m.min_damping_ratio, zeta);
   }
   m.stable = !poles.empty() && m.max_real_part < 0.0;
