@@ -59,8 +59,7 @@ void CellRow::set(std::string_view name, Cell value) {
   // Scenarios set their cells mostly in column order: search from after the last one set
   // (one comparison per call instead of half the row), wrapping around.
   const std::size_t n = columns_->size();
-  for (std::size_t step = 0; step < n; ++step) {
-    const std::size_t i = (next_ + step) % n;
+  for (std::size_t step = 0, i = next_ < n ? next_ : 0; step < n; ++step, i = i + 1 < n ? i + 1 : 0) {
     if ((*columns_)[i].name == name) {
       cells_[i] = std::move(value);
       next_ = i + 1;

@@ -66,13 +66,22 @@ void append_significant(std::string& out, double value, int digits) {
   if (!(scaled >= lowest && scaled < highest)) return exact();
   // One rounding of the product or quotient: a relative error of at most 2^-64, i.e. below
   // 10^P 2^-64 in units of the last digit. Within 2^-56 10^P of a tie, to_chars decides.
-  const long double whole = std::floor(scaled);
+  // floor from rint (frndint in the current round-to-nearest mode): std::floor on long
+  // double switches the x87 rounding mode around it (two fldcw, a pipeline stall each).
+  const long double nearest = std::rint(scaled);
+  const long double whole = nearest > scaled ? nearest - 1.0L : nearest;
   const long double fraction = scaled - whole;  // exact: scaled < 10^12 < 2^40
   const long double margin = highest * 0x1p-56L;
   if (std::abs(fraction - 0.5L) <= margin) return exact();
-  auto number = static_cast<std::uint64_t>(whole) + (fraction > 0.5L ? 1u : 0u);
-  if (number == static_cast<std::uint64_t>(highest)) {  // 9.99...95 rounds up to 10.0...
-    number = static_cast<std::uint64_t>(lowest);
+  // Integers below 10^12 < 2^53, converted through double (exact): the direct long double
+  // to integer conversion switches the x87 rounding mode (fldcw) around a fistp, which
+  // stalled this function to several times its cost.
+  const auto to_integer = [](long double integral) {
+    return static_cast<std::uint64_t>(static_cast<double>(integral));
+  };
+  auto number = to_integer(whole) + (fraction > 0.5L ? 1u : 0u);
+  if (number == to_integer(highest)) {  // 9.99...95 rounds up to 10.0...
+    number = to_integer(lowest);
     ++exponent;
   }
   char text[kMaxFastDigits];
