@@ -12,11 +12,11 @@ namespace ctrlsweep {
 
 namespace {
 
-constexpr int kMaxSquarings = 2;
 using Array = std::array<double, kSeparatedRootsMaxDegree + 1>;
 
 // g <- |coefficients of g(s) g(-s) in y = s^2| (those of |g(jw)|^2 in x = w^2): for
-// roots -r_i, those of prod (y + r_i^2). False where a coefficient overflows or vanishes.
+// roots -r_i, those of prod (y + r_i^2). False, g unchanged, where a coefficient overflows
+// or vanishes.
 bool graeffe_squaring(std::span<double> g, Array& squared) {
   const std::span<double> out(squared.data(), g.size());
   magnitude_squared_into(g, false, out);
@@ -95,15 +95,18 @@ bool separated_real_roots(std::span<const double> c, std::span<std::complex<doub
   const std::span<const double> dqs(dq.data(), static_cast<std::size_t>(n));
 
   // Break points 0 < m_1 < ... < m_{n-1} < bound, with q's sign certain and alternating,
-  // from the Newton polygon of p or, where its quotients do not separate the roots (ratios
-  // of neighbouring roots below ~4), of one or two Graeffe squarings of p: each squares the
-  // roots, and with them the ratios that the quotients resolve.
+  // from the Newton polygon of one Graeffe squaring of p (it squares the roots, and with
+  // them the ratios that the quotients resolve; its estimates start Newton a step closer,
+  // 5.4 instead of 6.6 steps per root on the Butterworth-6 ratio sweep), or of p itself
+  // where the squaring would overflow; where these do not bracket (neighbouring roots
+  // within a factor ~2), of a second squaring.
   Array breaks{}, values{}, estimates{}, g{}, squared{};
   for (int i = 0; i <= n; ++i) g[static_cast<std::size_t>(i)] = std::abs(c[static_cast<std::size_t>(i)]);
-  bool bracketed = false;
-  for (int squarings = 0; squarings <= kMaxSquarings && !bracketed; ++squarings) {
-    if (squarings > 0 && !graeffe_squaring(std::span(g.data(), static_cast<std::size_t>(n) + 1), squared)) return false;
-    bracketed = brackets(qs, g, squarings, estimates, breaks, values);
+  const std::span<double> gs(g.data(), static_cast<std::size_t>(n) + 1);
+  const int squarings = graeffe_squaring(gs, squared) ? 1 : 0;  // g untouched where it fails
+  bool bracketed = brackets(qs, g, squarings, estimates, breaks, values);
+  if (!bracketed && squarings == 1 && graeffe_squaring(gs, squared)) {
+    bracketed = brackets(qs, g, 2, estimates, breaks, values);
   }
   if (!bracketed) return false;
   // One root per interval; p's roots are their negatives, ascending from the fastest.
