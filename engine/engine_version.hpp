@@ -25,13 +25,14 @@
 //    and undershoots by up to ~0.02 percentage points where one was (toward the dense
 //    reference).
 // 7: real, negative roots that the coefficients separate (proven by sign changes at
-//    break points from the Newton polygon, after up to two Graeffe squarings) are solved
-//    by bracketed Newton instead of the QR iteration (separated_real_roots.hpp; closer
-//    to the exact roots than the QR in 98 % of 366,000 tested roots); the bracketed
-//    Newton returns once its step falls below rounding instead of bisecting from the far
-//    end, and a bracket from 0 starts at the estimate |c_0 / c_1| of the smallest root
-//    (4.6 instead of 12 steps per bandwidth on the Butterworth-6 ratio sweep). Metrics differ from version 6 by at most ~1e-10 (relative, or percentage
-//    points) over 49,030 systems; bandwidths by ~3e-15, resonant peaks by ~4e-14 dB.
+//    break points from the Newton polygon of one or two Graeffe squarings) are solved by
+//    bracketed Newton instead of the QR iteration (separated_real_roots.hpp; closer to
+//    the exact roots than the QR for 98 % of 372,811 tested roots); the bracketed Newton
+//    returns once its step falls below rounding instead of bisecting from the far end,
+//    and a bracket from 0 starts at the estimate |c_0 / c_1| of the smallest root (4.6
+//    instead of 12 steps per bandwidth on the Butterworth-6 ratio sweep). Metrics differ
+//    from version 6 by at most ~1e-10 (relative, or percentage points) over 49,030
+//    systems; bandwidths by ~3e-15, resonant peaks by ~4e-14 dB.
 
 #include <string_view>
 

@@ -44,8 +44,8 @@ struct FrequencyMetricsOptions {
 Polynomial magnitude_squared(const Polynomial& p);
 // The same on coefficients lowest power first, into `x` (as many coefficients as `c`);
 // with `bound`, each coefficient's sum taken over the terms' absolute values (the scale of
-// its rounding). For roots -r_i of p the coefficients' magnitudes are those of
-// prod (x + r_i^2): one Graeffe root squaring.
+// its rounding). For real roots -r_i of p they are, up to the factor c_n^2, the
+// coefficients of prod (x + r_i^2): one Graeffe root squaring.
 void magnitude_squared_into(std::span<const double> c, bool bound, std::span<double> x);
 
 // Requires a stable, proper tf with nonzero DC gain for bandwidth and peak (NaN otherwise).

@@ -95,7 +95,8 @@ double solve_monotone(std::span<const double> c, std::span<const double> dc, dou
     // A Newton step below x's rounding: converged. (x is an end of the bracket by now, and
     // x - step, rounding to x or a neighbour, would fail the bracket test below and send a
     // converged iterate into bisection from the far end.)
-    if (std::abs(step) <= 2.0 * kEps * std::abs(x)) return std::clamp(x - step, a, b);
+    // (A derivative that overflowed makes the step 0 without x being a root.)
+    if (std::isfinite(df) && std::abs(step) <= 2.0 * kEps * std::abs(x)) return std::clamp(x - step, a, b);
     double next = x - step;
     if (!(next > a && next < b) || std::abs(next - x) > 0.5 * step_before_last) next = midpoint(a, b);
     if (std::abs(next - x) <= 2.0 * kEps * std::abs(next)) return next;

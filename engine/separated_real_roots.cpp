@@ -77,7 +77,8 @@ bool separated_real_roots(std::span<const double> c, std::span<std::complex<doub
   const bool positive = c[0] > 0.0;
   for (int i = 0; i <= n; ++i) {
     const double ci = c[static_cast<std::size_t>(i)];
-    if (!std::isfinite(ci) || ci == 0.0 || (ci > 0.0) != positive) return false;
+    // Normal only: Horner's rounding bound below does not cover underflow to subnormals.
+    if (!std::isnormal(ci) || (ci > 0.0) != positive) return false;
     q[static_cast<std::size_t>(i)] = i % 2 == 0 ? ci : -ci;
   }
   // Newton's inequalities hold for every polynomial with real roots:

@@ -103,5 +103,20 @@ TEST(RealRoots, BoundEnclosesEveryRoot) {
   }
 }
 
+TEST(RealRoots, RootInBracketFromAStartInsideOrOutside) {
+  // (x - 0.3)(x - 2)(x - 7): the root 2 in [1, 4], from a start inside the bracket, at the
+  // root itself, and outside it (then from the bracket's midpoint).
+  const Polynomial p = Polynomial::from_roots({0.3, 2.0, 7.0});
+  const std::vector<double> c = p.coefficients();
+  const std::vector<double> dc = p.derivative().coefficients();
+  for (const double start : {2.5, 1.1, 2.0, 9.0, -1.0}) {
+    const double root = root_in_bracket(c, dc, 1.0, 4.0, p(1.0), start);
+    EXPECT_NEAR(root, 2.0, 4.0 * std::numeric_limits<double>::epsilon() * 2.0) << "start " << start;
+  }
+  // From 0: Newton starts at |c0 / c1| (the smallest root's estimate), here inside.
+  const double smallest = root_in_bracket(c, dc, 0.0, 1.0, p(0.0), std::numeric_limits<double>::quiet_NaN());
+  EXPECT_NEAR(smallest, 0.3, 4.0 * std::numeric_limits<double>::epsilon() * 0.3);
+}
+
 }  // namespace
 }  // namespace ctrlsweep

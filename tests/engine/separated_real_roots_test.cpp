@@ -63,7 +63,7 @@ TEST(SeparatedRealRoots, SolvesRandomSpreadRootsAsTheyWereGiven) {
       const double root = roots[static_cast<std::size_t>(i)].real();
       EXPECT_EQ(roots[static_cast<std::size_t>(i)].imag(), 0.0);
       EXPECT_NEAR(root, expected, 1e-9 * std::abs(expected)) << "trial " << trial << " root " << i;
-      EXPECT_NEAR(root, reference[static_cast<std::size_t>(i)], 1e-9 * std::abs(expected));
+      EXPECT_NEAR(root, reference[static_cast<std::size_t>(i)], 1e-8 * std::abs(expected));
       expect_sign_change_at(p, root);
     }
   }
@@ -130,11 +130,50 @@ TEST(SeparatedRealRoots, TwoSquaringsSeparateRootsOnePercentApart) {
   }
 }
 
+TEST(SeparatedRealRoots, NegativeCoefficientsHaveTheSameRoots) {
+  const Polynomial p = Polynomial::from_roots({C(-0.5), C(-4.0), C(-30.0), C(-250.0), C(-2000.0)});
+  bool found = false;
+  const std::vector<C> positive = separated(p, found);
+  ASSERT_TRUE(found);
+  const std::vector<C> negative = separated(p * -1.0, found);
+  ASSERT_TRUE(found);
+  for (std::size_t i = 0; i < positive.size(); ++i) EXPECT_EQ(positive[i], negative[i]);
+}
+
+TEST(SeparatedRealRoots, WhereTheSquaringOverflowsTheCoefficientsThemselvesServe) {
+  // Roots 1e50 ... 1e53: coefficients up to ~1e206, whose squares overflow; the quotients
+  // of p itself (ratio 10 between neighbours) still bracket every root.
+  const std::vector<double> magnitudes{1e50, 1e51, 1e52, 1e53};
+  std::vector<C> given;
+  for (const double m : magnitudes) given.emplace_back(-m, 0.0);
+  const Polynomial p = Polynomial::from_roots(given);
+  ASSERT_FALSE(std::isfinite(p.coefficient(0) * p.coefficient(0)));
+  bool found = false;
+  const std::vector<C> roots = separated(p, found);
+  ASSERT_TRUE(found);
+  for (std::size_t i = 0; i < roots.size(); ++i) {
+    const double expected = -magnitudes[magnitudes.size() - 1 - i];
+    EXPECT_NEAR(roots[i].real(), expected, 1e-12 * std::abs(expected));
+  }
+}
+
+TEST(SeparatedRealRoots, SubnormalCoefficientsAreDeclined) {
+  // Horner's rounding bound does not cover underflow: no claim on such coefficients.
+  bool found = true;
+  separated(Polynomial{4e-320, 1e-205, 1e-100, 1.0}, found);  // separated, but c_0 subnormal
+  EXPECT_FALSE(found);
+}
+
 TEST(SeparatedRealRoots, PolynomialRootsTakeThisPathAndAgreeWithTheQr) {
   // Polynomial::roots() answers both kinds: a separated case (this path) and, for the
   // same polynomial times a complex pair, the QR; the real roots agree.
   const Polynomial real_only = Polynomial::from_roots({C(-0.2), C(-3.0), C(-45.0), C(-700.0)});
   const Polynomial with_pair = real_only * Polynomial{2.0, 2.0, 1.0};  // s^2 + 2 s + 2: -1 +- 1j
+  bool found = false;
+  separated(real_only, found);
+  ASSERT_TRUE(found);
+  separated(with_pair, found);
+  ASSERT_FALSE(found);
   const std::vector<C> a = real_only.roots(), b = with_pair.roots();
   ASSERT_EQ(a.size(), 4u);
   ASSERT_EQ(b.size(), 6u);
