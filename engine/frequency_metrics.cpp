@@ -55,7 +55,7 @@ void derivative_into(std::span<const double> c, std::span<double> out) {
     out[0] = 0.0;
     return;
   }
-  for (std::size_t i = 1; i < c.size(); ++i) out[i - 1] = c[i] * static_cast<double>(i);
+  derivative_lowest_first(c, out);
 }
 
 // a b - c d, each product and the difference summed in Polynomial's own order.

@@ -15,8 +15,8 @@
 // zero inside a dead zone scaled by the rounding of the cancelled coefficients, so an
 // exactly maximally flat response stays monotone.
 
-#include <span>
 #include <complex>
+#include <span>
 #include <vector>
 
 #include "transfer_function.hpp"

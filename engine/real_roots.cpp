@@ -45,6 +45,8 @@ double fujiwara_bound(std::span<const double> coefficients, int n, bool reversed
                           : std::ldexp(2.0, exponent) + std::numeric_limits<double>::min();
 }
 
+}  // namespace
+
 // The root of c in [a, b], where c(a) and c(b) have opposite signs and the bracket holds
 // exactly one root (c is monotone there, or the caller has proven it otherwise).
 // Newton inside the bracket, with a bisection step (in log scale across decades) whenever
@@ -52,8 +54,8 @@ double fujiwara_bound(std::span<const double> coefficients, int n, bool reversed
 // from the root of a high-degree polynomial Newton shrinks x only by a factor ~ 1 - 1/n
 // per step, and without the rule it ran out of iterations decades away from the root.
 // `start`, where inside (a, b), replaces the first midpoint (a caller's estimate of the root).
-double solve_monotone(std::span<const double> c, std::span<const double> dc, double a, double b, double fa,
-                      double start = std::numeric_limits<double>::quiet_NaN()) {
+double root_in_bracket(std::span<const double> c, std::span<const double> dc, double a, double b, double fa,
+                       double start) {
   const bool started = start > a && start < b;
   constexpr double kEps = std::numeric_limits<double>::epsilon();
   const auto midpoint = [](double lo, double hi) {
@@ -107,13 +109,6 @@ double solve_monotone(std::span<const double> c, std::span<const double> dc, dou
   return x;
 }
 
-}  // namespace
-
-double root_in_bracket(std::span<const double> c, std::span<const double> dc, double a, double b, double fa,
-                       double start) {
-  return solve_monotone(c, dc, a, b, fa, start);
-}
-
 int trimmed_degree(std::span<const double> c) {
   int d = static_cast<int>(c.size()) - 1;
   while (d > 0 && c[static_cast<std::size_t>(d)] == 0.0) --d;
@@ -145,7 +140,7 @@ std::size_t real_roots_in(std::span<const double> coefficients, double lo, doubl
   for (int i = 0; i <= degree; ++i) scratch[static_cast<std::size_t>(i)] = coefficients[static_cast<std::size_t>(i)];
   for (int j = 1; j <= last; ++j) {
     const std::span<double> c = level_of(j - 1), d = level_of(j);
-    for (std::size_t i = 1; i < c.size(); ++i) d[i - 1] = c[i] * static_cast<double>(i);
+    derivative_lowest_first(c, d);
   }
   // The roots of the current level, ascending, at the front of roots_out; the breaks of
   // the next level (lo, those roots, hi) after the chain.
@@ -170,7 +165,7 @@ std::size_t real_roots_in(std::span<const double> coefficients, double lo, doubl
       if (i > 0 && f_left == 0.0) {
         if (count == 0 || roots_out[count - 1] != a) roots_out[count++] = a;
       } else if (f_right != 0.0 && (f_left < 0.0) != (f_right < 0.0) && f_left != 0.0) {
-        roots_out[count++] = solve_monotone(c, dc, a, b, f_left);
+        roots_out[count++] = root_in_bracket(c, dc, a, b, f_left, std::numeric_limits<double>::quiet_NaN());
       }
       f_left = f_right;
     }

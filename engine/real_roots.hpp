@@ -50,6 +50,12 @@ double root_magnitude_bound(std::span<const double> coefficients);
 // Polynomial::degree()); 0 for a constant or the zero polynomial.
 int trimmed_degree(std::span<const double> coefficients);
 
+// p' into `out` (at least coefficients.size() - 1 doubles; coefficients.size() >= 2), lowest
+// power first, as Polynomial::derivative.
+inline void derivative_lowest_first(std::span<const double> coefficients, std::span<double> out) {
+  for (std::size_t i = 1; i < coefficients.size(); ++i) out[i - 1] = coefficients[i] * static_cast<double>(i);
+}
+
 // p(x) by Horner's rule from the highest stored coefficient (as Polynomial::operator()).
 inline double evaluate_lowest_first(std::span<const double> coefficients, double x) {
   double value = 0.0;

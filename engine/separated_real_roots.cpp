@@ -91,8 +91,8 @@ bool separated_real_roots(std::span<const double> c, std::span<std::complex<doub
       return false;
     }
   }
-  for (int i = 1; i <= n; ++i) dq[static_cast<std::size_t>(i - 1)] = q[static_cast<std::size_t>(i)] * i;
   const std::span<const double> qs(q.data(), static_cast<std::size_t>(n) + 1);
+  derivative_lowest_first(qs, dq);
   const std::span<const double> dqs(dq.data(), static_cast<std::size_t>(n));
 
   // Break points 0 < m_1 < ... < m_{n-1} < bound, with q's sign certain and alternating,
