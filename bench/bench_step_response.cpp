@@ -3,21 +3,21 @@
 // BM_StepResponseAndMetrics analyses a stable all-pole a0/P(s) end to end: roots of P, realisation,
 // matrix-exponential ladder, sampled response with horizon extension, and the metric
 // events solved exactly between samples. The sampling density is the engine's default,
-// the one the accuracy tests (tests/engine/step_metrics_test.cpp) validate against the
+// the one the accuracy tests (tests/engine/transient/step_metrics_test.cpp) validate against the
 // metric tolerances (0.01 percentage points of overshoot, 0.1 % in time).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Eigenvalues>
 
-#include "engine/balancing.hpp"
-#include "engine/cdm.hpp"
-#include "engine/cra.hpp"
-#include "engine/frequency_metrics.hpp"
-#include "engine/scenario.hpp"
-#include "engine/step_metrics.hpp"
-#include "engine/k_scaling.hpp"
-#include "engine/transient_analysis.hpp"
-#include "engine/transient_scenario.hpp"
+#include "engine/catalog/scenario_catalog.hpp"
+#include "engine/catalog/transient_scenario.hpp"
+#include "engine/design/cdm.hpp"
+#include "engine/design/cra.hpp"
+#include "engine/design/k_scaling.hpp"
+#include "engine/numerics/balancing.hpp"
+#include "engine/transient/frequency_metrics.hpp"
+#include "engine/transient/step_metrics.hpp"
+#include "engine/transient/transient_analysis.hpp"
 
 namespace ctrlsweep {
 namespace {

@@ -14,7 +14,7 @@
 #include <sqlite3.h>
 
 #include "bench/sample_points.hpp"
-#include "engine/scenario.hpp"
+#include "engine/catalog/scenario_catalog.hpp"
 #include "storage/result_writer.hpp"
 #include "storage/schema.hpp"
 #include "storage/sweep_store.hpp"

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/scenario.hpp"
+#include "engine/catalog/scenario_catalog.hpp"
 #include "storage/result_writer.hpp"
 
 namespace ctrlsweep {

@@ -1,28 +1,35 @@
 # ctrlsweep_engine: models, numerics, simulation and metrics. Pure: no I/O, no global
 # state; depends only on Eigen (and, from the disturbance issue on, SUNDIALS). fmt is
 # used for exception messages only.
-add_library(ctrlsweep_engine
-  polynomial.cpp
-  hessenberg_eigenvalues.cpp
-  transfer_function.cpp
-  state_space.cpp
-  characteristic_ratios.cpp
-  cdm.cpp
-  cra.cpp
-  k_scaling.cpp
-  pole_placement.cpp
-  step_response.cpp
-  step_response_signal.cpp
-  modal_step_response.cpp
-  real_roots.cpp
-  separated_real_roots.cpp
-  signal_track.cpp
-  step_metrics.cpp
-  frequency_metrics.cpp
-  significant_digits.cpp
-  pole_metrics.cpp
-  pendubot.cpp
-  transient_analysis.cpp
+add_library(ctrlsweep_engine)
+# One folder per room, lowest first; engine/README.md says what each holds and which rooms
+# it may include (checked by cmake/ctrlsweep_include_rules.cmake).
+target_sources(ctrlsweep_engine PRIVATE
+  common/closest_name.cpp
+  numerics/polynomial.cpp
+  numerics/hessenberg_eigenvalues.cpp
+  numerics/real_roots.cpp
+  numerics/separated_real_roots.cpp
+  numerics/magnitude_squared.cpp
+  numerics/significant_digits.cpp
+  models/transfer_function.cpp
+  models/state_space.cpp
+  design/characteristic_ratios.cpp
+  design/cdm.cpp
+  design/cra.cpp
+  design/k_scaling.cpp
+  design/pole_placement.cpp
+  transient/step_response.cpp
+  transient/step_response_signal.cpp
+  transient/modal_step_response.cpp
+  transient/signal_track.cpp
+  transient/step_metrics.cpp
+  transient/frequency_metrics.cpp
+  transient/pole_metrics.cpp
+  transient/transient_analysis.cpp
+  scenario/parameter_schema.cpp
+  scenario/number_list.cpp
+  scenario/scenario.cpp
   disturbance/disturbance_profile.cpp
   disturbance/feedback_loop.cpp
   disturbance/didf_design.cpp
@@ -33,16 +40,14 @@ add_library(ctrlsweep_engine
   disturbance/exact_linear_run.cpp
   disturbance/scenarios.cpp
   disturbance/oscillation_estimate.cpp
-  closest_name.cpp
-  parameter_schema.cpp
-  scenario.cpp
-  transient_scenario.cpp
-  pendubot_scenario.cpp
-  disturbance/sweep_scenarios.cpp
-  number_list.cpp
+  pendubot/pendubot.cpp
+  catalog/transient_scenario.cpp
+  catalog/pendubot_scenario.cpp
+  catalog/disturbance_scenarios.cpp
+  catalog/scenario_catalog.cpp
 )
-# Installed, the headers sit in include/ctrlsweep/engine: both `#include <ctrlsweep/engine/x.hpp>`
-# and the headers' own "engine/x.hpp" resolve.
+# Installed, the headers sit in include/ctrlsweep/engine/<room>: both
+# `#include <ctrlsweep/engine/<room>/x.hpp>` and the headers' own "engine/<room>/x.hpp" resolve.
 target_include_directories(ctrlsweep_engine PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ctrlsweep>)
 target_link_libraries(ctrlsweep_engine PUBLIC Eigen3::Eigen
@@ -58,4 +63,4 @@ ctrlsweep_set_warnings(ctrlsweep_engine)
 set_target_properties(ctrlsweep_engine PROPERTIES EXPORT_NAME engine)
 install(TARGETS ctrlsweep_engine EXPORT ctrlsweepTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ctrlsweep/engine
-        FILES_MATCHING PATTERN "*.hpp")
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "README.md")

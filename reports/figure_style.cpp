@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "engine/scenario.hpp"
+#include "engine/catalog/scenario_catalog.hpp"
 
 namespace ctrlsweep::reports {
 namespace {

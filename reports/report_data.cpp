@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "engine/input_error.hpp"
+#include "engine/common/input_error.hpp"
 #include "storage/schema.hpp"
 #include "storage/sweep_name.hpp"
 #include "storage/sweep_store.hpp"

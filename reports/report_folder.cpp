@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "engine/input_error.hpp"
+#include "engine/common/input_error.hpp"
 #include "reports/output_file.hpp"
 
 namespace ctrlsweep::reports {

@@ -10,15 +10,15 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "engine/input_error.hpp"
+#include "engine/common/input_error.hpp"
 #include "reports/csv_field.hpp"
 #include "reports/design_figures.hpp"
 #include "reports/findings.hpp"
 #include "reports/gnuplot_figure.hpp"
 #include "reports/output_file.hpp"
 #include "reports/paper_references.hpp"
-#include "reports/report_folder.hpp"
 #include "reports/report_data.hpp"
+#include "reports/report_folder.hpp"
 #include "reports/series_filter.hpp"
 #include "reports/sweep_figures.hpp"
 #include "reports/text_encoding.hpp"

@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "engine/input_error.hpp"
+#include "engine/common/input_error.hpp"
 
 namespace ctrlsweep::reports {
 namespace {

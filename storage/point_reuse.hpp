@@ -23,7 +23,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "engine/scenario.hpp"
+#include "engine/scenario/scenario.hpp"
 #include "storage/database.hpp"
 
 namespace ctrlsweep::storage {

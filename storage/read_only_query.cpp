@@ -11,7 +11,7 @@
 
 #include <fmt/format.h>
 
-#include "engine/input_error.hpp"
+#include "engine/common/input_error.hpp"
 
 namespace ctrlsweep::storage {
 namespace {

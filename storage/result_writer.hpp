@@ -22,7 +22,7 @@
 #include <thread>
 #include <vector>
 
-#include "engine/scenario.hpp"
+#include "engine/scenario/scenario.hpp"
 #include "storage/database.hpp"
 
 namespace ctrlsweep::storage {

@@ -10,7 +10,8 @@
 
 #include <fmt/format.h>
 
-#include "engine/input_error.hpp"
+#include "engine/catalog/scenario_catalog.hpp"
+#include "engine/common/input_error.hpp"
 
 namespace ctrlsweep::storage {
 namespace {

@@ -33,7 +33,7 @@
 #include <string_view>
 #include <vector>
 
-#include "engine/scenario.hpp"
+#include "engine/scenario/scenario.hpp"
 #include "storage/database.hpp"
 
 namespace ctrlsweep::storage {

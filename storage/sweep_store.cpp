@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "engine/input_error.hpp"
+#include "engine/common/input_error.hpp"
 #include "storage/schema.hpp"
 
 namespace ctrlsweep::storage {

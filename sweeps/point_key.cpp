@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "engine/engine_version.hpp"
+#include "engine/scenario/engine_version.hpp"
 
 namespace ctrlsweep {
 namespace {

@@ -11,7 +11,7 @@
 #include <string>
 #include <string_view>
 
-#include "engine/parameter_schema.hpp"
+#include "engine/scenario/parameter_schema.hpp"
 
 namespace ctrlsweep {
 

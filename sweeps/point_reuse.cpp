@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "engine/engine_version.hpp"
+#include "engine/scenario/engine_version.hpp"
 #include "storage/point_reuse.hpp"
 #include "storage/sweep_store.hpp"
 

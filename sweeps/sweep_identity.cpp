@@ -4,7 +4,7 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
-#include "engine/engine_version.hpp"
+#include "engine/scenario/engine_version.hpp"
 #include "sweeps/point_grid.hpp"
 #include "sweeps/point_key.hpp"
 

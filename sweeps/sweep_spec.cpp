@@ -12,7 +12,8 @@
 #include <fmt/ranges.h>
 #include "sweeps/toml.hpp"
 
-#include "engine/closest_name.hpp"
+#include "engine/catalog/scenario_catalog.hpp"
+#include "engine/common/closest_name.hpp"
 #include "storage/sweep_name.hpp"
 #include "sweeps/point_grid.hpp"
 

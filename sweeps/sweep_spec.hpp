@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/input_error.hpp"
-#include "engine/parameter_schema.hpp"
-#include "engine/scenario.hpp"
+#include "engine/common/input_error.hpp"
+#include "engine/scenario/parameter_schema.hpp"
+#include "engine/scenario/scenario.hpp"
 
 namespace ctrlsweep {
 

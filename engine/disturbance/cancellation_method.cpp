@@ -1,4 +1,4 @@
-#include "cancellation_method.hpp"
+#include "engine/disturbance/cancellation_method.hpp"
 
 #include <array>
 #include <initializer_list>
@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "../input_error.hpp"
+#include "engine/common/input_error.hpp"
 
 namespace ctrlsweep::disturbance {
 

@@ -47,7 +47,7 @@
 #include <limits>
 #include <string_view>
 
-#include "didf_design.hpp"
+#include "engine/disturbance/didf_design.hpp"
 
 namespace ctrlsweep::disturbance {
 

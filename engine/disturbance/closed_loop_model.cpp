@@ -1,4 +1,4 @@
-#include "closed_loop_model.hpp"
+#include "engine/disturbance/closed_loop_model.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 
 #include <fmt/format.h>
 
-#include "../input_error.hpp"
-#include "../state_space.hpp"
+#include "engine/common/input_error.hpp"
+#include "engine/models/state_space.hpp"
 
 namespace ctrlsweep::disturbance {
 namespace {

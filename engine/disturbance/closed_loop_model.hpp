@@ -17,9 +17,9 @@
 
 #include <Eigen/Core>
 
-#include "cancellation_method.hpp"
-#include "disturbance_profile.hpp"
-#include "feedback_loop.hpp"
+#include "engine/disturbance/cancellation_method.hpp"
+#include "engine/disturbance/disturbance_profile.hpp"
+#include "engine/disturbance/feedback_loop.hpp"
 
 namespace ctrlsweep::disturbance {
 

@@ -1,11 +1,11 @@
-#include "didf_design.hpp"
+#include "engine/disturbance/didf_design.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
 
-#include "../input_error.hpp"
+#include "engine/common/input_error.hpp"
 
 namespace ctrlsweep::disturbance {
 namespace {

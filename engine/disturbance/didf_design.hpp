@@ -16,7 +16,7 @@
 #include <string_view>
 #include <vector>
 
-#include "feedback_loop.hpp"
+#include "engine/disturbance/feedback_loop.hpp"
 
 namespace ctrlsweep::disturbance {
 

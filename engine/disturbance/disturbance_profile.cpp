@@ -1,10 +1,10 @@
-#include "disturbance_profile.hpp"
+#include "engine/disturbance/disturbance_profile.hpp"
 
 #include <cmath>
 
 #include <fmt/format.h>
 
-#include "../input_error.hpp"
+#include "engine/common/input_error.hpp"
 
 namespace ctrlsweep::disturbance {
 

@@ -1,4 +1,4 @@
-#include "dormand_prince.hpp"
+#include "engine/disturbance/dormand_prince.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -15,7 +15,7 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "run_recorder.hpp"
+#include "engine/disturbance/run_recorder.hpp"
 
 namespace ctrlsweep::disturbance::detail {
 namespace {

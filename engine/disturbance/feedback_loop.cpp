@@ -1,10 +1,10 @@
-#include "feedback_loop.hpp"
+#include "engine/disturbance/feedback_loop.hpp"
 
 #include <cmath>
 
 #include <fmt/format.h>
 
-#include "../input_error.hpp"
+#include "engine/common/input_error.hpp"
 
 namespace ctrlsweep::disturbance {
 namespace {

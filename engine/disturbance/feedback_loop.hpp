@@ -10,8 +10,8 @@
 #include <complex>
 #include <vector>
 
-#include "../state_space.hpp"
-#include "../transfer_function.hpp"
+#include "engine/models/state_space.hpp"
+#include "engine/models/transfer_function.hpp"
 
 namespace ctrlsweep::disturbance {
 

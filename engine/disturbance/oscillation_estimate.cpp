@@ -1,11 +1,11 @@
-#include "oscillation_estimate.hpp"
+#include "engine/disturbance/oscillation_estimate.hpp"
 
 #include <cmath>
 #include <numbers>
 
 #include <fmt/format.h>
 
-#include "../input_error.hpp"
+#include "engine/common/input_error.hpp"
 
 namespace ctrlsweep::disturbance {
 

@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "simulation.hpp"
+#include "engine/disturbance/simulation.hpp"
 
 namespace ctrlsweep::disturbance::detail {
 

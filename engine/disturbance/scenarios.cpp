@@ -1,11 +1,11 @@
-#include "scenarios.hpp"
+#include "engine/disturbance/scenarios.hpp"
 
 #include <cmath>
 #include <numbers>
 
 #include <fmt/format.h>
 
-#include "../input_error.hpp"
+#include "engine/common/input_error.hpp"
 
 namespace ctrlsweep::disturbance {
 namespace {

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "../parameter_schema.hpp"
-#include "closed_loop_model.hpp"
-#include "simulation.hpp"
+#include "engine/disturbance/closed_loop_model.hpp"
+#include "engine/disturbance/simulation.hpp"
+#include "engine/scenario/parameter_schema.hpp"
 
 namespace ctrlsweep::disturbance {
 

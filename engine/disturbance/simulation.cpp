@@ -1,4 +1,4 @@
-#include "simulation.hpp"
+#include "engine/disturbance/simulation.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -14,9 +14,9 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-#include "../input_error.hpp"
-#include "dormand_prince.hpp"
-#include "run_recorder.hpp"
+#include "engine/common/input_error.hpp"
+#include "engine/disturbance/dormand_prince.hpp"
+#include "engine/disturbance/run_recorder.hpp"
 
 namespace ctrlsweep::disturbance {
 namespace {

@@ -25,7 +25,7 @@
 #include <string_view>
 #include <vector>
 
-#include "closed_loop_model.hpp"
+#include "engine/disturbance/closed_loop_model.hpp"
 
 namespace ctrlsweep::disturbance {
 

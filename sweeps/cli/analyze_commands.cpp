@@ -3,11 +3,11 @@
 #include <ostream>
 #include <string>
 
-#include "engine/input_error.hpp"
-#include "engine/transient_analysis.hpp"
+#include "engine/common/input_error.hpp"
+#include "engine/scenario/number_list.hpp"
+#include "engine/transient/transient_analysis.hpp"
 #include "sweeps/cli/commands.hpp"
 #include "sweeps/cli/json_output.hpp"
-#include "engine/number_list.hpp"
 #include "sweeps/cli/transient_report.hpp"
 
 namespace ctrlsweep::cli {

@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "engine/scenario.hpp"
+#include "engine/catalog/scenario_catalog.hpp"
 #include "sweeps/cli/completion.hpp"
 
 namespace ctrlsweep::cli {

@@ -6,17 +6,17 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "engine/cdm.hpp"
-#include "engine/characteristic_ratios.hpp"
-#include "engine/cra.hpp"
-#include "engine/input_error.hpp"
-#include "engine/k_scaling.hpp"
-#include "engine/pendubot.hpp"
-#include "engine/transient_analysis.hpp"
+#include "engine/common/input_error.hpp"
+#include "engine/design/cdm.hpp"
+#include "engine/design/characteristic_ratios.hpp"
+#include "engine/design/cra.hpp"
+#include "engine/design/k_scaling.hpp"
+#include "engine/pendubot/pendubot.hpp"
+#include "engine/scenario/number_list.hpp"
+#include "engine/transient/transient_analysis.hpp"
 #include "sweeps/cli/commands.hpp"
 #include "sweeps/cli/json_output.hpp"
 #include "sweeps/cli/number_validators.hpp"
-#include "engine/number_list.hpp"
 #include "sweeps/cli/text_table.hpp"
 #include "sweeps/cli/transient_report.hpp"
 

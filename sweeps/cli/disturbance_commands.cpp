@@ -6,10 +6,10 @@
 
 #include <fmt/format.h>
 
+#include "engine/catalog/scenario_catalog.hpp"
+#include "engine/common/input_error.hpp"
 #include "engine/disturbance/oscillation_estimate.hpp"
 #include "engine/disturbance/scenarios.hpp"
-#include "engine/scenario.hpp"
-#include "engine/input_error.hpp"
 #include "sweeps/cli/commands.hpp"
 #include "sweeps/cli/exit_codes.hpp"
 #include "sweeps/cli/json_output.hpp"

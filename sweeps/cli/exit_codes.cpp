@@ -11,8 +11,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "engine/closest_name.hpp"
-#include "engine/input_error.hpp"
+#include "engine/common/closest_name.hpp"
+#include "engine/common/input_error.hpp"
 #include "sweeps/cli/commands.hpp"
 
 namespace ctrlsweep::cli {

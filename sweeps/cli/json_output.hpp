@@ -7,10 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/frequency_metrics.hpp"
-#include "engine/pole_metrics.hpp"
-#include "engine/polynomial.hpp"
-#include "engine/step_metrics.hpp"
+#include "engine/numerics/polynomial.hpp"
+#include "engine/transient/frequency_metrics.hpp"
+#include "engine/transient/pole_metrics.hpp"
+#include "engine/transient/step_metrics.hpp"
 
 namespace ctrlsweep::cli {
 

@@ -17,9 +17,9 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "engine/input_error.hpp"
+#include "engine/common/input_error.hpp"
+#include "engine/scenario/parameter_schema.hpp"
 #include "reports/csv_field.hpp"
-#include "engine/parameter_schema.hpp"
 #include "storage/merge.hpp"
 #include "storage/read_only_query.hpp"
 #include "storage/schema.hpp"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/transient_analysis.hpp"
+#include "engine/transient/transient_analysis.hpp"
 #include "sweeps/cli/json_output.hpp"
 
 namespace ctrlsweep::cli {

@@ -8,10 +8,10 @@
 
 #include <fmt/format.h>
 
-#include "engine/engine_version.hpp"
-#include "engine/input_error.hpp"
-#include "sweeps/sweep_identity.hpp"
+#include "engine/common/input_error.hpp"
+#include "engine/scenario/engine_version.hpp"
 #include "storage/thread_cpu_time.hpp"
+#include "sweeps/sweep_identity.hpp"
 
 namespace ctrlsweep::distributed {
 namespace {

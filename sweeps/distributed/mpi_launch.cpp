@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "engine/input_error.hpp"
+#include "engine/common/input_error.hpp"
 #include "sweeps/distributed/mpi_plugin.h"
 
 namespace ctrlsweep::distributed {

@@ -10,7 +10,7 @@
 
 #include <fmt/format.h>
 
-#include "engine/engine_version.hpp"
+#include "engine/scenario/engine_version.hpp"
 #include "sweeps/point_evaluation.hpp"
 #include "sweeps/run_owner.hpp"
 #include "sweeps/sweep_identity.hpp"

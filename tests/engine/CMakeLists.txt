@@ -1,28 +1,17 @@
-set(engine_tests
-  polynomial
-  hessenberg_eigenvalues
-  transfer_function
-  state_space
-  characteristic_ratios
-  cdm
-  cra
-  k_scaling
-  pole_placement
-  step_response
-  step_metrics
-  modal_step_response
-  real_roots
-  separated_real_roots
-  frequency_metrics
-  significant_digits
-  pendubot
-  pole_metrics
-  number_list
-  parameter_schema
-  scenario
-  closest_name
-)
-foreach(name IN LISTS engine_tests)
-  ctrlsweep_add_test(NAME ${name}_test SOURCES ${name}_test.cpp LIBS ctrlsweep_engine LABELS engine)
-endforeach()
+# One folder per engine room, as in engine/; each test is named after the file it tests.
+function(ctrlsweep_add_room_tests room)
+  foreach(name IN LISTS ARGN)
+    ctrlsweep_add_test(NAME ${name}_test SOURCES ${room}/${name}_test.cpp LIBS ctrlsweep_engine LABELS engine ${room})
+  endforeach()
+endfunction()
+
+ctrlsweep_add_room_tests(common closest_name)
+ctrlsweep_add_room_tests(numerics polynomial hessenberg_eigenvalues real_roots separated_real_roots magnitude_squared
+                         significant_digits)
+ctrlsweep_add_room_tests(models transfer_function state_space)
+ctrlsweep_add_room_tests(design characteristic_ratios cdm cra k_scaling pole_placement)
+ctrlsweep_add_room_tests(transient step_response step_metrics modal_step_response frequency_metrics pole_metrics)
+ctrlsweep_add_room_tests(scenario number_list parameter_schema)
+ctrlsweep_add_room_tests(pendubot pendubot)
+ctrlsweep_add_room_tests(catalog scenario_catalog)
 add_subdirectory(disturbance)

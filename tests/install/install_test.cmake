@@ -35,7 +35,8 @@ expect_file("${prefix}/${CMAKE_INSTALL_BINDIR}/ctrlsweep")
 expect_file("${prefix}/${CMAKE_INSTALL_DATADIR}/ctrlsweep/specs/demo_didf_frequency.toml")
 expect_file("${prefix}/${CMAKE_INSTALL_DATADIR}/doc/ctrlsweep/README.md")
 expect_file("${prefix}/${CMAKE_INSTALL_DATADIR}/doc/ctrlsweep/metrics.md")
-expect_file("${prefix}/${CMAKE_INSTALL_INCLUDEDIR}/ctrlsweep/engine/transient_analysis.hpp")
+expect_file("${prefix}/${CMAKE_INSTALL_INCLUDEDIR}/ctrlsweep/engine/transient/transient_analysis.hpp")
+expect_file("${prefix}/${CMAKE_INSTALL_INCLUDEDIR}/ctrlsweep/engine/README.md")  # the map of the rooms
 expect_file("${prefix}/${CMAKE_INSTALL_LIBDIR}/cmake/ctrlsweep/ctrlsweepConfig.cmake")
 expect_file("${prefix}/${CMAKE_INSTALL_DATADIR}/bash-completion/completions/ctrlsweep")
 file(READ "${prefix}/${CMAKE_INSTALL_DATADIR}/bash-completion/completions/ctrlsweep" completion)
@@ -73,7 +74,7 @@ if(NOT count EQUAL 1)
 endif()
 run_checked("dpkg-deb -c" dpkg-deb -c ${debs})
 foreach(path IN ITEMS "./usr/bin/ctrlsweep" "./usr/share/ctrlsweep/specs/demo_didf_frequency.toml"
-                      "./usr/share/doc/ctrlsweep/README.md" "./usr/include/ctrlsweep/engine/cra.hpp"
+                      "./usr/share/doc/ctrlsweep/README.md" "./usr/include/ctrlsweep/engine/design/cra.hpp"
                       "./usr/share/bash-completion/completions/ctrlsweep"
                       "cmake/ctrlsweep/ctrlsweepConfig.cmake")
   string(FIND "${last_output}" "${path}" at)

@@ -15,9 +15,9 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/common/input_error.hpp"
 #include "reports/findings.hpp"
 #include "reports/gnuplot_figure.hpp"
-#include "engine/input_error.hpp"
 #include "storage/schema.hpp"
 #include "sweeps/sweep_runner.hpp"
 

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/input_error.hpp"
+#include "engine/common/input_error.hpp"
 #include "storage/schema.hpp"
 #include "storage/sweep_store.hpp"
 #include "tests/storage/results_file.hpp"

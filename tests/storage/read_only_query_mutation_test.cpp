@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/input_error.hpp"
+#include "engine/common/input_error.hpp"
 #include "storage/read_only_query.hpp"
 #include "storage/schema.hpp"
 #include "storage/sweep_store.hpp"

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/input_error.hpp"
+#include "engine/common/input_error.hpp"
 #include "storage/schema.hpp"
 
 namespace ctrlsweep::storage {

@@ -12,7 +12,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "engine/input_error.hpp"
+#include "engine/common/input_error.hpp"
 
 namespace ctrlsweep::storage {
 namespace {

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/engine_version.hpp"
+#include "engine/scenario/engine_version.hpp"
 #include "storage/merge.hpp"
 #include "storage/point_reuse.hpp"
 #include "storage/schema.hpp"

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/common/input_error.hpp"
 #include "engine/disturbance/scenarios.hpp"
-#include "engine/input_error.hpp"
 
 namespace ctrlsweep::disturbance {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/input_error.hpp"
+#include "engine/common/input_error.hpp"
 
 namespace ctrlsweep::disturbance {
 namespace {

@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "engine/common/input_error.hpp"
 #include "engine/disturbance/scenarios.hpp"
-#include "engine/input_error.hpp"
 
 namespace ctrlsweep::disturbance {
 namespace {

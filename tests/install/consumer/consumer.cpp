@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <numbers>
 
-#include <ctrlsweep/engine/characteristic_ratios.hpp>
-#include <ctrlsweep/engine/cra.hpp>
-#include <ctrlsweep/engine/transient_analysis.hpp>
+#include <ctrlsweep/engine/design/characteristic_ratios.hpp>
+#include <ctrlsweep/engine/design/cra.hpp>
+#include <ctrlsweep/engine/transient/transient_analysis.hpp>
 
 int main() {
   using namespace ctrlsweep;

@@ -1,0 +1,40 @@
+#pragma once
+// Single-input state-feedback pole placement by Ackermann's formula, u = -K x:
+//   K = [0 ... 0 1] W_c^{-1} phi(A),  W_c = [B, AB, ..., A^{n-1} B],
+// where phi is the monic target characteristic polynomial. The result is verified by
+// the eigenvalues of A - B K.
+
+#include <complex>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/numerics/polynomial.hpp"
+
+namespace ctrlsweep {
+
+struct PolePlacementOptions {
+  // Reciprocal condition number of W_c below which the pair counts as uncontrollable.
+  double uncontrollable_rcond = 1e-12;
+};
+
+struct PolePlacementResult {
+  Eigen::RowVectorXd gain;                      // K (1 x n)
+  std::vector<std::complex<double>> poles;      // eigenvalues of A - B K, sorted
+  std::vector<std::complex<double>> target_roots;  // roots of the target polynomial, sorted
+  double max_relative_pole_error = 0.0;         // max_i |pole_i - target_i| / max(1, |target_i|)
+  double controllability_rcond = 0.0;
+};
+
+// Throws InputError when A is not square, B is not an n x 1 column, the target
+// polynomial's degree differs from n, or (A, B) is uncontrollable (naming the rcond).
+PolePlacementResult place_poles_ackermann(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                                          const Polynomial& target,
+                                          const PolePlacementOptions& options = {});
+
+// Pairs each computed pole with its nearest unmatched target and returns the largest
+// relative distance |p - t| / max(1, |t|) (used to verify placements).
+double max_relative_root_mismatch(const std::vector<std::complex<double>>& computed,
+                                  const std::vector<std::complex<double>>& target);
+
+}  // namespace ctrlsweep

@@ -1,0 +1,43 @@
+#pragma once
+// The engine's numerical version. It enters every sweep point's stable key, so results
+// computed by engines that may differ numerically are never mixed: bump it whenever a
+// change can alter any stored metric (a solver default, a metric definition, a design).
+// 2: transient step metrics by partial fractions on a mode-adaptive grid; exact
+//    frequency metrics; undershoot below 1e-9 of the final value counts as none.
+// 3: bandwidth at exactly -3 dB below the DC gain (MATLAB's definition), not at half
+//    power (-3.0103 dB).
+// 4: polynomial roots by the Francis QR iteration on the companion matrix's own
+//    Hessenberg form; the step response's mode sums in two partial sums; a sample slope
+//    at rounding level is no sign change for the extremum search. Metrics differ from
+//    version 3 at rounding level only.
+// 5: the modal grid's floor 16 samples per horizon instead of 128, and only the floor
+//    once a single real mode is alive; the QR's bulge columns rescaled only where their
+//    squares could underflow; complex quotients by Smith's method. Metrics differ from
+//    version 4 by at most ~2e-10 (relative, or percentage points).
+// 6: the frequency metrics' root finder bisects (in log scale, from a lower bound of the
+//    roots) where Newton does not halve its steps: high-order designs (CRA of order 16-20
+//    with alpha above ~3.3) had bandwidths wrong by up to three orders of magnitude; the
+//    search interval's bound rounded up to a power of two. Elsewhere the frequency
+//    metrics differ from version 5 at rounding level (bandwidth ~4e-15, peak < 6e-8 dB).
+//    The modal grid grades a real mode's step below 1e-4 |G(0)|, and every turning point
+//    whose Hermite estimate is within 2e-4 of the best is solved (not only the best):
+//    step metrics move by rounding where no event was mis-ranked, and some overshoots
+//    and undershoots by up to ~0.02 percentage points where one was (toward the dense
+//    reference).
+// 7: real, negative roots that the coefficients separate (proven by sign changes at
+//    break points from the Newton polygon of one or two Graeffe squarings) are solved by
+//    bracketed Newton instead of the QR iteration (numerics/separated_real_roots.hpp; closer to
+//    the exact roots than the QR for 98 % of 372,811 tested roots); the bracketed Newton
+//    returns once its step falls below rounding instead of bisecting from the far end,
+//    and a bracket from 0 starts at the estimate |c_0 / c_1| of the smallest root (4.6
+//    instead of 12 steps per bandwidth on the Butterworth-6 ratio sweep). Metrics differ
+//    from version 6 by at most ~1e-10 (relative, or percentage points) over 49,030
+//    systems; bandwidths by ~3e-15, resonant peaks by ~4e-14 dB.
+
+#include <string_view>
+
+namespace ctrlsweep {
+
+inline constexpr std::string_view kEngineVersion = "7";
+
+}  // namespace ctrlsweep

@@ -1,0 +1,122 @@
+#include "engine/numerics/real_roots.hpp"
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "engine/common/input_error.hpp"
+
+namespace ctrlsweep {
+namespace {
+
+TEST(RealRoots, FindsRootsSpreadOverDecades) {
+  const std::vector<double> expected{1e-4, 0.3, 2.0, 7e3};
+  std::vector<std::complex<double>> roots(expected.begin(), expected.end());
+  roots.emplace_back(-5.0, 0.0);
+  roots.emplace_back(0.5, 2.0);  // a complex pair: no real root
+  roots.emplace_back(0.5, -2.0);
+  const Polynomial p = Polynomial::from_roots(roots);
+  const std::vector<double> found = real_roots_in(p, 0.0, root_magnitude_bound(p));
+  ASSERT_EQ(found.size(), expected.size());
+  for (std::size_t i = 0; i < found.size(); ++i) EXPECT_NEAR(found[i], expected[i], 1e-12 * expected[i]);
+}
+
+TEST(RealRoots, HonoursTheOpenInterval) {
+  const Polynomial p = Polynomial::from_roots({1.0, 2.0, 3.0});
+  EXPECT_EQ(real_roots_in(p, 1.5, 2.5).size(), 1u);
+  EXPECT_TRUE(real_roots_in(p, 3.5, 10.0).empty());
+  EXPECT_TRUE(real_roots_in(Polynomial{4.0}, 0.0, 1.0).empty());
+  EXPECT_THROW(real_roots_in(Polynomial{0.0}, 0.0, 1.0), InputError);
+}
+
+TEST(RealRoots, DoubleRootWithoutSignChangeIsReportedOnlyWhenExact) {
+  // (x - 1)^2 (x - 4): the double root sits on a critical point where p is exactly 0.
+  const Polynomial p = Polynomial::from_roots({1.0, 1.0, 4.0});
+  const std::vector<double> found = real_roots_in(p, 0.0, 10.0);
+  ASSERT_EQ(found.size(), 2u);
+  EXPECT_NEAR(found[0], 1.0, 1e-12);
+  EXPECT_NEAR(found[1], 4.0, 1e-12);
+}
+
+TEST(RealRoots, RootFarBelowTheBoundOfAHighDegreePolynomial) {
+  // 1 - sum_{k=1}^{15} (1e6 x)^k / k! - x^16: monotone on x > 0, its root at
+  // y = 1e6 x with e^y = 2 (the truncation is ~1e-16 there), the root bound ~1e77.
+  // Newton from the far end shrinks x by ~1 - 1/16 per step; bisection has to take over.
+  std::vector<double> c(17);
+  c[0] = 1.0;
+  double term = 1.0;
+  for (int k = 1; k <= 15; ++k) {
+    term *= 1e6 / k;
+    c[k] = -term;
+  }
+  c[16] = -1.0;
+  const Polynomial p(c);
+  const double bound = root_magnitude_bound(p);
+  EXPECT_GT(bound, 1e70);
+  const std::vector<double> found = real_roots_in(p, 0.0, bound);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_NEAR(found[0], std::log(2.0) / 1e6, 1e-12 * std::log(2.0) / 1e6);
+}
+
+TEST(RealRoots, BoundKeepsATermWhoseQuotientUnderflows) {
+  // 1e10 x^2 - 1e-320: |a_0 / a_2| = 1e-330 underflows to 0 as a quotient, which dropped
+  // the only term and gave a bound of DBL_MIN; the root is at 1e-165.
+  const Polynomial p(std::vector<double>{-1e-320, 0.0, 1e10});
+  const double bound = root_magnitude_bound(p);
+  EXPECT_GT(bound, 1e-165);
+  const std::vector<double> found = real_roots_in(p, 0.0, bound);
+  ASSERT_EQ(found.size(), 1u);
+  EXPECT_NEAR(found[0], 1e-165, 1e-3 * 1e-165);  // a subnormal constant: 2 digits of it exact
+}
+
+TEST(RealRoots, BoundEnclosesEveryRoot) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<double> c(2 + trial % 9);
+    for (double& v : c) v = normal(rng) * std::pow(10.0, 3.0 * normal(rng));
+    const Polynomial p(c);
+    const double bound = root_magnitude_bound(p);
+    for (const auto& z : p.roots()) EXPECT_LT(std::abs(z), bound * (1 + 1e-9));
+    // Fujiwara's bound itself, by pow: the power-of-two form (from the coefficients' binary
+    // exponents) lies between it and eight times it.
+    const int n = p.degree();
+    double fujiwara = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double ratio = std::abs(c[i] / c[n]) / (i == 0 ? 2.0 : 1.0);
+      if (ratio > 0.0) fujiwara = std::max(fujiwara, 2.0 * std::pow(ratio, 1.0 / (n - i)));
+    }
+    EXPECT_GE(bound, fujiwara);
+    EXPECT_LE(bound, 8.0 * fujiwara * (1 + 1e-12) + std::numeric_limits<double>::min());
+    // Every real root found in (-bound, bound) is a root, and none is missed.
+    std::size_t real = 0;
+    for (const auto& z : p.roots()) real += std::abs(z.imag()) <= 1e-9 * std::abs(z);
+    const std::vector<double> found = real_roots_in(p, -bound, bound);
+    EXPECT_EQ(found.size(), real);
+    for (double x : found) {
+      double scale = 0.0;
+      for (std::size_t i = 0; i < c.size(); ++i) scale += std::abs(c[i]) * std::pow(std::abs(x), i);
+      EXPECT_LE(std::abs(p(x)), 1e-10 * scale);
+    }
+  }
+}
+
+TEST(RealRoots, RootInBracketFromAStartInsideOrOutside) {
+  // (x - 0.3)(x - 2)(x - 7): the root 2 in [1, 4], from a start inside the bracket, at the
+  // root itself, and outside it (then from the bracket's midpoint).
+  const Polynomial p = Polynomial::from_roots({0.3, 2.0, 7.0});
+  const std::vector<double> c = p.coefficients();
+  const std::vector<double> dc = p.derivative().coefficients();
+  for (const double start : {2.5, 1.1, 2.0, 9.0, -1.0}) {
+    const double root = root_in_bracket(c, dc, 1.0, 4.0, p(1.0), start);
+    EXPECT_NEAR(root, 2.0, 4.0 * std::numeric_limits<double>::epsilon() * 2.0) << "start " << start;
+  }
+  // From 0: Newton starts at |c0 / c1| (the smallest root's estimate), here inside.
+  const double smallest = root_in_bracket(c, dc, 0.0, 1.0, p(0.0), std::numeric_limits<double>::quiet_NaN());
+  EXPECT_NEAR(smallest, 0.3, 4.0 * std::numeric_limits<double>::epsilon() * 0.3);
+}
+
+}  // namespace
+}  // namespace ctrlsweep
