@@ -51,6 +51,10 @@ set(cases
   "engine_openmp|engine/numerics/parallel.cpp|#include <omp.h>\\n|engine/numerics/parallel.cpp:1: <omp.h>: the engine uses only"
   "outside_a_room|engine/loose.hpp|#pragma once\\n|engine/loose.hpp:0: an engine source outside a room"
   "unknown_room|engine/extras/x.hpp|#pragma once\\n|engine/extras/ is not a room of the engine"
+  "angle_project|storage/writer.cpp|#include <sweeps/runner.hpp>\\n|storage/writer.cpp:1: <sweeps/runner.hpp>: include project headers with quotes"
+  "bracket_in_comment|engine/numerics/roots.cpp|// a LBRACKET 2 without its end\\n#include <array>\\n#include \"engine/transient/step_response.hpp\"\\n|engine/numerics/roots.cpp:3: \"engine/transient/step_response.hpp\" runs the wrong way"
+  "macro_include|engine/numerics/roots.cpp|#include ROOTS_HEADER\\n|engine/numerics/roots.cpp:1: an include the check cannot read"
+  "c_header|engine/numerics/roots.h|#pragma once\\n#include \"storage/database.hpp\"\\n|engine/numerics/roots.h:2: \"storage/database.hpp\" runs the wrong way"
 )
 foreach(case IN LISTS cases)
   string(REPLACE "|" ";" fields "${case}")
@@ -59,6 +63,7 @@ foreach(case IN LISTS cases)
   list(GET fields 2 contents)
   list(GET fields 3 expected)
   string(REPLACE "\\n" "\n" contents "${contents}")
+  string(REPLACE "LBRACKET" "[" contents "${contents}")  # a literal bracket would join the list's items
   set(root "${SCRATCH}/${name}")
   write_good_tree("${root}")
   file(WRITE "${root}/${path}" "${contents}")
