@@ -114,7 +114,7 @@ void BM_TransientPoint(benchmark::State& state) {
   const TransientAnalysis a = analyze_transient(TransferFunction::all_pole(
       apply_k_scaling(transient_base_polynomial("butterworth6"), k, KScaling::kRatio)));
   state.counters["samples"] = a.samples;
-  state.counters["modal"] = a.modal;
+  state.counters["modal"] = a.path == StepPath::kModal;
 }
 
 void orders(benchmark::internal::Benchmark* b) {

@@ -10,6 +10,7 @@ target_sources(ctrlsweep_engine PRIVATE
   numerics/hessenberg_eigenvalues.cpp
   numerics/real_roots.cpp
   numerics/separated_real_roots.cpp
+  numerics/root_polishing.cpp
   numerics/magnitude_squared.cpp
   numerics/significant_digits.cpp
   models/transfer_function.cpp
@@ -22,6 +23,7 @@ target_sources(ctrlsweep_engine PRIVATE
   transient/step_response.cpp
   transient/step_response_signal.cpp
   transient/modal_step_response.cpp
+  transient/clustered_step_response.cpp
   transient/signal_track.cpp
   transient/step_metrics.cpp
   transient/frequency_metrics.cpp

@@ -49,7 +49,7 @@ ParameterSchema transient_schema() {
   return ParameterSchema({
       spec("design", Kind::kChoice, nan, "cra", 0, false, 0, "how P(s) is obtained (the methods axis)",
            {"cra", "cdm", "dominant", "scaled", "poly"}),
-      given_significant(spec("order", Kind::kInteger, 4, "", 2, false, 20, "degree n of P(s) (cra, cdm, dominant)")),
+      given_significant(spec("order", Kind::kInteger, 4, "", 2, false, kMaxDesignOrder, "degree n of P(s) (cra, cdm, dominant)")),
       spec("alpha", Kind::kReal, 2.45, "", 0, true, kInf, "CRA alpha_1"),
       spec("tau", Kind::kReal, 1.0, "", 0, true, kInf, "generalized time constant a_1/a_0 (cra, cdm)"),
       spec("gamma", Kind::kList, nan, "", 0, false, 0,
@@ -288,7 +288,9 @@ class TransientScenario final : public Scenario {
     row.set("monotone_magnitude", static_cast<long long>(a.frequency.monotone_magnitude));
     out.cells = row.take();
     if (options.keep_trace) {
-      const StepResponse response = simulate_step(tf);
+      StepResponseOptions trace_options;
+      trace_options.max_initial_samples = 4096;  // a trace needs samples, not events
+      const StepResponse response = simulate_step(tf, trace_options);
       const LinearSignal y = response.output_signal(0);
       out.trace.signals = {"y"};
       for (int k : downsample_indices(response.samples(), options.max_trace_samples)) {

@@ -24,6 +24,12 @@
 
 namespace ctrlsweep {
 
+// The largest order n a design (cra, cdm, dominant) accepts from a sweep spec or the
+// command line. CRA coefficients grow like alpha^(i (n - i) / 2) (order 70 spans ~1e240),
+// and beyond ~20 the designs' poles and responses are conditioned by more than double
+// precision resolves; the limit also bounds what one point can cost.
+inline constexpr int kMaxDesignOrder = 20;
+
 std::unique_ptr<Scenario> make_transient_scenario();
 
 // The named example polynomials of the CRA paper (ex1_4th, butterworth6, chebyshev7,

@@ -44,6 +44,10 @@ ParameterSpec choice(std::string name, std::vector<std::string> choices, std::st
   return s;
 }
 
+// The integrators' default relative tolerance, and the indirect method's (see build_scenario_run).
+constexpr double kDefaultRtol = 1e-6;
+constexpr double kIndirectRtol = 1e-7;
+
 // Far above any loop of these scenarios, low enough that nothing derived from them
 // overflows; what a run would cost (its samples) is checked per point.
 constexpr double kMaxFrequency = 1e6;  // rad/s
@@ -84,7 +88,7 @@ std::vector<ParameterSpec> common_parameters(double w, double amplitude, double 
       real("b", kDerived, "rad/s", 0.0, true, "PLL: loop filter pole", "= a (F = 1)"),
       bounded(real("horizon", horizon, "s", 0.0, true, "simulated time"), kMaxHorizon),
       bounded(real("window_fraction", 0.3, "", 0.0, true, "metrics window: last fraction of the horizon"), 1.0),
-      real("rtol", 1e-6, "", 0.0, true, "relative tolerance"),
+      real("rtol", kDerived, "", 0.0, true, "relative tolerance", "1e-6; 1e-7 for adaptive_indirect"),
       real("atol", 1e-9, "", 0.0, true, "absolute tolerance"),
       choice("integrator", {"auto", "exact", "adams", "bdf", "erk", "dopri5"},
              "auto: exact for LTI loops, else dopri5 (own Dormand-Prince 5(4)); adams, bdf = CVODE; "
@@ -185,7 +189,10 @@ ScenarioRun build_scenario_run(const DisturbanceScenario& scenario, const Parame
   SimulationOptions& o = run.options;
   o.horizon = v.number("horizon");
   o.window_fraction = v.number("window_fraction");
-  o.rtol = v.number("rtol");
+  // At 1e-6 the indirect method's attenuation was 0.021 dB off a tight reference
+  // (didf_ex1, w_d = 100 rad/s); 1e-7 brings it within 0.01 dB for 1.2x its time
+  // (docs/methods.md, "Accuracy of each method").
+  o.rtol = v.given("rtol") ? v.number("rtol") : s.method == Method::kAdaptiveIndirect ? kIndirectRtol : kDefaultRtol;
   o.atol = v.number("atol");
   o.integrator = parse_integrator(v.choice("integrator"));
   o.max_steps = static_cast<long>(v.number("max_steps"));

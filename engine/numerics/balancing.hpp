@@ -25,7 +25,9 @@ void balance_by_powers_of_two(Matrix& a, Vector* scale) {
         column_norm += std::abs(a(j, i));
         row_norm += std::abs(a(i, j));
       }
-      if (column_norm == 0.0 || row_norm == 0.0) continue;
+      // A zero or non-finite norm has no power of two that balances it (an infinite column
+      // norm would be halved forever).
+      if (column_norm == 0.0 || row_norm == 0.0 || !std::isfinite(column_norm) || !std::isfinite(row_norm)) continue;
       double factor = 1.0;
       const double total = column_norm + row_norm;
       while (column_norm < row_norm / kRadix) {

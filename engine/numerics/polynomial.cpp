@@ -11,6 +11,7 @@
 #include "engine/common/input_error.hpp"
 #include "engine/numerics/balancing.hpp"
 #include "engine/numerics/hessenberg_eigenvalues.hpp"
+#include "engine/numerics/root_polishing.hpp"
 #include "engine/numerics/separated_real_roots.hpp"
 
 namespace ctrlsweep {
@@ -46,7 +47,11 @@ void companion_roots(std::span<const double> c, std::vector<std::complex<double>
   // Balanced first: the companion matrix of a polynomial whose coefficients span many
   // decades is otherwise badly scaled.
   balance_by_powers_of_two(a, static_cast<Eigen::VectorXd*>(nullptr));
+  const std::size_t first = roots.size();
   if (!hessenberg_eigenvalues(a, roots)) throw InputError("polynomial roots: the QR iteration did not converge");
+  // As accurate as the coefficients allow (root_polishing.hpp): a no-op where the QR's
+  // roots already have backward errors of a few ulps.
+  polish_roots(c, std::span(roots).subspan(first));
 }
 
 }  // namespace

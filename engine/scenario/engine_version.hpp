@@ -34,10 +34,27 @@
 //    from version 6 by at most ~1e-10 (relative, or percentage points) over 49,030
 //    systems; bandwidths by ~3e-15, resonant peaks by ~4e-14 dB.
 
+// 8: step responses that the single residues cannot carry (repeated or clustered poles,
+//    large residues, G(0) = 0) by partial fractions over clusters of poles (confluent
+//    divided differences, engine/transient/clustered_step_response.hpp) on the modal
+//    path's adaptive grid, instead of the zero-order hold, whose initial grid was capped
+//    at 4,096 samples (a slow pole beside an oscillation ~500 times faster had steps
+//    longer than its period: overshoots missed, 48.88 % reported for 49.49 %); the hold
+//    path, still the last resort, brackets every event or refuses, and is exact between
+//    samples (a matrix exponential, not a Taylor step); both run on the system with time
+//    normalised by a power of two (time scales 1e-9..1e9 agree to 1e-10). settling_min
+//    and settling_max include the limit y_final (a monotone final approach has it as its
+//    bound, not the value at the horizon's end: up to 2e-6 higher). Poles from the QR
+//    are polished by Aberth steps where their backward error exceeds n eps (a CDM order-20
+//    design's poles 1e-14 instead of 2e-10 off); modal-path points whose poles were
+//    polished move by up to ~1e-8 relative, the others are bit for bit as in version 7
+//    apart from settling_max/min. adaptive_indirect's default rtol is 1e-7 (its
+//    attenuation was up to 0.021 dB off at 1e-6).
+
 #include <string_view>
 
 namespace ctrlsweep {
 
-inline constexpr std::string_view kEngineVersion = "7";
+inline constexpr std::string_view kEngineVersion = "8";
 
 }  // namespace ctrlsweep

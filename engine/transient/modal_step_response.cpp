@@ -112,9 +112,7 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
   const Polynomial& den = tf.denominator();
   const int n = den.degree();
   const int m = num.is_zero() ? 0 : num.degree();
-  if (m > n) throw InputError("step response needs a proper transfer function");
-  if (n < 1 || static_cast<int>(poles.size()) != n) return std::nullopt;
-  require_stable_poles(poles);
+  if (!partial_fractions_apply(tf, poles)) return std::nullopt;
 
   const std::vector<double>& d = den.coefficients();
   const std::vector<double>& b = num.coefficients();

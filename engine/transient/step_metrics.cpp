@@ -1,5 +1,6 @@
 #include "engine/transient/step_metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -63,9 +64,13 @@ StepMetrics step_metrics(const SampledSignal& y, double y_final, const StepMetri
   m.rise_time = t_high - t_low;
   m.settling_time = track.last_exit(y_final, options.settling_threshold * std::abs(y_final));
   if (std::isfinite(t_high)) {
-    // The global extremes serve when they lie after the rise.
-    m.settling_min = lowest.time >= t_high ? lowest.value : track.minimum(t_high).value;
-    m.settling_max = highest.time >= t_high ? highest.value : track.maximum(t_high).value;
+    // The global extremes serve when they lie after the rise. The limit y_final belongs to
+    // the range of y over [t_90, inf): a monotone final approach has it as its supremum (or
+    // infimum), as the peak rule above takes it, not the value at the end of the horizon.
+    const double low = lowest.time >= t_high ? lowest.value : track.minimum(t_high).value;
+    const double high = highest.time >= t_high ? highest.value : track.maximum(t_high).value;
+    m.settling_min = std::min(low, y_final);
+    m.settling_max = std::max(high, y_final);
   } else {
     m.settling_min = m.settling_max = kNaN;
   }

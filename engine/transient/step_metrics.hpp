@@ -8,7 +8,8 @@
 //   undershoot_pct   max(0, -100 min y / yfinal)
 //   peak, peak_time  max |y| and when it occurs (exact between samples); without
 //                    overshoot the peak is |yfinal|, reached as t -> inf (peak_time = inf)
-//   settling_min/max min and max of y once the response has risen (t >= t_90)
+//   settling_min/max min and max of y once the response has risen (t >= t_90), the
+//                    limit yfinal included (the bound a monotone final approach tends to)
 // When yfinal = 0 the relative metrics are NaN (undefined), as in MATLAB.
 
 #include "engine/transient/sampled_signal.hpp"

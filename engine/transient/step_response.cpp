@@ -21,6 +21,15 @@ void require_stable_poles(std::span<const std::complex<double>> poles) {
   }
 }
 
+bool partial_fractions_apply(const TransferFunction& tf, std::span<const std::complex<double>> poles) {
+  const int n = tf.denominator().degree();
+  const int m = tf.numerator().is_zero() ? 0 : tf.numerator().degree();
+  if (m > n) throw InputError("step response needs a proper transfer function");
+  if (n < 1 || static_cast<int>(poles.size()) != n) return false;
+  require_stable_poles(poles);
+  return true;
+}
+
 namespace {
 
 // next = Phi x + Gamma (column-major Phi, n x n). A plain loop: for the state sizes of this
@@ -74,7 +83,14 @@ StepResponse StepResponse::simulate(const StateSpace& system,
   const double initial_horizon =
       options.horizon > 0.0 ? options.horizon : options.horizon_factor / slowest;
   double h = std::min(initial_horizon / options.min_samples, options.resolution / fastest);
-  if (initial_horizon / h > options.max_initial_samples) h = initial_horizon / options.max_initial_samples;
+  if (options.max_initial_samples > 0 && initial_horizon / h > options.max_initial_samples) {
+    h = initial_horizon / options.max_initial_samples;  // samples only: events between them may be missed
+  }
+  if (!(initial_horizon / h < options.max_samples)) {
+    throw std::runtime_error(fmt::format(
+        "step response needs more than {} samples: {:.6g} s at steps of {:.3g} s (poles from {:.3g} to {:.3g} rad/s)",
+        options.max_samples, initial_horizon, h, slowest, fastest));
+  }
   int initial_samples = static_cast<int>(std::ceil(initial_horizon / h - 1e-9));
   if (options.horizon > 0.0) h = options.horizon / initial_samples;  // land exactly on the horizon
   r.step_ = h;
@@ -167,19 +183,17 @@ Eigen::VectorXd StepResponse::state_at(double t) const {
       fraction -= 1.0;
     }
   }
-  // Residual below h / 2^J: third-order Taylor step of x' = A x + B, by Horner:
-  // x + r (f1 + r/2 A (f1 + r/3 A f1)) with f1 = A x + B.
+  // The rest, below h / 2^J: its own exact exponential (no series whose error depends
+  // on |p| h).
   const double residual = fraction * std::ldexp(step_, -kLadderDepth);
   if (residual > 0.0) {
-    Eigen::VectorXd f1 = b_.col(0);
-    f1.noalias() += a_ * x;
-    scratch = f1;
-    Eigen::VectorXd product(x.size());
-    for (int order = 3; order >= 2; --order) {
-      product.noalias() = a_ * scratch;
-      scratch = f1 + (residual / order) * product;
-    }
-    x += residual * scratch;
+    const Eigen::Index n = a_.rows();
+    Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(n + 1, n + 1);
+    augmented.topLeftCorner(n, n) = a_ * residual;
+    augmented.topRightCorner(n, 1) = b_ * residual;
+    const Eigen::MatrixXd m = augmented.exp();
+    scratch.noalias() = m.topLeftCorner(n, n) * x;
+    x = scratch + m.topRightCorner(n, 1);
   }
   return x;
 }

@@ -6,15 +6,18 @@
 // at t_k = k h (no ODE solver, no discretisation error). Between samples the response is
 // evaluated exactly too: M(h / 2^j) for j = 1..kLadderDepth come from the same scaling-
 // and-squaring ladder that produced M(h), so state_at(t) composes them by the binary
-// digits of (t - t_k) / h, leaving a residual below h / 2^kLadderDepth that a third-order
-// Taylor step covers to ~1e-12 relative. Metric events (crossings, extrema) are located
-// from the samples and then solved on this exact evaluation.
+// digits of (t - t_k) / h, and the rest, below h / 2^kLadderDepth, by its own matrix
+// exponential. Metric events (crossings, extrema) are located from the samples and then
+// solved on this exact evaluation.
 //
 // Horizon: from the slowest pole (horizon_factor / min |Re p|), then extended by half its
 // length until the primary output has stayed inside a tight band around its final value
 // over the last eighth of the horizon. Step: h <= resolution / max(|p|, |z|) and at least
-// min_samples per initial horizon, with the initial sample count capped (poles spread
-// over many decades then rely on the exact event refinement).
+// min_samples per initial horizon, so that every extremum and crossing is bracketed; a
+// system whose poles span more than the grid can hold (max_samples) is refused with a
+// std::runtime_error rather than sampled too coarsely. (max_initial_samples > 0 caps the
+// initial grid for callers that want samples only, such as a stored trace: events
+// between its samples may then be missed.)
 //
 // StepResponse is a value type (copyable, movable); simulate() is a pure function.
 
@@ -45,7 +48,7 @@ struct StepResponseOptions {
   // at its value at this level). Complex pairs keep the resolution step until inactive.
   // 0: no grading (every live mode keeps its resolution step).
   double modal_graded_amplitude = 1e-4;
-  int max_initial_samples = 4096;
+  int max_initial_samples = 0;   // > 0: cap the initial grid (samples only, see above)
   int max_samples = 400000;      // give up (std::runtime_error) beyond this
   // Tail band relative to the response scale: 2e-5 keeps any late excursion (a slow mode
   // creeping past yfinal) well inside the 0.01-point overshoot tolerance the tests hold.
@@ -65,6 +68,10 @@ struct LinearSignal {
 
 // Throws InputError naming the first pole with a non-negative (or non-finite) real part.
 void require_stable_poles(std::span<const std::complex<double>> poles);
+// The checks the partial-fraction paths share: InputError for an improper tf or an
+// unstable pole; false where `poles` are not the n roots of a denominator of degree
+// n >= 1 (nothing to decompose).
+bool partial_fractions_apply(const TransferFunction& tf, std::span<const std::complex<double>> poles);
 
 class StepResponse {
  public:

@@ -1,6 +1,8 @@
 #include "engine/transient/transient_analysis.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 
 #include "engine/models/state_space.hpp"
 
@@ -14,7 +16,50 @@ StepResponseOptions with_zeros(const TransferFunction& tf, StepResponseOptions o
   return options;
 }
 
+// G(s) seen at s = 2^e s': the same response with time t = t' / 2^e. The exponent e
+// rounds log2 of the poles' geometric mean magnitude (|a_0 / a_n|^(1/n)), so the poles of
+// the normalised system are of order one; the coefficients are multiplied by powers of
+// two (exactly), c_i 2^{e (i - n)}, and the poles divided by 2^e.
+struct TimeNormalization {
+  TransferFunction tf;
+  std::vector<std::complex<double>> poles;
+  StepResponseOptions options;
+  int exponent = 0;
+  void restore_times(StepMetrics& m) const {
+    for (double* t : {&m.rise_time, &m.settling_time, &m.transient_time, &m.peak_time}) *t = std::ldexp(*t, -exponent);
+  }
+};
+
+TimeNormalization normalize_time(const TransferFunction& tf, const std::vector<std::complex<double>>& poles,
+                                 const StepResponseOptions& options) {
+  const Polynomial& den = tf.denominator();
+  const int n = den.degree();
+  const double magnitude = n > 0 ? std::pow(std::abs(den.coefficient(0) / den.leading_coefficient()), 1.0 / n) : 1.0;
+  const int exponent = magnitude > 0.0 && std::isfinite(magnitude) ? static_cast<int>(std::lround(std::log2(magnitude))) : 0;
+  if (exponent == 0) return {tf, poles, options, 0};
+  const auto scaled = [&](const Polynomial& p) {
+    std::vector<double> c = p.coefficients();
+    for (std::size_t i = 0; i < c.size(); ++i) c[i] = std::ldexp(c[i], exponent * (static_cast<int>(i) - n));
+    return Polynomial(std::move(c));
+  };
+  std::vector<std::complex<double>> scaled_poles;
+  for (const auto& p : poles) scaled_poles.emplace_back(std::ldexp(p.real(), -exponent), std::ldexp(p.imag(), -exponent));
+  StepResponseOptions scaled_options = options;
+  if (scaled_options.horizon > 0.0) scaled_options.horizon = std::ldexp(options.horizon, exponent);
+  scaled_options.fastest_zero = std::ldexp(options.fastest_zero, -exponent);
+  return {TransferFunction(scaled(tf.numerator()), scaled(den)), std::move(scaled_poles), scaled_options, exponent};
+}
+
 }  // namespace
+
+std::string_view to_string(StepPath path) {
+  switch (path) {
+    case StepPath::kModal: return "modal";
+    case StepPath::kClustered: return "clustered";
+    case StepPath::kZeroOrderHold: return "zero_order_hold";
+  }
+  return "?";
+}
 
 StepResponse simulate_step(const TransferFunction& tf, const StepResponseOptions& options) {
   return StepResponse::simulate(StateSpace::from_transfer_function(tf), tf.poles(),
@@ -37,21 +82,38 @@ TransientAnalysis analyze_transient(const TransferFunction& tf, std::vector<std:
   TransientAnalysis analysis;
   analysis.poles = std::move(poles);
   analysis.pole = pole_metrics(analysis.poles);
+  bool done = false;
   if (options.method != StepMethod::kZeroOrderHold) {
     std::optional<ModalStepResponse> modal =
         ModalStepResponse::simulate(tf, analysis.poles, options.step, workspace.modal);
     if (modal) {
       analysis.step = step_metrics(*modal, modal->final_value(), options.metrics);
-      analysis.modal = true;
+      analysis.path = StepPath::kModal;
       analysis.samples = modal->samples();
       workspace.modal = std::move(*modal).release_storage();
+      done = true;
     }
   }
-  if (!analysis.modal) {
-    const StepResponse response = StepResponse::simulate(StateSpace::from_transfer_function(tf),
-                                                         analysis.poles, with_zeros(tf, options.step));
-    analysis.step = step_metrics(response, 0, options.metrics);
-    analysis.samples = response.samples();
+  if (!done) {
+    const TimeNormalization normalized = normalize_time(tf, analysis.poles, with_zeros(tf, options.step));
+    if (options.method != StepMethod::kZeroOrderHold) {
+      const std::optional<ClusteredStepResponse> clustered =
+          ClusteredStepResponse::simulate(normalized.tf, normalized.poles, normalized.options);
+      if (clustered) {
+        analysis.step = step_metrics(*clustered, clustered->final_value(), options.metrics);
+        analysis.path = StepPath::kClustered;
+        analysis.samples = clustered->samples();
+        done = true;
+      }
+    }
+    if (!done) {
+      const StepResponse response = StepResponse::simulate(StateSpace::from_transfer_function(normalized.tf),
+                                                           normalized.poles, normalized.options);
+      analysis.step = step_metrics(response, 0, options.metrics);
+      analysis.path = StepPath::kZeroOrderHold;
+      analysis.samples = response.samples();
+    }
+    normalized.restore_times(analysis.step);
   }
   if (options.frequency) analysis.frequency = frequency_metrics(tf, options.frequency_options);
   return analysis;

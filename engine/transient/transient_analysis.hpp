@@ -3,16 +3,26 @@
 // transfer function: poles, exact step-response metrics, frequency and pole metrics.
 // This is the unit of work of a transient sweep point and of `ctrlsweep analyze step`.
 //
-// The step response is evaluated by partial fractions on a mode-adaptive grid
-// (ModalStepResponse) when the poles are distinct enough for that to be accurate, and
-// by the exact zero-order-hold propagation (StepResponse) otherwise: repeated or
-// clustered poles, G(0) = 0. Both are exact; the tests hold each against independent
-// references and against each other.
+// The step response is evaluated, in this order, by
+//   1. partial fractions on a mode-adaptive grid (ModalStepResponse) when the poles are
+//      distinct enough for single residues to be accurate and G(0) != 0;
+//   2. partial fractions over clusters of poles (ClusteredStepResponse: confluent
+//      divided differences) for repeated or clustered poles, large residues, G(0) = 0;
+//   3. the exact zero-order-hold propagation (StepResponse) where neither decomposition
+//      passes its checks.
+// All three are exact between samples and bracket every event on a grid whose step is
+// set by the fastest mode still alive (1, 2) or by the fastest pole (3). Paths 2 and 3
+// run on the system with time normalised by a power of two near the poles' geometric
+// mean magnitude (s = 2^e s'), so a system and its time-scaled copy give the same
+// metrics to rounding; path 1 needs no normalisation (its arithmetic is relative to the
+// poles). The tests hold each path against independent references and against each other.
 
 #include <complex>
+#include <string_view>
 #include <vector>
 
 #include "engine/models/transfer_function.hpp"
+#include "engine/transient/clustered_step_response.hpp"
 #include "engine/transient/frequency_metrics.hpp"
 #include "engine/transient/modal_step_response.hpp"
 #include "engine/transient/pole_metrics.hpp"
@@ -22,9 +32,13 @@
 namespace ctrlsweep {
 
 enum class StepMethod {
-  kAutomatic,      // partial fractions where well conditioned, else zero-order hold
+  kAutomatic,      // partial fractions (single, then clustered) where they pass their checks, else zero-order hold
   kZeroOrderHold,  // always the zero-order-hold propagation (the reference path)
 };
+
+// Which evaluation produced a TransientAnalysis's step metrics.
+enum class StepPath { kModal, kClustered, kZeroOrderHold };
+std::string_view to_string(StepPath path);  // "modal" | "clustered" | "zero_order_hold"
 
 struct TransientAnalysisOptions {
   StepResponseOptions step;
@@ -39,8 +53,8 @@ struct TransientAnalysis {
   PoleMetrics pole;
   StepMetrics step;
   FrequencyMetrics frequency;
-  bool modal = false;  // which evaluation produced `step`
-  int samples = 0;     // size of the sample grid the events were bracketed on
+  StepPath path = StepPath::kModal;  // which evaluation produced `step`
+  int samples = 0;                   // size of the sample grid the events were bracketed on
 };
 
 // Step response of a proper transfer function by exact ZOH (controllable canonical

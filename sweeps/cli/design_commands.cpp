@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "engine/catalog/transient_scenario.hpp"
 #include "engine/common/input_error.hpp"
 #include "engine/design/cdm.hpp"
 #include "engine/design/characteristic_ratios.hpp"
@@ -80,6 +81,15 @@ void print_design(std::ostream& out, bool json, Json header, const std::string& 
   out << transient_text(analysis);
 }
 
+// The orders a sweep spec accepts (kMaxDesignOrder): a larger one is refused before any
+// work, with the reason, rather than left to run for minutes.
+void require_design_order(std::string_view option, int order) {
+  if (order > kMaxDesignOrder) {
+    throw InputError(fmt::format("{} {}: the design order must lie in 2..{} (as in sweep specs)", option, order,
+                                 kMaxDesignOrder));
+  }
+}
+
 void add_cra(CLI::App& design, std::ostream& out) {
   auto options = std::make_shared<CraDesignOptions>();
   auto json = std::make_shared<bool>(false);
@@ -89,6 +99,7 @@ void add_cra(CLI::App& design, std::ostream& out) {
   cmd->add_option("--tau", options->tau, "generalized time constant a1/a0")->check(finite_number(true))->capture_default_str();
   cmd->add_flag("--json", *json, "print JSON");
   cmd->callback([options, json, &out] {
+    require_design_order("--order", options->order);
     const Polynomial p = cra_polynomial(*options);
     Json header;
     header["design"] = "cra";
@@ -112,6 +123,7 @@ void add_cdm(CLI::App& design, std::ostream& out) {
   cmd->add_option("--tau", options->tau, "equivalent time constant a1/a0")->check(finite_number(true))->capture_default_str();
   cmd->add_flag("--json", *json, "print JSON");
   cmd->callback([options, gamma_text, json, &out] {
+    require_design_order("--order", options->order);
     if (!gamma_text->empty()) options->gamma = parse_number_list(*gamma_text, "--gamma");
     const Polynomial p = cdm_polynomial(*options);
     const std::vector<double> gamma =
@@ -257,6 +269,7 @@ void build_compare_command(CLI::App& compare, const CommandContext& context) {
       throw InputError(fmt::format("--min-order/--max-order: need 2 <= min <= max, got {} and {}",
                                    o->min_order, o->max_order));
     }
+    require_design_order("--max-order", o->max_order);
     Json all = Json::array();
     TextTable table({"order", "design", "OS %", "Tr (s)", "Ts (s)", "Tp (s)", "BW (rad/s)",
                      "Mr (dB)", "monotone", "min zeta", "L-S stable"});

@@ -24,6 +24,8 @@ void add_transient_json(Json& object, const TransientAnalysis& analysis) {
   add_step_metrics(object, analysis.step);
   add_frequency_metrics(object, analysis.frequency);
   add_pole_metrics(object, analysis.pole);
+  object["step_path"] = to_string(analysis.path);
+  object["step_samples"] = analysis.samples;
 }
 
 std::string transient_text(const TransientAnalysis& a) {
@@ -44,7 +46,8 @@ std::string transient_text(const TransientAnalysis& a) {
   table.add_row({"monotone_magnitude", a.frequency.monotone_magnitude ? "yes" : "no"});
   row("max_real_part", a.pole.max_real_part);
   row("min_damping_ratio", a.pole.min_damping_ratio);
-  return "poles: " + format_roots(a.poles) + "\n" + table.render();
+  return "poles: " + format_roots(a.poles) + "\n" + table.render() +
+         fmt::format("step response: {} path, {} samples\n", to_string(a.path), a.samples);
 }
 
 }  // namespace ctrlsweep::cli

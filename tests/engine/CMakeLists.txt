@@ -6,11 +6,12 @@ function(ctrlsweep_add_room_tests room)
 endfunction()
 
 ctrlsweep_add_room_tests(common closest_name)
-ctrlsweep_add_room_tests(numerics polynomial hessenberg_eigenvalues real_roots separated_real_roots magnitude_squared
+ctrlsweep_add_room_tests(numerics polynomial hessenberg_eigenvalues real_roots separated_real_roots root_polishing magnitude_squared
                          significant_digits)
 ctrlsweep_add_room_tests(models transfer_function state_space)
 ctrlsweep_add_room_tests(design characteristic_ratios cdm cra k_scaling pole_placement)
-ctrlsweep_add_room_tests(transient step_response step_metrics modal_step_response frequency_metrics pole_metrics)
+ctrlsweep_add_room_tests(transient step_response step_metrics modal_step_response exact_step_metrics frequency_metrics
+                         pole_metrics)
 ctrlsweep_add_room_tests(scenario number_list parameter_schema)
 ctrlsweep_add_room_tests(pendubot pendubot)
 ctrlsweep_add_room_tests(catalog scenario_catalog)

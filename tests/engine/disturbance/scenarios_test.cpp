@@ -1,8 +1,13 @@
 #include "engine/disturbance/scenarios.hpp"
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "engine/common/input_error.hpp"
+#include "engine/disturbance/simulation.hpp"
 
 namespace ctrlsweep::disturbance {
 namespace {
@@ -48,6 +53,34 @@ TEST(DisturbanceScenarios, DefaultsAreTheSpecValues) {
   EXPECT_NEAR(run.experiment.disturbance.w_d, 3.14159265358979, 1e-12);
   EXPECT_DOUBLE_EQ(run.options.horizon, 30.0);
   EXPECT_TRUE(run.experiment.loop.nominal_stable());  // kc = 5
+}
+
+// Every method's attenuation at the default tolerances within 0.01 dB of a tight
+// reference (rtol 1e-10, atol 1e-13), at frequencies below, at and above each example's
+// design frequency (docs/methods.md, "Accuracy of each method"). At rtol 1e-6 the
+// indirect method was 0.021 dB off at w_d = 100 rad/s on didf_ex1; its default is 1e-7.
+TEST(DisturbanceScenarios, EveryMethodIsWithinOneHundredthOfADecibelAtTheDefaults) {
+  SolverWorkspace workspace;
+  const auto attenuation = [&](const std::string& scenario, const std::string& method, const std::string& w_d,
+                               bool tight) {
+    const DisturbanceScenario& s = find_disturbance_scenario(scenario);
+    std::vector<std::pair<std::string, std::string>> sets{{"method", method}, {"w_d", w_d}};
+    if (tight) sets.insert(sets.end(), {{"rtol", "1e-10"}, {"atol", "1e-13"}});
+    const ScenarioRun run = build_scenario_run(s, s.schema.resolve(sets, s.name));
+    const SimulationResult result = workspace.run(ClosedLoopModel(run.experiment), run.options);
+    EXPECT_EQ(result.status, RunStatus::kOk) << scenario << " " << method << " " << w_d;
+    return result.metrics.attenuation_db;
+  };
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases{
+      {"didf_ex1", {"60", "100", "200"}}, {"didf_ex2", {"2", "3.14159", "6"}}};
+  for (const auto& [scenario, frequencies] : cases) {
+    for (const char* method : {"didf", "afc_known", "afc_fixed", "adaptive_indirect", "adaptive_pll"}) {
+      for (const std::string& w_d : frequencies) {
+        EXPECT_NEAR(attenuation(scenario, method, w_d, false), attenuation(scenario, method, w_d, true), 0.01)
+            << scenario << " " << method << " at w_d = " << w_d;
+      }
+    }
+  }
 }
 
 }  // namespace

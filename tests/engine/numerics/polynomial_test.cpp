@@ -1,5 +1,7 @@
 #include "engine/numerics/polynomial.hpp"
 
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "engine/common/input_error.hpp"
@@ -68,6 +70,19 @@ TEST(Polynomial, ComplexCoefficientRoots) {
   ASSERT_EQ(roots.size(), 2u);
   EXPECT_NEAR(std::abs(roots[0] - C(0, 1)), 0.0, 1e-12);
   EXPECT_NEAR(std::abs(roots[1] - C(1, 2)), 0.0, 1e-12);
+}
+
+// A companion matrix with an infinite entry (-c_0 / c_n overflows) used to keep the
+// balancing halving an infinite column norm forever (`design cra --order 70` never
+// answered). Now the roots come back, or the QR's failure as an InputError.
+TEST(Polynomial, RootsReturnWhenTheCompanionMatrixOverflows) {
+  const Polynomial p{1e300, 1.0, 1e-300};
+  try {
+    const auto roots = p.roots();
+    EXPECT_EQ(roots.size(), 2u);
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("QR iteration did not converge"), std::string::npos) << error.what();
+  }
 }
 
 TEST(Polynomial, ZeroPolynomialHasNoRoots) {

@@ -137,7 +137,7 @@ TEST(ModalStepResponse, RatioScaledButterworthMatchesTheHoldPathAndTheDenseRefer
     hold.method = StepMethod::kZeroOrderHold;
     const TransientAnalysis fast = analyze_transient(tf);
     const TransientAnalysis exact = analyze_transient(tf, hold);
-    EXPECT_FALSE(exact.modal);
+    EXPECT_EQ(exact.path, StepPath::kZeroOrderHold);
     expect_same_metrics(fast.step, exact.step, 1e-9);
 
     std::vector<double> num{tf.numerator().coefficient(0) / tf.denominator().leading_coefficient()};
@@ -181,7 +181,7 @@ TEST(ModalStepResponse, AReusedWorkspaceGivesTheResultsOfAFreshOne) {
     // And the analysis through a workspace.
     const TransientAnalysis fresh = analyze_transient(systems[i], systems[i].poles());
     const TransientAnalysis reused = analyze_transient(systems[i], systems[i].poles(), {}, workspace);
-    EXPECT_EQ(reused.modal, fresh.modal);
+    EXPECT_EQ(reused.path, fresh.path);
     EXPECT_EQ(reused.samples, fresh.samples);
     const StepMetrics &a = reused.step, &b = fresh.step;
     for (auto [x, y] : {std::pair{a.rise_time, b.rise_time}, {a.settling_time, b.settling_time},
@@ -362,7 +362,7 @@ TEST(ModalStepResponse, TheoremOneIsAnExactTimeScaling) {
   const TransientAnalysis one = analyze_transient(TransferFunction::all_pole(base));
   for (double k : {0.1, 3.0, 40.0}) {
     const TransientAnalysis scaled = analyze_transient(TransferFunction::all_pole(scale_pulsatances(base, k)));
-    ASSERT_TRUE(scaled.modal);
+    ASSERT_EQ(scaled.path, StepPath::kModal);
     EXPECT_NEAR(scaled.step.overshoot_pct, one.step.overshoot_pct, 1e-8);
     EXPECT_NEAR(scaled.step.rise_time * k, one.step.rise_time, 1e-9 * one.step.rise_time);
     EXPECT_NEAR(scaled.step.settling_time * k, one.step.settling_time, 1e-9 * one.step.settling_time);

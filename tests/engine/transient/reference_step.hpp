@@ -110,8 +110,9 @@ ReferenceInfo reference_stepinfo(F y, double yf, double horizon, int samples) {
     return r;
   }
   const int k90 = static_cast<int>(std::ceil(t90 / horizon * samples));
-  r.settling_min = std::min(0.9 * yf, *std::min_element(v.begin() + k90, v.end()));
-  r.settling_max = std::max(0.9 * yf, *std::max_element(v.begin() + k90, v.end()));
+  // The limit yf belongs to the range over [t90, inf) (docs/metrics.md).
+  r.settling_min = std::min({0.9 * yf, yf, *std::min_element(v.begin() + k90, v.end())});
+  r.settling_max = std::max({0.9 * yf, yf, *std::max_element(v.begin() + k90, v.end())});
   return r;
 }
 

@@ -46,6 +46,11 @@ TEST(Cli, AnalyzeStepJsonHasTheSpecKeysAtTopLevel) {
   EXPECT_NEAR(j["overshoot_pct"].get<double>(), 16.3033, 1e-3);
   EXPECT_EQ(j["poles"].size(), 2u);
   EXPECT_EQ(j["poles"][0].size(), 2u);  // complex as [re, im]
+  EXPECT_EQ(j["step_path"], "modal");  // distinct poles
+  // A double pole takes the clustered partial fractions.
+  const auto repeated = json_of(run({"analyze", "step", "--den", "1,2,1", "--json"}));
+  EXPECT_EQ(repeated["step_path"], "clustered");
+  EXPECT_GT(repeated["step_samples"].get<int>(), 16);
 }
 
 TEST(Cli, AnalyzeStepWithoutNumeratorIsAllPoleWithUnitDcGain) {
@@ -239,6 +244,10 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, CliBadInput,
     ::testing::Values(
         BadInput{{"analyze", "step", "--den", "1,a,2"}, "--den: entry 2 ('a') is not a number"},
+        // Orders beyond the specs' limit are refused at once (order 70 ran for minutes).
+        BadInput{{"design", "cra", "--order", "70"}, "--order 70: the design order must lie in 2..20"},
+        BadInput{{"design", "cdm", "--order", "50"}, "--order 50: the design order must lie in 2..20"},
+        BadInput{{"compare", "cra-cdm", "--max-order", "40"}, "--max-order 40: the design order must lie in 2..20"},
         BadInput{{"analyze", "step", "--den", ""}, "--den: empty coefficient list"},
         BadInput{{"analyze", "step", "--den", "0,1,2"}, "leading coefficient is zero"},
         BadInput{{"analyze", "step", "--den", "1,-1,2"}, "not asymptotically stable"},
