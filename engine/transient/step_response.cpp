@@ -183,17 +183,35 @@ Eigen::VectorXd StepResponse::state_at(double t) const {
       fraction -= 1.0;
     }
   }
-  // The rest, below h / 2^J: its own exact exponential (no series whose error depends
-  // on |p| h).
+  // The rest, below h / 2^J: x(t + r) = x + sum_{k >= 1} r^k / k! A^{k-1} (A x + B), summed
+  // until a term no longer changes x (each term is at most half the one before while
+  // ||A r|| <= 1/2, so the tail is below the last term: exact to rounding, not a series
+  // cut at a fixed order whose error grows with |p| h); where ||A r|| is larger, the
+  // exponential itself.
   const double residual = fraction * std::ldexp(step_, -kLadderDepth);
   if (residual > 0.0) {
     const Eigen::Index n = a_.rows();
-    Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(n + 1, n + 1);
-    augmented.topLeftCorner(n, n) = a_ * residual;
-    augmented.topRightCorner(n, 1) = b_ * residual;
-    const Eigen::MatrixXd m = augmented.exp();
-    scratch.noalias() = m.topLeftCorner(n, n) * x;
-    x = scratch + m.topRightCorner(n, 1);
+    if (a_.cwiseAbs().rowwise().sum().maxCoeff() * residual <= 0.5) {
+      Eigen::VectorXd term = b_.col(0);
+      term.noalias() += a_ * x;
+      term *= residual;
+      Eigen::VectorXd sum = term;
+      for (int order = 2; order <= 60; ++order) {
+        scratch.noalias() = a_ * term;
+        term = scratch * (residual / order);
+        sum += term;
+        // A term below half an ulp of every component no longer changes the state.
+        if ((term.array().abs() <= 0x1p-54 * (x + sum).array().abs()).all()) break;
+      }
+      x += sum;
+    } else {
+      Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(n + 1, n + 1);
+      augmented.topLeftCorner(n, n) = a_ * residual;
+      augmented.topRightCorner(n, 1) = b_ * residual;
+      const Eigen::MatrixXd m = augmented.exp();
+      scratch.noalias() = m.topLeftCorner(n, n) * x;
+      x = scratch + m.topRightCorner(n, 1);
+    }
   }
   return x;
 }

@@ -166,48 +166,66 @@ void expect_time(const char* name, double engine, double reference, const std::s
   EXPECT_NEAR(engine, reference, 1e-6 * std::abs(reference) + 1e-300) << label << ": " << name;
 }
 
+void expect_metrics(const ConfluentReference& ref, const ConfluentReference::Metrics& r, const StepMetrics& e,
+                    const std::string& label) {
+  const double yf = static_cast<double>(ref.final_value());
+  const double scale = yf != 0.0 ? std::abs(yf) : std::max(std::abs(r.highest), std::abs(r.lowest));
+  EXPECT_NEAR(e.peak, r.peak, 1e-8 * scale) << label;
+  // Two extrema of the same height within rounding make the peak's time ambiguous: the
+  // engine's time counts when the reference response there is the peak.
+  if (!(std::isfinite(e.peak_time) && same_peak(ref, e.peak_time, r.peak, 1e-9 * scale))) {
+    expect_time("peak_time", e.peak_time, r.peak_time, label);
+  }
+  expect_time("transient_time", e.transient_time, r.transient_time, label);
+  if (yf == 0.0) {
+    EXPECT_TRUE(std::isnan(e.overshoot_pct) && std::isnan(e.rise_time)) << label;
+    return;
+  }
+  EXPECT_NEAR(e.overshoot_pct, r.overshoot_pct, 0.01) << label;
+  EXPECT_NEAR(e.undershoot_pct, r.undershoot_pct, 0.01) << label;
+  expect_time("rise_time", e.rise_time, r.rise_time, label);
+  expect_time("settling_time", e.settling_time, r.settling_time, label);
+  EXPECT_NEAR(e.settling_min, r.settling_min, 1e-8 * scale) << label;
+  EXPECT_NEAR(e.settling_max, r.settling_max, 1e-8 * scale) << label;
+}
+
+// Every system on the automatic path (modal, else clustered, else hold), and again on the
+// zero-order-hold path alone, which must be exact in the same sense wherever it answers
+// (it refuses a system whose poles span more than its uniform grid can hold).
 TEST(ExactStepMetrics, GeneratedFamilyMatchesTheConfluentReference) {
   const std::vector<Case> cases = generated_family();
   ASSERT_GE(cases.size(), 500u);
-  int clustered = 0, modal = 0, hold = 0;
+  int clustered = 0, modal = 0, hold = 0, hold_answered = 0, hold_refused = 0;
+  TransientAnalysisOptions zero_order_hold;
+  zero_order_hold.method = StepMethod::kZeroOrderHold;
   for (const Case& c : cases) {
     const ConfluentReference provisional(c.roots, {1.0});
     const std::vector<double> den = provisional.denominator();
     const ConfluentReference ref(c.roots, numerator_of(c, den));
     const TransferFunction tf(Polynomial::from_highest_first(ref.numerator()), Polynomial::from_highest_first(den));
-    TransientAnalysis a;
-    try {
-      a = analyze_transient(tf);
-    } catch (const std::exception& error) {
-      ADD_FAILURE() << c.label << ": " << error.what();
-      continue;
-    }
-    (a.path == StepPath::kModal ? modal : a.path == StepPath::kClustered ? clustered : hold) += 1;
     const ConfluentReference::Metrics r = ref.metrics();
-    const StepMetrics& e = a.step;
-    const double yf = static_cast<double>(ref.final_value());
-    const double scale = yf != 0.0 ? std::abs(yf) : std::max(std::abs(r.highest), std::abs(r.lowest));
     const std::string label = c.label + " (order " + std::to_string(den.size() - 1) + ")";
     SCOPED_TRACE(label);
-    EXPECT_NEAR(e.peak, r.peak, 1e-8 * scale) << label;
-    // Two extrema of the same height within rounding make the peak's time ambiguous: the
-    // engine's time counts when the reference response there is the peak.
-    if (!(std::isfinite(e.peak_time) && same_peak(ref, e.peak_time, r.peak, 1e-9 * scale))) {
-      expect_time("peak_time", e.peak_time, r.peak_time, label);
+    try {
+      const TransientAnalysis a = analyze_transient(tf);
+      (a.path == StepPath::kModal ? modal : a.path == StepPath::kClustered ? clustered : hold) += 1;
+      expect_metrics(ref, r, a.step, label);
+    } catch (const std::exception& error) {
+      ADD_FAILURE() << label << ": " << error.what();
     }
-    expect_time("transient_time", e.transient_time, r.transient_time, label);
-    if (yf == 0.0) {
-      EXPECT_TRUE(std::isnan(e.overshoot_pct) && std::isnan(e.rise_time)) << label;
-      continue;
+    try {
+      const TransientAnalysis a = analyze_transient(tf, zero_order_hold);
+      ++hold_answered;
+      expect_metrics(ref, r, a.step, label + " [zero-order hold]");
+    } catch (const std::runtime_error& error) {
+      // A refusal, never a wrong number: more samples than the grid may hold.
+      EXPECT_NE(std::string(error.what()).find("400000 samples"), std::string::npos) << label << ": " << error.what();
+      ++hold_refused;
     }
-    EXPECT_NEAR(e.overshoot_pct, r.overshoot_pct, 0.01) << label;
-    EXPECT_NEAR(e.undershoot_pct, r.undershoot_pct, 0.01) << label;
-    expect_time("rise_time", e.rise_time, r.rise_time, label);
-    expect_time("settling_time", e.settling_time, r.settling_time, label);
-    EXPECT_NEAR(e.settling_min, r.settling_min, 1e-8 * scale) << label;
-    EXPECT_NEAR(e.settling_max, r.settling_max, 1e-8 * scale) << label;
   }
-  std::printf("paths: %d modal, %d clustered, %d zero-order hold\n", modal, clustered, hold);
+  std::printf("paths: %d modal, %d clustered, %d zero-order hold; the hold path alone: %d answered, %d refused\n",
+              modal, clustered, hold, hold_answered, hold_refused);
+  EXPECT_GE(hold_answered, 400);
 }
 
 // The examples of the report that found the hold path's misses: a double pole beside a
