@@ -1,6 +1,7 @@
 #include "engine/numerics/polynomial.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iterator>
 #include <span>
@@ -39,8 +40,28 @@ T from_complex(const std::complex<double>& value) {
 constexpr int kStackDegree = 24;
 
 template <typename Matrix>
-void companion_roots(std::span<const double> c, std::vector<std::complex<double>>& roots) {
-  const int n = static_cast<int>(c.size()) - 1;
+void companion_roots(std::span<const double> coefficients, std::vector<std::complex<double>>& roots) {
+  const int n = static_cast<int>(coefficients.size()) - 1;
+  // The roots of p(2^e s') = sum c_i 2^{e i} s'^i, e rounding log2 |c_0 / c_n|^(1/n), are of
+  // order one: the QR and the polishing then work at unit scale whatever the time scale of
+  // the system (at 1e-3 and below the unscaled QR's roots had lost up to 1e-5), and the
+  // scaling by powers of two is exact both ways. (c_i 2^{e (i - n)}: the same roots, the
+  // coefficients of order one too.)
+  const double spread = (std::log2(std::abs(coefficients[0])) - std::log2(std::abs(coefficients[n]))) / n;
+  const int exponent = std::isfinite(spread) ? static_cast<int>(std::lround(spread)) : 0;
+  std::array<double, kStackDegree + 1> stack{};
+  std::vector<double> heap;
+  std::span<const double> c = coefficients;
+  if (exponent != 0) {
+    std::span<double> scaled(stack.data(), stack.size());
+    if (coefficients.size() > stack.size()) {
+      heap.resize(coefficients.size());
+      scaled = heap;
+    }
+    scaled = scaled.first(coefficients.size());
+    for (int i = 0; i <= n; ++i) scaled[i] = std::ldexp(coefficients[i], exponent * (i - n));
+    c = scaled;
+  }
   Matrix a = Matrix::Zero(n, n);
   for (int i = 1; i < n; ++i) a(i, i - 1) = 1.0;
   for (int i = 0; i < n; ++i) a(i, n - 1) = -c[i] / c[n];
@@ -52,6 +73,11 @@ void companion_roots(std::span<const double> c, std::vector<std::complex<double>
   // As accurate as the coefficients allow (root_polishing.hpp): a no-op where the QR's
   // roots already have backward errors of a few ulps.
   polish_roots(c, std::span(roots).subspan(first));
+  if (exponent != 0) {
+    for (std::size_t i = first; i < roots.size(); ++i) {
+      roots[i] = {std::ldexp(roots[i].real(), exponent), std::ldexp(roots[i].imag(), exponent)};
+    }
+  }
 }
 
 }  // namespace

@@ -44,12 +44,15 @@
 //    samples (a matrix exponential, not a Taylor step); both run on the system with time
 //    normalised by a power of two (time scales 1e-9..1e9 agree to 1e-10). settling_min
 //    and settling_max include the limit y_final (a monotone final approach has it as its
-//    bound, not the value at the horizon's end: up to 2e-6 higher). Poles from the QR
-//    are polished by Aberth steps where their backward error exceeds n eps (a CDM order-20
-//    design's poles 1e-14 instead of 2e-10 off); modal-path points whose poles were
-//    polished move by up to ~1e-8 relative, the others are bit for bit as in version 7
-//    apart from settling_max/min. adaptive_indirect's default rtol is 1e-7 (its
-//    attenuation was up to 0.021 dB off at 1e-6).
+//    bound, not the value at the horizon's end: up to 2e-6 higher). The QR runs on the
+//    polynomial scaled by a power of two to roots of order one (at time scales of 1e-3 and
+//    below its roots had lost up to 1e-5), and its roots are polished by Aberth steps
+//    where their backward error exceeds n eps (a CDM order-20 design's poles 1e-14
+//    instead of 2e-10 off). Modal-path points whose poles the QR found (a third of
+//    cra_100k) move by up to ~1e-10 relative (1e-7 of a 1e-6 % overshoot); those whose
+//    poles the separated-roots Newton found are bit for bit as in version 7 apart from
+//    settling_max/min. adaptive_indirect's default rtol is 1e-7 (its attenuation was up
+//    to 0.021 dB off at 1e-6).
 
 #include <string_view>
 

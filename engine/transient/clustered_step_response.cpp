@@ -24,6 +24,8 @@ constexpr double kMaxCancellation = 1e6;
 // Relative agreement required of the first n derivatives at t = 0+ with the Markov
 // parameters of G.
 constexpr double kMarkovTolerance = 1e-8;
+// Relative agreement required of a_n prod (s - p_j) with D, coefficient by coefficient.
+constexpr double kPoleTolerance = 1e-8;
 constexpr int kStartLadder = 10;
 // The cluster radii tried, relative to the poles' magnitude (0: every pole alone).
 constexpr double kClusterRadii[] = {1e-3, 1e-2, 0.1, 0.5, 1.0};
@@ -230,6 +232,31 @@ std::optional<ClusteredStepResponse> ClusteredStepResponse::decompose(const Tran
     c.curvature = c.times_bidiagonal(c.slope);
     if (!c.value.allFinite() || !c.curvature.allFinite()) return std::nullopt;
     r.clusters_.push_back(std::move(c));
+  }
+
+  // The poles must be the roots of D: a_n prod (s - p_j) reproduces its coefficients to
+  // 1e-8 of their rounding scale a_n e_k(|p|) (the clusters' terms are exact for the
+  // system whose poles they were given, so this is what ties them to G).
+  {
+    std::vector<Complex> product{1.0};
+    std::vector<double> magnitude{1.0};
+    for (const Complex& p : poles) {
+      product.push_back(0.0);
+      magnitude.push_back(0.0);
+      for (std::size_t i = product.size() - 1; i > 0; --i) {
+        product[i] = product[i - 1] - p * product[i];
+        magnitude[i] = magnitude[i - 1] + std::abs(p) * magnitude[i];
+      }
+      product[0] = -p * product[0];
+      magnitude[0] = std::abs(p) * magnitude[0];
+    }
+    // product: prod (s - p_j), magnitude: prod (s + |p_j|), both lowest power first.
+    for (int i = 0; i < n; ++i) {
+      const double rebuilt = lead * product[static_cast<std::size_t>(i)].real();
+      if (!(std::abs(rebuilt - d[static_cast<std::size_t>(i)]) <= kPoleTolerance * lead * magnitude[static_cast<std::size_t>(i)])) {
+        return std::nullopt;
+      }
+    }
   }
 
   double peaks = 0.0;

@@ -35,8 +35,11 @@
 // (1) has finite coefficients, (2) sums cluster peak bounds to at most 1e6 times the scale
 // (rounding in the sum of clusters stays ~1e-10), and (3) reproduces the step response's
 // first n derivatives at t = 0+ (the Markov parameters of G, from the coefficients) to
-// 1e-8 of the terms' size: a check of the poles and coefficients against the transfer
-// function itself. It returns std::nullopt when no kappa passes.
+// 1e-8 of the terms' size. Before any kappa, the poles must be D's: a_n prod (s - p_j)
+// equal to D coefficient by coefficient within 1e-8 of a_n e_k(|p|) (the terms are exact
+// for the system whose poles they are given; this ties them to G). It returns
+// std::nullopt when the poles fail or no kappa passes; a decomposition whose grid would
+// exceed max_samples throws (a larger kappa needs no fewer samples, nor the hold path).
 //
 // Value type (copyable, movable); simulate() is a pure function.
 

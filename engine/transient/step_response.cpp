@@ -86,10 +86,10 @@ StepResponse StepResponse::simulate(const StateSpace& system,
   if (options.max_initial_samples > 0 && initial_horizon / h > options.max_initial_samples) {
     h = initial_horizon / options.max_initial_samples;  // samples only: events between them may be missed
   }
-  if (!(initial_horizon / h < options.max_samples)) {
+  if (!(initial_horizon / h < options.max_hold_samples)) {
     throw std::runtime_error(fmt::format(
         "step response needs more than {} samples: {:.6g} s at steps of {:.3g} s (poles from {:.3g} to {:.3g} rad/s)",
-        options.max_samples, initial_horizon, h, slowest, fastest));
+        options.max_hold_samples, initial_horizon, h, slowest, fastest));
   }
   int initial_samples = static_cast<int>(std::ceil(initial_horizon / h - 1e-9));
   if (options.horizon > 0.0) h = options.horizon / initial_samples;  // land exactly on the horizon
@@ -131,11 +131,11 @@ StepResponse StepResponse::simulate(const StateSpace& system,
     const int tail_start = std::max(0, std::min(total - 16, (7 * total) / 8));
     const double tail_error = error.tail(total - tail_start).cwiseAbs().maxCoeff();
     if (tail_error <= options.settled_fraction * scale || scale == 0.0) break;
-    if (total >= options.max_samples) {
+    if (total >= options.max_hold_samples) {
       throw std::runtime_error(fmt::format(
           "step response did not settle within {} samples (horizon {:.6g} s)", total, r.horizon()));
     }
-    r.advance_to(std::min(options.max_samples, total + total / 2));
+    r.advance_to(std::min(options.max_hold_samples, total + total / 2));
   }
   return r;
 }

@@ -14,7 +14,7 @@
 // length until the primary output has stayed inside a tight band around its final value
 // over the last eighth of the horizon. Step: h <= resolution / max(|p|, |z|) and at least
 // min_samples per initial horizon, so that every extremum and crossing is bracketed; a
-// system whose poles span more than the grid can hold (max_samples) is refused with a
+// system whose poles span more than the grid can hold (max_hold_samples) is refused with a
 // std::runtime_error rather than sampled too coarsely. (max_initial_samples > 0 caps the
 // initial grid for callers that want samples only, such as a stored trace: events
 // between its samples may then be missed.)
@@ -49,7 +49,11 @@ struct StepResponseOptions {
   // 0: no grading (every live mode keeps its resolution step).
   double modal_graded_amplitude = 1e-4;
   int max_initial_samples = 0;   // > 0: cap the initial grid (samples only, see above)
-  int max_samples = 400000;      // give up (std::runtime_error) beyond this
+  // Give up (std::runtime_error) beyond this many samples: on the partial-fraction paths
+  // (three doubles a sample; 2e6 holds a pair with damping ratio ~2e-5 at unit |p|), and
+  // on the zero-order hold (a state vector a sample).
+  int max_samples = 2000000;
+  int max_hold_samples = 400000;
   // Tail band relative to the response scale: 2e-5 keeps any late excursion (a slow mode
   // creeping past yfinal) well inside the 0.01-point overshoot tolerance the tests hold.
   double settled_fraction = 2e-5;

@@ -193,9 +193,12 @@ inline ConfluentReference::Metrics ConfluentReference::metrics() const {
     ld time, value;
   };
   std::vector<Ext> extrema{{0.0L, v[0]}, {t.back(), v.back()}};
+  // The extremum inside each sample interval, if any (one per sign change of the slope).
+  std::vector<int> inside(t.size(), -1);
   for (std::size_t k = 0; k + 1 < t.size(); ++k) {
     if ((dv[k] > 0.0L) != (dv[k + 1] > 0.0L) && dv[k] != 0.0L) {
       const ld te = bisect([&](ld x) { return slope(x); }, t[k], t[k + 1]);
+      inside[k] = static_cast<int>(extrema.size());
       extrema.push_back({te, value(te)});
     }
   }
@@ -211,8 +214,8 @@ inline ConfluentReference::Metrics ConfluentReference::metrics() const {
     if (std::abs(v.back() - c) > band) return nan;
     for (std::size_t k = t.size() - 1; k-- > 0;) {
       ld worst_time = t[k], worst = std::abs(v[k] - c);
-      for (const Ext& e : extrema) {
-        if (e.time > t[k] && e.time < t[k + 1] && std::abs(e.value - c) > worst) worst = std::abs(e.value - c), worst_time = e.time;
+      if (inside[k] >= 0 && std::abs(extrema[inside[k]].value - c) > worst) {
+        worst = std::abs(extrema[inside[k]].value - c), worst_time = extrema[inside[k]].time;
       }
       if (worst > band) return bisect(g, worst_time, t[k + 1]);
     }
@@ -249,10 +252,8 @@ inline ConfluentReference::Metrics ConfluentReference::metrics() const {
       // extremum past it inside the interval.
       ld hi = t[k];
       bool reached = (v[k] - level) * direction >= 0.0L;
-      for (const Ext& e : extrema) {
-        if (e.time > t[k - 1] && e.time < t[k] && (e.value - level) * direction >= 0.0L && (!reached || e.time < hi)) {
-          hi = e.time, reached = true;
-        }
+      if (inside[k - 1] >= 0 && (extrema[inside[k - 1]].value - level) * direction >= 0.0L) {
+        hi = extrema[inside[k - 1]].time, reached = true;
       }
       if (reached) return bisect(f, t[k - 1], hi);
     }

@@ -295,5 +295,52 @@ TEST(ExactStepMetrics, TimeScaledCopiesGiveTheSameMetrics) {
   }
 }
 
+// Orders 17-20 at time scales down to 1e-9 (an independent review found rise times 7.6e-5
+// off at 1e-3 and an undershoot 0.016 points off at 1e-4: the QR's roots of the unscaled
+// polynomial had lost up to 1e-5 there), and a pair of damping ratio 1e-4 beside a double
+// pole (more samples than the hold path's grid: it had ended the run with an error).
+TEST(ExactStepMetrics, HighOrdersAtSmallTimeScalesAndLightDamping) {
+  Generator g(17);
+  for (int system = 0; system < 12; ++system) {
+    std::vector<std::complex<double>> roots;
+    const int order = g.integer(17, 20);
+    while (static_cast<int>(roots.size()) < order) {
+      const double w = g.log_uniform(0.1, 10.0);
+      if (order - static_cast<int>(roots.size()) >= 2 && g.chance(0.6)) {
+        const double zeta = g.uniform(0.05, 0.9);
+        roots.emplace_back(-zeta * w, w * std::sqrt(1.0 - zeta * zeta));
+        roots.emplace_back(-zeta * w, -w * std::sqrt(1.0 - zeta * zeta));
+      } else {
+        roots.emplace_back(-w, 0.0);
+      }
+    }
+    const auto at_scale = [&](double c) {
+      std::vector<std::complex<double>> scaled;
+      for (const auto& r : roots) scaled.push_back(r * c);
+      const Polynomial den = Polynomial::from_roots(scaled);
+      return analyze_transient(TransferFunction::all_pole(den));
+    };
+    const TransientAnalysis unit = at_scale(1.0);
+    for (double c : {1e-3, 1e-6, 1e-9}) {
+      SCOPED_TRACE("system " + std::to_string(system) + " (order " + std::to_string(order) + ") at scale " + std::to_string(c));
+      const TransientAnalysis a = at_scale(c);
+      EXPECT_NEAR(a.step.rise_time * c, unit.step.rise_time, 1e-8 * unit.step.rise_time);
+      EXPECT_NEAR(a.step.settling_time * c, unit.step.settling_time, 1e-8 * unit.step.settling_time);
+      EXPECT_NEAR(a.step.overshoot_pct, unit.step.overshoot_pct, 1e-6);
+      EXPECT_NEAR(a.step.undershoot_pct, unit.step.undershoot_pct, 1e-6);
+    }
+  }
+  // (s + 1)^2 (s^2 + 0.0002 s + 1): damping ratio 1e-4.
+  const TransientAnalysis light = analyze_transient(
+      TransferFunction(Polynomial{1.0}, Polynomial::from_highest_first({1.0, 2.0002, 2.0004, 2.0002, 1.0})));
+  const LComplex pair(-1e-4L, std::sqrt(1.0L - 1e-8L));
+  const ConfluentReference ref({{-1.0L, 2}, {pair, 1}, {std::conj(pair), 1}}, {1.0});
+  const ConfluentReference::Metrics r = ref.metrics();
+  EXPECT_EQ(light.path, StepPath::kClustered);
+  EXPECT_NEAR(light.step.overshoot_pct, r.overshoot_pct, 0.01);
+  EXPECT_NEAR(light.step.peak_time, r.peak_time, 1e-6 * r.peak_time);
+  EXPECT_NEAR(light.step.settling_time, r.settling_time, 1e-6 * r.settling_time);
+}
+
 }  // namespace
 }  // namespace ctrlsweep
