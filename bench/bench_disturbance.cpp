@@ -2,7 +2,8 @@
 // per-thread SolverWorkspace as a sweep does. Integrator 0 = CVODE Adams, 1 = CVODE BDF,
 // 2 = ARKODE ERK (Dormand-Prince 5(4); measured faster here than Verner 8(5)6 and
 // Fehlberg 7(8)), 3 = exact (LTI loops only), 4 = dopri5 (the engine's own
-// Dormand-Prince 5(4), the default for these loops). rtol 1e-6, 1 s horizon.
+// Dormand-Prince 5(4), the default for these loops). The scenario's default rtol (1e-6;
+// 1e-7 for adaptive_indirect since engine version 8), 1 s horizon.
 #include <benchmark/benchmark.h>
 
 #include "engine/disturbance/scenarios.hpp"
