@@ -288,13 +288,10 @@ class TransientScenario final : public Scenario {
     row.set("monotone_magnitude", static_cast<long long>(a.frequency.monotone_magnitude));
     out.cells = row.take();
     if (options.keep_trace) {
-      StepResponseOptions trace_options;
-      trace_options.max_initial_samples = 4096;  // a trace needs samples, not events
-      const StepResponse response = simulate_step(tf, trace_options);
-      const LinearSignal y = response.output_signal(0);
+      const StepTrace trace = step_trace(tf);
       out.trace.signals = {"y"};
-      for (int k : downsample_indices(response.samples(), options.max_trace_samples)) {
-        out.trace.samples.push_back({response.time(k), response.value(y, k)});
+      for (int k : downsample_indices(static_cast<int>(trace.times.size()), options.max_trace_samples)) {
+        out.trace.samples.push_back({trace.times[static_cast<std::size_t>(k)], trace.values[static_cast<std::size_t>(k)]});
       }
     }
     return out;

@@ -66,6 +66,21 @@ StepResponse simulate_step(const TransferFunction& tf, const StepResponseOptions
                                 with_zeros(tf, options));
 }
 
+StepTrace step_trace(const TransferFunction& tf) {
+  StepResponseOptions options;
+  options.max_initial_samples = 4096;
+  const TimeNormalization normalized = normalize_time(tf, tf.poles(), with_zeros(tf, options));
+  const StepResponse response = StepResponse::simulate(StateSpace::from_transfer_function(normalized.tf),
+                                                       normalized.poles, normalized.options);
+  const LinearSignal y = response.output_signal(0);
+  StepTrace trace;
+  for (int k = 0; k < response.samples(); ++k) {
+    trace.times.push_back(std::ldexp(response.time(k), -normalized.exponent));
+    trace.values.push_back(response.value(y, k));
+  }
+  return trace;
+}
+
 TransientAnalysis analyze_transient(const TransferFunction& tf,
                                     const TransientAnalysisOptions& options) {
   return analyze_transient(tf, tf.poles(), options);

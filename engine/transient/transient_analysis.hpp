@@ -62,6 +62,15 @@ struct TransientAnalysis {
 // is improper or unstable.
 StepResponse simulate_step(const TransferFunction& tf, const StepResponseOptions& options = {});
 
+// The step response's samples for a stored trace: the exact zero-order-hold samples of
+// the time-normalised system on a uniform grid of at most 4,096 steps over the initial
+// horizon (a trace needs samples, not events), extended until settled, with times in the
+// system's own units. Throws as simulate_step does.
+struct StepTrace {
+  std::vector<double> times, values;
+};
+StepTrace step_trace(const TransferFunction& tf);
+
 // Memory one thread reuses from one analysis to the next (the modal step response's
 // sample and mode arrays), so that a sweep allocates it only while it grows. Movable;
 // never shared between threads; its contents carry nothing from one analysis to the next.

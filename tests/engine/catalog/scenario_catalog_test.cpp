@@ -5,10 +5,13 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdio>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "engine/common/input_error.hpp"
+#include "engine/numerics/polynomial.hpp"
 #include "tests/engine/transient/reference_step.hpp"
 
 namespace ctrlsweep {
@@ -132,6 +135,38 @@ TEST(TransientScenario, TraceEndsAtTheDcGain) {
   EXPECT_LE(e.outcome.trace.samples.size(), 2000u);
   EXPECT_EQ(e.outcome.trace.samples.front()[0], 0.0);
   EXPECT_NEAR(e.outcome.trace.samples.back()[1], 1.0, 1e-4);
+}
+
+// A system at a time scale of 1e-6 s^-1 (a repeated pole): its trace is that of the unit
+// system with times scaled by 1e6 (the hold path ran on the unscaled system and, with a
+// trace asked for, the point failed: "did not settle within 400000 samples").
+TEST(TransientScenario, TraceOfASlowSystemIsTheScaledUnitTrace) {
+  const auto den = [](double c) {
+    const Polynomial p = Polynomial::from_roots({-c, -c, -2 * c, -3 * c, -4 * c, -5 * c});
+    std::string text;
+    for (double v : p.highest_first()) {
+      char number[32];
+      std::snprintf(number, sizeof number, "%.17g", v);
+      text += (text.empty() ? "" : ",") + std::string(number);
+    }
+    return text;
+  };
+  // At c = 2^-20 the normalisation is exact: the same samples, times scaled by 2^20.
+  const double c = std::ldexp(1.0, -20);
+  const Evaluated slow = evaluate("transient", {{"design", "poly"}, {"den", den(c)}}, true);
+  const Evaluated unit = evaluate("transient", {{"design", "poly"}, {"den", den(1.0)}}, true);
+  ASSERT_EQ(slow.outcome.status, "ok") << slow.outcome.message;
+  ASSERT_EQ(slow.outcome.trace.samples.size(), unit.outcome.trace.samples.size());
+  for (std::size_t k = 0; k < unit.outcome.trace.samples.size(); ++k) {
+    EXPECT_EQ(slow.outcome.trace.samples[k][0] * c, unit.outcome.trace.samples[k][0]) << k;
+    EXPECT_NEAR(slow.outcome.trace.samples[k][1], unit.outcome.trace.samples[k][1], 1e-12) << k;
+  }
+  // At c = 1e-6 the point and its trace come out too, ending at the DC gain a million
+  // times later.
+  const Evaluated micro = evaluate("transient", {{"design", "poly"}, {"den", den(1e-6)}}, true);
+  ASSERT_EQ(micro.outcome.status, "ok") << micro.outcome.message;
+  EXPECT_NEAR(micro.outcome.trace.samples.back()[1], 1.0, 1e-4);
+  EXPECT_NEAR(micro.real("rise_time") * 1e-6, unit.real("rise_time"), 1e-9 * unit.real("rise_time"));
 }
 
 TEST(PendubotScenario, GainsMatchThePapersTable1) {
