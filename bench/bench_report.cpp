@@ -1,4 +1,4 @@
-// Report generation (issue: a report of a 100k-point sweep in under 30 s): the shipped
+// Report generation (the goal: a report of a 100k-point sweep in under 30 s): the shipped
 // sweeps/specs/cra_100k.toml is run once into a temporary database (not timed), then
 // each iteration writes the whole report — CSV of every point, figures through gnuplot,
 // findings, HTML and Markdown — into a fresh directory.

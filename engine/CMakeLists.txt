@@ -1,5 +1,5 @@
 # ctrlsweep_engine: models, numerics, simulation and metrics. Pure: no I/O, no global
-# state; depends only on Eigen (and, from the disturbance issue on, SUNDIALS). fmt is
+# state; depends only on Eigen (and, for the disturbance family, SUNDIALS). fmt is
 # used for exception messages only.
 add_library(ctrlsweep_engine)
 # One folder per room, lowest first; engine/README.md says what each holds and which rooms

@@ -97,7 +97,7 @@ TEST(ModalStepResponse, FixedHorizonIsHonoured) {
   EXPECT_NEAR(r->values().back(), 1.0 - std::exp(-3.25), 1e-14);
 }
 
-// The issue behind this path: k-scaling by ratios spreads the poles of Butterworth-6 from
+// The case behind this path: k-scaling by ratios spreads the poles of Butterworth-6 from
 // one decade (k = 1) to 752 / 0.32 rad/s (k = 3). The grid must not grow with the spread.
 TEST(ModalStepResponse, SampleCountDoesNotGrowWithPoleSpread) {
   const Polynomial base = transient_base_polynomial("butterworth6");
