@@ -47,8 +47,7 @@ void companion_roots(std::span<const double> coefficients, std::vector<std::comp
   // the system (at 1e-3 and below the unscaled QR's roots had lost up to 1e-5), and the
   // scaling by powers of two is exact both ways. (c_i 2^{e (i - n)}: the same roots, the
   // coefficients of order one too.)
-  const double spread = (std::log2(std::abs(coefficients[0])) - std::log2(std::abs(coefficients[n]))) / n;
-  const int exponent = std::isfinite(spread) ? static_cast<int>(std::lround(spread)) : 0;
+  const int exponent = root_scale_exponent(coefficients);
   std::array<double, kStackDegree + 1> stack{};
   std::vector<double> heap;
   std::span<const double> c = coefficients;
@@ -81,6 +80,13 @@ void companion_roots(std::span<const double> coefficients, std::vector<std::comp
 }
 
 }  // namespace
+
+int root_scale_exponent(std::span<const double> coefficients) {
+  const int n = static_cast<int>(coefficients.size()) - 1;
+  if (n < 1) return 0;
+  const double spread = (std::log2(std::abs(coefficients[0])) - std::log2(std::abs(coefficients[n]))) / n;
+  return std::isfinite(spread) ? static_cast<int>(std::lround(spread)) : 0;
+}
 
 template <typename T>
 BasicPolynomial<T>::BasicPolynomial(std::vector<T> lowest_first)

@@ -11,6 +11,7 @@
 
 #include <complex>
 #include <initializer_list>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -66,6 +67,11 @@ class BasicPolynomial {
  private:
   std::vector<T> coefficients_;
 };
+
+// The exponent e of the power of two nearest the geometric mean of the roots' magnitudes,
+// |c_0 / c_n|^(1/n) (coefficients lowest power first, c_0 and c_n nonzero): p(2^e s') has
+// roots of order one. 0 where it is not defined (a zero or non-finite end coefficient).
+int root_scale_exponent(std::span<const double> coefficients);
 
 using Polynomial = BasicPolynomial<double>;
 using ComplexPolynomial = BasicPolynomial<std::complex<double>>;

@@ -34,8 +34,8 @@ TimeNormalization normalize_time(const TransferFunction& tf, const std::vector<s
                                  const StepResponseOptions& options) {
   const Polynomial& den = tf.denominator();
   const int n = den.degree();
-  const double magnitude = n > 0 ? std::pow(std::abs(den.coefficient(0) / den.leading_coefficient()), 1.0 / n) : 1.0;
-  const int exponent = magnitude > 0.0 && std::isfinite(magnitude) ? static_cast<int>(std::lround(std::log2(magnitude))) : 0;
+  const int exponent =
+      root_scale_exponent(std::span<const double>(den.coefficients().data(), static_cast<std::size_t>(n) + 1));
   if (exponent == 0) return {tf, poles, options, 0};
   const auto scaled = [&](const Polynomial& p) {
     std::vector<double> c = p.coefficients();
@@ -48,6 +48,12 @@ TimeNormalization normalize_time(const TransferFunction& tf, const std::vector<s
   if (scaled_options.horizon > 0.0) scaled_options.horizon = std::ldexp(options.horizon, exponent);
   scaled_options.fastest_zero = std::ldexp(options.fastest_zero, -exponent);
   return {TransferFunction(scaled(tf.numerator()), scaled(den)), std::move(scaled_poles), scaled_options, exponent};
+}
+
+// The zero-order-hold response of the normalised system (times in its units).
+StepResponse hold_response(const TimeNormalization& normalized) {
+  return StepResponse::simulate(StateSpace::from_transfer_function(normalized.tf), normalized.poles,
+                                normalized.options);
 }
 
 }  // namespace
@@ -70,8 +76,7 @@ StepTrace step_trace(const TransferFunction& tf) {
   StepResponseOptions options;
   options.max_initial_samples = 4096;
   const TimeNormalization normalized = normalize_time(tf, tf.poles(), with_zeros(tf, options));
-  const StepResponse response = StepResponse::simulate(StateSpace::from_transfer_function(normalized.tf),
-                                                       normalized.poles, normalized.options);
+  const StepResponse response = hold_response(normalized);
   const LinearSignal y = response.output_signal(0);
   StepTrace trace;
   for (int k = 0; k < response.samples(); ++k) {
@@ -122,8 +127,7 @@ TransientAnalysis analyze_transient(const TransferFunction& tf, std::vector<std:
       }
     }
     if (!done) {
-      const StepResponse response = StepResponse::simulate(StateSpace::from_transfer_function(normalized.tf),
-                                                           normalized.poles, normalized.options);
+      const StepResponse response = hold_response(normalized);
       analysis.step = step_metrics(response, 0, options.metrics);
       analysis.path = StepPath::kZeroOrderHold;
       analysis.samples = response.samples();
