@@ -49,6 +49,7 @@ target_sources(ctrlsweep_engine PRIVATE
   pendubot/pendubot.cpp
   catalog/target_design.cpp
   catalog/loop_metric_columns.cpp
+  catalog/point_model_cache.cpp
   catalog/transient_scenario.cpp
   catalog/controller_design_scenario.cpp
   catalog/pendubot_scenario.cpp

@@ -84,11 +84,11 @@ struct DesignedLoop {
   double coefficient_error = 0.0;
 };
 
-DesignedLoop design_loop(const ParameterSet& v) {
+// `cache`: the workspace's last plant (reused while the text and its values repeat).
+DesignedLoop design_loop(const ParameterSet& v, PointModelCache& cache) {
   const std::string& plant_text = v.choice("plant");
   if (plant_text.empty()) throw InputError("controller_design needs plant (an expression in s, zpk(...) or ss(...))");
-  const ModelExpression model = disturbance::point_model(plant_text, "plant", v);
-  const auto value = [&](std::string_view name) { return v.number(name); };
+  const ModelExpression& model = cache.model(plant_text, "plant", v);
   const bool state = v.choice("feedback") == "state";
   const bool integral = v.choice("integral") == "yes";
   DesignedLoop loop;
@@ -97,10 +97,12 @@ DesignedLoop design_loop(const ParameterSet& v) {
       throw InputError("controller_order and integral are output-feedback parameters (feedback = state)");
     }
     // The realization as given (ss) or the controllable canonical one; its order is n.
-    const StateSpace realization = model.state_space(value);
+    const StateSpace& realization = cache.state_space(plant_text, "plant", v);
     if (realization.states() < 1) throw InputError(model.message_at(1, "the plant has no dynamics (order 0)"));
     const TargetDesign target = build_target_design(v, realization.states(), false);
-    const StateFeedbackDesign d = design_state_feedback(realization, target.denominator);
+    PolePlacementOptions placement;
+    placement.compare_with_target_roots = false;  // coefficient_error checks the placement
+    const StateFeedbackDesign d = design_state_feedback(realization, target.denominator, placement);
     const double nr = d.reference_gain;
     loop.characteristic = d.characteristic;
     loop.poles = d.placement.poles;  // the eigenvalues of A - BK, whose product P is
@@ -112,7 +114,7 @@ DesignedLoop design_loop(const ParameterSet& v) {
     loop.coefficient_error = d.max_coefficient_error;
     return loop;
   }
-  const TransferFunction plant = model.transfer_function(value);
+  const TransferFunction& plant = cache.transfer_function(plant_text, "plant", v);
   if (!plant.is_proper()) {
     throw InputError(model.message_at(1, fmt::format("improper plant (numerator degree {} > denominator degree {})",
                                                      plant.numerator().degree(), plant.denominator().degree())));
@@ -162,7 +164,10 @@ class ControllerDesignScenario final : public Scenario {
   const ParameterSchema& schema() const override { return schema_; }
   std::string_view method_parameter() const override { return "design"; }
   const std::vector<ResultColumn>& result_columns() const override { return columns_; }
-  void check(const ParameterSet& values) const override { (void)design_loop(values); }
+  void check(const ParameterSet& values) const override {
+    PointModelCache cache;
+    (void)design_loop(values, cache);
+  }
   bool uses_parameter(std::string_view design, std::string_view parameter) const override {
     return target_uses_parameter(design, parameter);
   }
@@ -172,7 +177,8 @@ class ControllerDesignScenario final : public Scenario {
 
   PointOutcome evaluate(const ParameterSet& v, ScenarioWorkspace& workspace,
                         const EvaluateOptions& options) const override {
-    const DesignedLoop loop = design_loop(v);
+    TransientWorkspace& memory = static_cast<TransientWorkspace&>(workspace);
+    const DesignedLoop loop = design_loop(v, memory.plant);
     const Polynomial& p = loop.characteristic;
     PointOutcome out;
     CellRow row(columns_);
@@ -195,11 +201,12 @@ class ControllerDesignScenario final : public Scenario {
       out.cells = row.take();
       return out;
     }
-    TransientAnalysisWorkspace& memory = static_cast<TransientWorkspace&>(workspace).analysis;
     TransientAnalysisOptions effort_options;
     effort_options.frequency = false;
-    const TransientAnalysis effort = analyze_transient(loop.effort, poles, effort_options, memory);
-    const TransientAnalysis a = analyze_transient(loop.output, std::move(poles), TransientAnalysisOptions{}, memory);
+    effort_options.metrics.peak_only = true;  // peak_control_effort is all it gives
+    const TransientAnalysis effort = analyze_transient(loop.effort, poles, effort_options, memory.analysis);
+    const TransientAnalysis a =
+        analyze_transient(loop.output, std::move(poles), TransientAnalysisOptions{}, memory.analysis);
     set_analysis_columns(row, a);
     row.set("peak_control_effort", real_cell(effort.step.peak));
     out.cells = row.take();

@@ -46,7 +46,7 @@ std::vector<Cell> loop_metric_cells(const TransferFunction& open_loop,
 
 void set_loop_metrics(CellRow& row, const TransferFunction& open_loop,
                       std::span<const std::complex<double>> closed_loop_poles) {
-  const std::vector<ResultColumn> columns = loop_metric_columns();
+  static const std::vector<ResultColumn> columns = loop_metric_columns();  // built once, read-only
   std::vector<Cell> cells = loop_metric_cells(open_loop, closed_loop_poles);
   for (std::size_t i = 0; i < columns.size(); ++i) row.set(columns[i].name, std::move(cells[i]));
 }

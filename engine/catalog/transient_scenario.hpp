@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/catalog/point_model_cache.hpp"
 #include "engine/numerics/polynomial.hpp"
 #include "engine/transient/transient_analysis.hpp"
 #include "engine/scenario/scenario.hpp"
@@ -58,6 +59,7 @@ void append_step_trace(PointTrace& trace, const TransferFunction& tf, int max_sa
 // One thread's reusable memory for the points of either transient-family scenario.
 struct TransientWorkspace final : ScenarioWorkspace {
   TransientAnalysisWorkspace analysis;
+  PointModelCache plant;  // controller_design's plant
 };
 
 // The schema entries of the target's parameters that both scenarios take (alpha, tau,

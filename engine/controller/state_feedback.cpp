@@ -4,21 +4,17 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <fmt/format.h>
 
 #include "engine/common/input_error.hpp"
+#include "engine/numerics/hessenberg_eigenvalues.hpp"
 
 namespace ctrlsweep {
 namespace {
 
 // det(sI - M), monic, from the eigenvalues of M (conjugate pairs to real quadratics).
-Polynomial characteristic_polynomial(const Eigen::MatrixXd& m) {
-  const Eigen::EigenSolver<Eigen::MatrixXd> solver(m, /*computeEigenvectors=*/false);
-  std::vector<std::complex<double>> roots(solver.eigenvalues().begin(), solver.eigenvalues().end());
-  return Polynomial::from_roots(roots);
-}
+Polynomial characteristic_polynomial(const Eigen::MatrixXd& m) { return Polynomial::from_roots(general_eigenvalues(m)); }
 
 }  // namespace
 

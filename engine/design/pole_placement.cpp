@@ -3,13 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <fmt/format.h>
 
 #include "engine/common/input_error.hpp"
+#include "engine/numerics/hessenberg_eigenvalues.hpp"
 
 namespace ctrlsweep {
 
@@ -63,28 +64,31 @@ PolePlacementResult place_poles_ackermann(const Eigen::MatrixXd& a, const Eigen:
                                  rcond, lu.rank(), n));
   }
 
-  // phi(A) by Horner's rule.
-  Eigen::MatrixXd phi_a = Eigen::MatrixXd::Identity(n, n) * phi.coefficient(static_cast<int>(n));
-  for (int i = static_cast<int>(n) - 1; i >= 0; --i) {
-    phi_a = phi_a * a + Eigen::MatrixXd::Identity(n, n) * phi.coefficient(i);
-  }
   // Last row of W_c^{-1}: solve W_c^T q = e_n.
   Eigen::VectorXd e_n = Eigen::VectorXd::Zero(n);
   e_n(n - 1) = 1.0;
-  const Eigen::VectorXd q = lu.transpose().solve(e_n);
+  const Eigen::VectorXd q_column = lu.transpose().solve(e_n);
+  const Eigen::RowVectorXd q = q_column.transpose();
 
+  // K = q^T phi(A) by Horner's rule on the row vector, r <- r A + phi_i q^T: n
+  // vector-matrix products where phi(A) itself would take n matrix products.
   PolePlacementResult result;
-  result.gain = q.transpose() * phi_a;
+  Eigen::RowVectorXd gain = phi.coefficient(static_cast<int>(n)) * q, product(n);
+  for (int i = static_cast<int>(n) - 1; i >= 0; --i) {
+    product.noalias() = gain * a;
+    gain = product + phi.coefficient(i) * q;
+  }
+  result.gain = std::move(gain);
   result.controllability_rcond = rcond;
-  const Eigen::MatrixXd closed_loop = a - b * result.gain;
-  Eigen::EigenSolver<Eigen::MatrixXd> solver(closed_loop, false);
-  for (Eigen::Index i = 0; i < n; ++i) result.poles.push_back(solver.eigenvalues()(i));
-  result.target_roots = phi.roots();
+  result.poles = general_eigenvalues(a - b * result.gain);
   const auto by_real_then_imag = [](const std::complex<double>& x, const std::complex<double>& y) {
     return x.real() != y.real() ? x.real() < y.real() : x.imag() < y.imag();
   };
   std::sort(result.poles.begin(), result.poles.end(), by_real_then_imag);
-  result.max_relative_pole_error = max_relative_root_mismatch(result.poles, result.target_roots);
+  if (options.compare_with_target_roots) {
+    result.target_roots = phi.roots();
+    result.max_relative_pole_error = max_relative_root_mismatch(result.poles, result.target_roots);
+  }
   return result;
 }
 

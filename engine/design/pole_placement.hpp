@@ -16,13 +16,17 @@ namespace ctrlsweep {
 struct PolePlacementOptions {
   // Reciprocal condition number of W_c below which the pair counts as uncontrollable.
   double uncontrollable_rcond = 1e-12;
+  // Whether to compute the target's roots and compare the placed poles with them
+  // (target_roots, max_relative_pole_error); a caller that checks the characteristic
+  // polynomial's coefficients instead saves a root search.
+  bool compare_with_target_roots = true;
 };
 
 struct PolePlacementResult {
   Eigen::RowVectorXd gain;                      // K (1 x n)
   std::vector<std::complex<double>> poles;      // eigenvalues of A - B K, sorted
-  std::vector<std::complex<double>> target_roots;  // roots of the target polynomial, sorted
-  double max_relative_pole_error = 0.0;         // max_i |pole_i - target_i| / max(1, |target_i|)
+  std::vector<std::complex<double>> target_roots;  // roots of the target polynomial (empty: not compared)
+  double max_relative_pole_error = 0.0;         // max_i |pole_i - target_i| / max(1, |target_i|); 0: not compared
   double controllability_rcond = 0.0;
 };
 

@@ -138,6 +138,11 @@ std::vector<DisturbanceScenario> make_scenarios() {
 
 ModelExpression point_model(const std::string& text, std::string_view label, const ParameterSet& values) {
   ModelExpression model = ModelExpression::parse(text, label);
+  check_model_names(model, values);
+  return model;
+}
+
+void check_model_names(const ModelExpression& model, const ParameterSet& values) {
   for (const NameUse& use : model.names()) {
     const ParameterSpec* spec = values.schema().find(use.name);
     if (spec == nullptr || spec->is_text()) {
@@ -148,7 +153,6 @@ ModelExpression point_model(const std::string& text, std::string_view label, con
       throw InputError(model.message_at(use.position, fmt::format("'{}' has no value (give it in [fixed] or [grid])", use.name)));
     }
   }
-  return model;
 }
 
 TransferFunction point_transfer_function(const std::string& text, std::string_view label, const ParameterSet& values) {

@@ -48,6 +48,8 @@ struct ScenarioRun {
 // parameter of the point's schema with a value (the spec parser adds the model
 // parameters); evaluate it with `values.number`. Throws InputError naming the expression.
 ModelExpression point_model(const std::string& text, std::string_view label, const ParameterSet& values);
+// The check point_model makes on a parsed text (for callers that keep the parse).
+void check_model_names(const ModelExpression& model, const ParameterSet& values);
 // point_model(...) evaluated to a transfer function.
 TransferFunction point_transfer_function(const std::string& text, std::string_view label, const ParameterSet& values);
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Eigenvalues>
+
 namespace ctrlsweep {
 namespace {
 
@@ -198,6 +200,16 @@ bool hessenberg_eigenvalues(Eigen::Ref<Eigen::MatrixXd> a, std::vector<std::comp
     }
   }
   return true;
+}
+
+std::vector<std::complex<double>> general_eigenvalues(const Eigen::MatrixXd& m) {
+  std::vector<std::complex<double>> eigenvalues;
+  if (m.rows() == 0) return eigenvalues;
+  Eigen::MatrixXd h = Eigen::HessenbergDecomposition<Eigen::MatrixXd>(m).matrixH();
+  if (hessenberg_eigenvalues(h, eigenvalues)) return eigenvalues;
+  const Eigen::EigenSolver<Eigen::MatrixXd> solver(m, /*computeEigenvectors=*/false);
+  const auto& values = solver.eigenvalues();
+  return {values.data(), values.data() + values.size()};
 }
 
 }  // namespace ctrlsweep

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <span>
+#include <utility>
 
 #include "engine/common/input_error.hpp"
 
@@ -45,6 +46,55 @@ double fujiwara_bound(std::span<const double> coefficients, int n, bool reversed
                           : std::ldexp(2.0, exponent) + std::numeric_limits<double>::min();
 }
 
+// c(x) and dc(x) (dc = c', one coefficient fewer) by Horner's rule in one loop: the same
+// operations in the same order as two evaluate_lowest_first calls (the same values, bit for
+// bit), but two independent chains of multiply-adds, which the processor overlaps; each
+// alone is bound by the latency of the one before.
+std::pair<double, double> evaluate_with_derivative(std::span<const double> c, std::span<const double> dc, double x) {
+  const std::size_t n = c.size();
+  if (dc.size() + 1 != n) return {evaluate_lowest_first(c, x), evaluate_lowest_first(dc, x)};
+  double value = c[n - 1], slope = 0.0;
+  for (std::size_t i = n - 1; i-- > 0;) {
+    value = value * x + c[i];
+    slope = slope * x + dc[i];
+  }
+  return {value, slope};
+}
+
+// Where Newton starts in a bracket [a, b] of the chain (c(a) = fa and c(b) = fb of opposite
+// signs): an end that is a root of c' (`flat_left`, `flat_right`) is a turning point of c.
+// Between two turning points, the cubic with zero slope at both ends, fa + (fb - fa)
+// (3u^2 - 2u^3), u = (x - a) / (b - a), is solved in closed form; with one, the parabola
+// c(end) + c''(end) (x - end)^2 / 2. Newton then usually needs three or four steps where
+// a start at the midpoint needed eight to twelve (at the outer bracket, out to the root
+// bound, Newton shrinks x only by ~1 - 1/degree per step). NaN when no estimate applies;
+// root_in_bracket keeps its safeguards either way.
+template <class Curvature>
+double start_estimate(double a, double b, double fa, double fb, bool flat_left, bool flat_right,
+                      const Curvature& curvature_at) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  if (flat_left && flat_right) {
+    const double rho = fa / (fa - fb);  // in (0, 1): the signs differ
+    const double u = 0.5 - std::sin(std::asin(std::clamp(1.0 - 2.0 * rho, -1.0, 1.0)) / 3.0);
+    return a + u * (b - a);
+  }
+  if (flat_left == flat_right) return kNaN;
+  const double end = flat_left ? a : b, f_end = flat_left ? fa : fb;
+  const double half_width = std::sqrt(-2.0 * f_end / curvature_at(end));  // NaN unless c'' opposes c there
+  return flat_left ? end + half_width : end - half_width;
+}
+
+// Newton's last step, relative to x, below which a root is returned: 2 eps for the roots
+// asked for (the step is then below x's rounding); for the roots of the derivatives, which
+// only split the next level into monotone pieces, 1e-9 (quadratic convergence puts x - step
+// within ~1e-18 relative of the root, and c at a turning point is second order in the
+// error of its position, so the signs read there do not change).
+constexpr double kFullPrecision = 2.0 * std::numeric_limits<double>::epsilon();
+constexpr double kBreakPrecision = 1e-9;
+
+double solve_in_bracket(std::span<const double> c, std::span<const double> dc, double a, double b, double fa,
+                        double start, double step_tolerance);
+
 }  // namespace
 
 // The root of c in [a, b], where c(a) and c(b) have opposite signs and the bracket holds
@@ -56,6 +106,13 @@ double fujiwara_bound(std::span<const double> coefficients, int n, bool reversed
 // `start`, where inside (a, b), replaces the first midpoint (a caller's estimate of the root).
 double root_in_bracket(std::span<const double> c, std::span<const double> dc, double a, double b, double fa,
                        double start) {
+  return solve_in_bracket(c, dc, a, b, fa, start, kFullPrecision);
+}
+
+namespace {
+
+double solve_in_bracket(std::span<const double> c, std::span<const double> dc, double a, double b, double fa,
+                        double start, double step_tolerance) {
   const bool started = start > a && start < b;
   constexpr double kEps = std::numeric_limits<double>::epsilon();
   const auto midpoint = [](double lo, double hi) {
@@ -83,7 +140,7 @@ double root_in_bracket(std::span<const double> c, std::span<const double> dc, do
   if (!(x > a && x < b)) x = midpoint(a, b);
   double step_before_last = b - a, last_step = b - a;
   for (int iteration = 0; iteration < 200; ++iteration) {
-    const double f = evaluate_lowest_first(c, x);
+    const auto [f, df] = evaluate_with_derivative(c, dc, x);
     if (f == 0.0) return x;
     if ((f < 0.0) == (fa < 0.0)) {
       a = x;
@@ -92,13 +149,12 @@ double root_in_bracket(std::span<const double> c, std::span<const double> dc, do
       b = x;
     }
     if (b - a <= 4.0 * kEps * std::max(std::abs(a), std::abs(b))) return 0.5 * (a + b);
-    const double df = evaluate_lowest_first(dc, x);
     const double step = df != 0.0 ? f / df : std::numeric_limits<double>::quiet_NaN();
     // A Newton step below x's rounding: converged. (x is an end of the bracket by now, and
     // x - step, rounding to x or a neighbour, would fail the bracket test below and send a
     // converged iterate into bisection from the far end.)
     // (A derivative that overflowed makes the step 0 without x being a root.)
-    if (std::isfinite(df) && std::abs(step) <= 2.0 * kEps * std::abs(x)) return std::clamp(x - step, a, b);
+    if (std::isfinite(df) && std::abs(step) <= step_tolerance * std::abs(x)) return std::clamp(x - step, a, b);
     double next = x - step;
     if (!(next > a && next < b) || std::abs(next - x) > 0.5 * step_before_last) next = midpoint(a, b);
     if (std::abs(next - x) <= 2.0 * kEps * std::abs(next)) return next;
@@ -108,6 +164,8 @@ double root_in_bracket(std::span<const double> c, std::span<const double> dc, do
   }
   return x;
 }
+
+}  // namespace
 
 int trimmed_degree(std::span<const double> c) {
   int d = static_cast<int>(c.size()) - 1;
@@ -133,6 +191,25 @@ std::size_t real_roots_in(std::span<const double> coefficients, double lo, doubl
   const int degree = trimmed_degree(coefficients);
   if (degree == 0 && coefficients[0] == 0.0) throw InputError("the zero polynomial has no defined roots");
   if (degree < 1) return 0;  // a nonzero constant
+  // p = x^k g with g(0) != 0: the roots of g (a chain k levels shorter, the same roots
+  // away from 0; exact, the zeros being exact), and 0 where it lies inside (lo, hi). A loop
+  // around a chain of integrators gives |S|^2 slope numerators with a factor x^(n - 1).
+  std::size_t k = 0;
+  while (coefficients[k] == 0.0) ++k;
+  if (k > 0) {
+    std::size_t count =
+        real_roots_in(coefficients.subspan(k, static_cast<std::size_t>(degree) - k + 1), lo, hi, scratch, roots_out);
+    if (lo < 0.0 && 0.0 < hi) {
+      std::size_t at = count;
+      while (at > 0 && roots_out[at - 1] > 0.0) {
+        roots_out[at] = roots_out[at - 1];
+        --at;
+      }
+      roots_out[at] = 0.0;
+      ++count;
+    }
+    return count;
+  }
   const auto level_of = [&](int j) {
     return scratch.subspan(chain_offset(degree, j), static_cast<std::size_t>(degree - j + 1));
   };
@@ -158,6 +235,10 @@ std::size_t real_roots_in(std::span<const double> coefficients, double lo, doubl
     for (std::size_t i = 0; i < count; ++i) breaks[break_count++] = roots_out[i];
     breaks[break_count++] = hi;
     count = 0;
+    // c'' at x: the level two below, or the constant slope of a linear c'.
+    const auto curvature_at = [&](double x) {
+      return level + 2 <= last ? evaluate_lowest_first(level_of(level + 2), x) : level_of(last)[1];
+    };
     double f_left = evaluate_lowest_first(c, lo);
     for (std::size_t i = 0; i + 1 < break_count; ++i) {
       const double a = breaks[i], b = breaks[i + 1];
@@ -165,7 +246,10 @@ std::size_t real_roots_in(std::span<const double> coefficients, double lo, doubl
       if (i > 0 && f_left == 0.0) {
         if (count == 0 || roots_out[count - 1] != a) roots_out[count++] = a;
       } else if (f_right != 0.0 && (f_left < 0.0) != (f_right < 0.0) && f_left != 0.0) {
-        roots_out[count++] = root_in_bracket(c, dc, a, b, f_left, std::numeric_limits<double>::quiet_NaN());
+        const bool flat_left = i > 0, flat_right = i + 2 < break_count;  // c' = 0 there
+        roots_out[count++] =
+            solve_in_bracket(c, dc, a, b, f_left, start_estimate(a, b, f_left, f_right, flat_left, flat_right, curvature_at),
+                             level == 0 ? kFullPrecision : kBreakPrecision);
       }
       f_left = f_right;
     }

@@ -6,7 +6,10 @@
 // the ends of a piece brackets exactly one root, solved by safeguarded Newton (bisection
 // in log scale across decades). Exact: no sampling grid, nothing between two samples can
 // be missed. A root without a sign change (even multiplicity) is reported only where p
-// vanishes exactly at a piece end. Cost ~ degree^3 evaluations at worst.
+// vanishes exactly at a piece end. Newton starts from a model of p on its piece (a cubic
+// with zero slope at two turning points, a parabola at one); the roots of the
+// derivatives, which only split the pieces, stop at a Newton step of 1e-9 relative, the
+// roots asked for at full precision. Cost ~ degree^3 evaluations at worst.
 //
 // Two forms with one algorithm: on a Polynomial (allocates its result), and on a span of
 // coefficients with caller-provided memory (allocates nothing; the frequency metrics of

@@ -66,10 +66,24 @@
 //    relative (their error control sees other state coordinates; within their
 //    tolerances). The transient and Pendubot metrics are bit for bit as in version 8.
 
+// 10: a step response with G(0) = 0 (controller_design's control effort around a plant
+//    with an integrator) takes the modal path, measured against its sampled peak, where
+//    it went through the clustered partial fractions; a pair whose polishing reaches the
+//    real axis leaves the modal path. The real-root search starts Newton from a model of
+//    each piece and stops the derivatives' roots at 1e-9 (the roots asked for stay at full
+//    precision), so frequency metrics and loop metrics may move in their last bits. The
+//    closed-loop poles of a state-feedback design (the Pendubot's included) come from a
+//    Hessenberg reduction and the engine's own QR instead of Eigen's general solver, and
+//    Ackermann's gain from n vector-matrix products instead of phi(A). Measured against
+//    version 9 on the shipped specs: the transient specs bit for bit; controller_design's
+//    peak_control_effort and loop metrics within 3e-15 relative; the Pendubot's gains
+//    within 3e-15, its step metrics within ~1e-11 (3e-11 percentage points of overshoot:
+//    the placed poles themselves are only that exact, max_pole_error ~1e-11).
+
 #include <string_view>
 
 namespace ctrlsweep {
 
-inline constexpr std::string_view kEngineVersion = "9";
+inline constexpr std::string_view kEngineVersion = "10";
 
 }  // namespace ctrlsweep

@@ -117,7 +117,7 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
   const std::vector<double>& d = den.coefficients();
   const std::vector<double>& b = num.coefficients();
   const double y_final = b[0] / d[0];
-  if (!(y_final != 0.0) || !std::isfinite(y_final)) return std::nullopt;
+  if (!std::isfinite(y_final)) return std::nullopt;
 
   // Representatives: real poles and the upper member of each conjugate pair. (The arrays
   // are the storage's, which the response takes over below.)
@@ -134,6 +134,9 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
   residuals.clear();
   for (Complex& p : representatives) {
     const PolishedPole polished = polish(d, n, p);
+    // A pair whose Newton steps reach the real axis is a (near-)double real pole: its two
+    // members are no longer one conjugate mode, and the clustered path takes it.
+    if (p.imag() > 0.0 && !(polished.pole.imag() > 0.0)) return std::nullopt;
     p = polished.pole;
     residuals.push_back(polished.residual);
   }
@@ -192,14 +195,18 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
     r.storage_.modes_.push_back(Mode{p, value, {slope.re, slope.im}, {curvature.re, curvature.im}});
     r.slope_terms_ += magnitude(r.storage_.modes_.back().slope);
   }
-  const double scale = std::abs(y_final);
-  if (amplitude_sum > kMaxCancellation * scale || !(pole_error <= kMaxPoleError * scale)) {
-    return declined();
-  }
-  const double feedthrough = m == n ? b[n] / lead : 0.0;
-  if (std::abs(y0 - feedthrough) > kIdentityTolerance * std::max(scale, std::abs(feedthrough))) {
-    return declined();
-  }
+  // The size every tolerance is relative to: |G(0)|, or for a response that returns to 0
+  // the sum of the mode amplitudes, which bounds |y| from above (checked against the
+  // sampled peak below).
+  const double scale = y_final != 0.0 ? std::abs(y_final) : amplitude_sum;
+  if (!(scale > 0.0)) return declined();  // G = 0
+  const auto within_tolerances = [&](double size) {
+    const double feedthrough = m == n ? b[n] / lead : 0.0;
+    return amplitude_sum <= kMaxCancellation * size && pole_error <= kMaxPoleError * size &&
+           std::abs(y0 - feedthrough) <= kIdentityTolerance * std::max(size, std::abs(feedthrough));
+  };
+  if (!within_tolerances(scale)) return declined();
+  r.scale_ = scale;
 
   double horizon = options.horizon;
   if (!(horizon > 0.0)) {
@@ -218,6 +225,14 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
     }
   }
   r.sample(options, horizon, /*start_ladder=*/m >= 1);
+  if (y_final == 0.0) {
+    // The same tolerances relative to the signal's own size, its sampled peak (a lower
+    // bound on max |y|): a response whose modes cancel to far below their amplitudes
+    // goes to the clustered or the zero-order-hold path instead.
+    double peak = 0.0;
+    for (const double value : r.values()) peak = std::max(peak, std::abs(value));
+    if (!within_tolerances(peak)) return declined();
+  }
   return r;
 }
 
@@ -285,7 +300,7 @@ struct ComplexModes {
 
 void ModalStepResponse::sample(const StepResponseOptions& options, double horizon, bool start_ladder) {
   const int count = static_cast<int>(storage_.modes_.size());
-  const double scale = std::abs(final_value_);
+  const double scale = scale_;
   const double step_cap = horizon / options.modal_min_samples;
   int real_count = 0;
   for (const Mode& mode : storage_.modes_) real_count += mode.pole.imag() == 0.0 ? 1 : 0;

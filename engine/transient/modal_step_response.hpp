@@ -20,13 +20,19 @@
 // under which the step metrics count an excess as rounding noise, so no overshoot,
 // undershoot or late extremum can lie beyond it.
 //
+// A response that returns to zero (G(0) = 0: the control effort of a loop around a plant
+// with an integrator, a washout) has no |G(0)| to measure against: every tolerance here
+// is then relative to sum |r_i|, a bound on max |y|, and checked again against the sampled
+// peak once the response is known.
+//
 // Partial fractions lose accuracy when residues are large and cancel (repeated or
 // clustered poles): simulate() returns std::nullopt when the sum of |r_i| exceeds 1e6
-// |G(0)|, when the error bound from the poles' own uncertainty (|r_i| dp_i / (e |Re p_i|),
-// dp_i = max(|D(p_i)|, rounding of D) / |D'(p_i)|) exceeds 1e-8 |G(0)|, when
-// y(0) = G(0) + sum r_i does not reproduce the direct feedthrough to 1e-9, when the
-// poles are not conjugate-symmetric, or when G(0) = 0; the caller then uses the exact
-// zero-order-hold StepResponse, which handles every case.
+// |G(0)| (1e6 times the peak where G(0) = 0), when the error bound from the poles' own
+// uncertainty (|r_i| dp_i / (e |Re p_i|), dp_i = max(|D(p_i)|, rounding of D) / |D'(p_i)|)
+// exceeds 1e-8 |G(0)| (of the peak), when y(0) = G(0) + sum r_i does not reproduce the
+// direct feedthrough to 1e-9, when the poles are not conjugate-symmetric, or when G = 0;
+// the caller then uses the clustered partial fractions or the exact zero-order-hold
+// StepResponse, which handles every case.
 //
 // Value type (copyable, movable); simulate() is a pure function.
 
@@ -117,6 +123,8 @@ class ModalStepResponse final : public SampledSignal {
   void sample(const StepResponseOptions& options, double horizon, bool start_ladder);
 
   double final_value_ = 0.0;
+  // What the tolerances are relative to: |G(0)|, or sum |w r_i| where G(0) = 0.
+  double scale_ = 0.0;
   double slope_terms_ = 0.0;  // sum of |w r_i p_i|: the slope terms' size at t = 0
   Storage storage_;
 };

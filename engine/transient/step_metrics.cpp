@@ -29,16 +29,19 @@ StepMetrics step_metrics(const SampledSignal& y, double y_final, const StepMetri
   m.final_value = y_final;
 
   const auto [highest, lowest] = track.extremes();
-  const double max_error = std::max(highest.value - y_final, y_final - lowest.value);
-  m.transient_time = track.last_exit(y_final, options.settling_threshold * max_error);
   const auto set_peak = [&m](const Extremum& a, const Extremum& b) {
     const Extremum& peak = std::abs(a.value) >= std::abs(b.value) ? a : b;
     m.peak = std::abs(peak.value);
     m.peak_time = peak.time;
   };
+  const auto transient_time = [&] {
+    const double max_error = std::max(highest.value - y_final, y_final - lowest.value);
+    return options.peak_only ? kNaN : track.last_exit(y_final, options.settling_threshold * max_error);
+  };
 
   if (y_final == 0.0 || !std::isfinite(y_final)) {
     set_peak(highest, lowest);
+    m.transient_time = transient_time();
     m.rise_time = m.settling_time = m.settling_min = m.settling_max = kNaN;
     m.overshoot_pct = m.undershoot_pct = kNaN;
     return m;
@@ -58,6 +61,11 @@ StepMetrics step_metrics(const SampledSignal& y, double y_final, const StepMetri
   // The same floor for undershoot: a start at exactly 0 may round to -1e-16.
   m.undershoot_pct = -against.value / y_final > kOvershootNoiseFloor ? -100.0 * against.value / y_final : 0.0;
   set_peak(toward, against);
+  m.transient_time = transient_time();
+  if (options.peak_only) {
+    m.rise_time = m.settling_time = m.settling_min = m.settling_max = kNaN;
+    return m;
+  }
 
   const double t_low = track.first_crossing(options.rise_low * y_final, direction);
   const double t_high = track.first_crossing(options.rise_high * y_final, direction);

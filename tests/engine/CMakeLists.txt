@@ -15,5 +15,5 @@ ctrlsweep_add_room_tests(transient step_response step_metrics modal_step_respons
 ctrlsweep_add_room_tests(controller output_feedback state_feedback)
 ctrlsweep_add_room_tests(scenario number_list parameter_schema)
 ctrlsweep_add_room_tests(pendubot pendubot)
-ctrlsweep_add_room_tests(catalog scenario_catalog controller_design_scenario loop_scenario)
+ctrlsweep_add_room_tests(catalog scenario_catalog controller_design_scenario loop_scenario point_model_cache)
 add_subdirectory(disturbance)

@@ -102,6 +102,36 @@ TEST(HessenbergEigenvalues, AgreesWithEigensGeneralSolverOnRandomHessenbergMatri
   }
 }
 
+// general_eigenvalues (Householder reduction, then the QR here) on random full matrices,
+// against Eigen's general solver; and on a matrix whose eigenvalues are known.
+TEST(HessenbergEigenvalues, GeneralMatricesAgreeWithEigensGeneralSolver) {
+  std::mt19937 generator(20261222);
+  std::uniform_real_distribution<double> entry(-1.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 1 + trial % 16;
+    Eigen::MatrixXd m(n, n);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) m(i, j) = entry(generator);
+    }
+    const Eigen::EigenSolver<Eigen::MatrixXd> reference(m, /*computeEigenvectors=*/false);
+    std::vector<C> expected;
+    for (int i = 0; i < n; ++i) expected.emplace_back(reference.eigenvalues()(i));
+    const std::vector<C> computed = general_eigenvalues(m);
+    ASSERT_EQ(computed.size(), expected.size());
+    EXPECT_LT(matched_distance(computed, expected), 1e-11 * std::max(1.0, m.norm())) << "trial " << trial;
+  }
+  // T diag(-1, -2, -3, -4 +- 5j block) T^{-1} with a dense T.
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(5, 5);
+  d(0, 0) = -1.0, d(1, 1) = -2.0, d(2, 2) = -3.0, d(3, 3) = -4.0, d(4, 4) = -4.0, d(3, 4) = 5.0, d(4, 3) = -5.0;
+  Eigen::MatrixXd t(5, 5);
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j < 5; ++j) t(i, j) = 1.0 / (1.0 + i + j) + (i == j ? 1.0 : 0.0);
+  }
+  const std::vector<C> known{-1.0, -2.0, -3.0, C(-4.0, 5.0), C(-4.0, -5.0)};
+  EXPECT_LT(matched_distance(general_eigenvalues(t * d * t.inverse()), known), 1e-12);
+  EXPECT_TRUE(general_eigenvalues(Eigen::MatrixXd(0, 0)).empty());
+}
+
 // Roots through the companion matrix, as Polynomial::roots uses them: the backward error
 // |P(z)| / sum |a_i| |z|^i stays at rounding level, whatever the root's conditioning
 // (a fourfold root, roots spread over six decades, roots on the imaginary axis).

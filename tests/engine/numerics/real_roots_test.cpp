@@ -1,6 +1,9 @@
 #include "engine/numerics/real_roots.hpp"
 
 #include <cmath>
+#include <complex>
+#include <string>
+#include <vector>
 #include <limits>
 #include <random>
 
@@ -21,6 +24,68 @@ TEST(RealRoots, FindsRootsSpreadOverDecades) {
   const std::vector<double> found = real_roots_in(p, 0.0, root_magnitude_bound(p));
   ASSERT_EQ(found.size(), expected.size());
   for (std::size_t i = 0; i < found.size(); ++i) EXPECT_NEAR(found[i], expected[i], 1e-12 * expected[i]);
+}
+
+// Real roots 1.3x to 10x apart over four decades beside complex pairs, degrees up to 16:
+// every root found, to full precision, whatever model of the pieces Newton starts from
+// (the roots of the derivatives are only breaks; the roots asked for are polished to the
+// last bits).
+TEST(RealRoots, RandomPolynomialsGiveEveryRealRootToFullPrecision) {
+  std::mt19937 generator(20261222);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<double> expected;
+    double x = std::pow(10.0, -2.0 + unit(generator));
+    const int real_count = 1 + trial % 8;
+    for (int i = 0; i < real_count; ++i) {
+      expected.push_back(x);
+      x *= 1.3 + 8.7 * unit(generator);
+    }
+    std::vector<std::complex<double>> roots(expected.begin(), expected.end());
+    for (int i = 0; i < trial % 5; ++i) {
+      const std::complex<double> z = std::polar(std::pow(10.0, -2.0 + 4.0 * unit(generator)), 0.3 + 2.5 * unit(generator));
+      roots.push_back(z);
+      roots.push_back(std::conj(z));
+    }
+    if (trial % 3 == 0) roots.emplace_back(-std::pow(10.0, -1.0 + 2.0 * unit(generator)), 0.0);
+    const Polynomial p = Polynomial::from_roots(roots) * (trial % 2 == 0 ? 3.5 : -0.25);
+    SCOPED_TRACE("trial " + std::to_string(trial) + ", degree " + std::to_string(p.degree()));
+    const std::vector<double> found = real_roots_in(p, 0.0, root_magnitude_bound(p));
+    ASSERT_EQ(found.size(), expected.size());
+    for (std::size_t i = 0; i < found.size(); ++i) {
+      // The condition of a simple root: |p(x)| within rounding moves it by ~eps sum|a_i x^i| / |x p'(x)|.
+      const double xi = found[i];
+      double terms = 0.0, power = 1.0;
+      for (int k = 0; k <= p.degree(); ++k, power *= xi) terms += std::abs(p.coefficient(k)) * power;
+      const double condition = terms / std::abs(xi * p.derivative()(xi));
+      EXPECT_NEAR(xi, expected[i], 8.0 * std::numeric_limits<double>::epsilon() * condition * expected[i] + 1e-15 * expected[i])
+          << "root " << i;
+    }
+  }
+}
+
+// A factor x^k: the other roots as for the deflated polynomial, 0 once where the interval
+// holds it.
+TEST(RealRoots, RootsAtZeroAreDeflatedExactly) {
+  for (int k = 1; k <= 7; ++k) {
+    std::vector<std::complex<double>> roots(static_cast<std::size_t>(k), 0.0);
+    for (const double r : {-3.0, 0.5, 2.0}) roots.emplace_back(r, 0.0);
+    roots.emplace_back(1.0, 1.0);
+    roots.emplace_back(1.0, -1.0);
+    const Polynomial p = Polynomial::from_roots(roots);
+    const std::vector<double> positive = real_roots_in(p, 0.0, 10.0);
+    ASSERT_EQ(positive.size(), 2u) << "k = " << k;
+    EXPECT_NEAR(positive[0], 0.5, 1e-15);
+    EXPECT_NEAR(positive[1], 2.0, 1e-15);
+    const std::vector<double> all = real_roots_in(p, -10.0, 10.0);
+    ASSERT_EQ(all.size(), 4u) << "k = " << k;
+    EXPECT_NEAR(all[0], -3.0, 1e-14);
+    EXPECT_EQ(all[1], 0.0);
+    EXPECT_NEAR(all[2], 0.5, 1e-15);
+    EXPECT_NEAR(all[3], 2.0, 1e-15);
+  }
+  EXPECT_EQ(real_roots_in(Polynomial{0.0, 0.0, 3.0}, -1.0, 1.0), std::vector<double>{0.0});
+  EXPECT_TRUE(real_roots_in(Polynomial{0.0, 0.0, 3.0}, 0.0, 1.0).empty());
 }
 
 TEST(RealRoots, HonoursTheOpenInterval) {

@@ -78,8 +78,29 @@ TEST(ModalStepResponse, RepeatedAndClusteredPolesAreLeftToTheExactHoldPath) {
   EXPECT_FALSE(modal_of(TransferFunction::all_pole(Polynomial::from_roots({-1.0, -1.0, -1.0}))).has_value());
   // Poles 1e-6 apart: residues ~1e6 that cancel.
   EXPECT_FALSE(modal_of(TransferFunction::all_pole(Polynomial::from_roots({-1.0, -1.0 - 1e-6, -3.0}))).has_value());
-  EXPECT_FALSE(modal_of(tf_of({1.0, 0.0}, {1.0, 3.0, 2.0})).has_value());  // G(0) = 0
   EXPECT_TRUE(modal_of(TransferFunction::all_pole(Polynomial::from_roots({-1.0, -2.0, -3.0}))).has_value());
+}
+
+// A response that returns to zero (G(0) = 0): s / ((s + 1)(s + 2)) steps to
+// e^{-t} - e^{-2t}, peak 1/4 at ln 2; its tolerances are relative to the peak, so a
+// response whose modes cancel to 1e-7 of their size is refused.
+TEST(ModalStepResponse, ZeroDcGainIsMeasuredAgainstItsPeak) {
+  const auto r = modal_of(tf_of({1.0, 0.0}, {1.0, 3.0, 2.0}));
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->final_value(), 0.0);
+  for (int k = 0; k < r->samples(); ++k) {
+    const double t = r->times()[k];
+    ASSERT_NEAR(r->values()[k], std::exp(-t) - std::exp(-2.0 * t), 1e-15) << "t = " << t;
+  }
+  const StepMetrics m = step_metrics(*r, 0.0);
+  EXPECT_NEAR(m.peak, 0.25, 1e-15);
+  EXPECT_NEAR(m.peak_time, std::log(2.0), 1e-9);
+  EXPECT_LE(std::abs(r->at(r->horizon()).value), 1e-9 * 2.0);  // the tail below 1e-9 of sum |r_i| = 2
+  // s / ((s + 1)(s + 1 + 1e-7)(s + 3)): residues ~5e6 at the two close poles cancel to a
+  // response of peak ~0.1.
+  const Polynomial den = Polynomial::from_roots({-1.0, -1.0 - 1e-7, -3.0});
+  EXPECT_FALSE(modal_of(TransferFunction(Polynomial{0.0, 1.0}, den)).has_value());
+  EXPECT_FALSE(modal_of(TransferFunction(Polynomial{0.0}, den)).has_value());  // G = 0
 }
 
 TEST(ModalStepResponse, RejectsUnstableAndImproperSystems) {

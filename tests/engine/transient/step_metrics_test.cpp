@@ -182,6 +182,30 @@ TEST(StepMetrics, BriefFirstPassOverNinetyPercentCountsForTheRiseTime) {
   EXPECT_NEAR(m.rise_time, r.rise_time, 1e-3 * r.rise_time);
 }
 
+// peak_only gives the same extremes as the full metrics and leaves the crossing times
+// NaN, for a response that settles (overshoot and none) and one that returns to zero.
+TEST(StepMetrics, PeakOnlyGivesTheSamePeakAndNoTimes) {
+  StepMetricsOptions peak_only;
+  peak_only.peak_only = true;
+  for (const auto& [num, den] : std::vector<std::pair<std::vector<double>, std::vector<double>>>{
+           {{4.0}, {1.0, 1.2, 4.0}}, {{6.0}, {1.0, 6.0, 11.0, 6.0}}, {{2.0, 0.0}, {1.0, 3.0, 2.0}}, {{-3.0}, {1.0, 0.5, 1.5}}}) {
+    const StepResponse response =
+        simulate_step(TransferFunction(Polynomial::from_highest_first(num), Polynomial::from_highest_first(den)));
+    const StepMetrics full = step_metrics(response), peak = step_metrics(response, 0, peak_only);
+    EXPECT_EQ(peak.peak, full.peak);
+    EXPECT_EQ(peak.peak_time, full.peak_time);
+    EXPECT_EQ(peak.final_value, full.final_value);
+    if (std::isnan(full.overshoot_pct)) {
+      EXPECT_TRUE(std::isnan(peak.overshoot_pct));
+    } else {
+      EXPECT_EQ(peak.overshoot_pct, full.overshoot_pct);
+      EXPECT_EQ(peak.undershoot_pct, full.undershoot_pct);
+    }
+    EXPECT_TRUE(std::isnan(peak.rise_time) && std::isnan(peak.settling_time) && std::isnan(peak.transient_time));
+    EXPECT_FALSE(std::isnan(full.transient_time));
+  }
+}
+
 TEST(StepMetrics, BiproperSystemStartsAtTheDirectFeedthrough) {
   // G = (0.5 s + 1)/(s + 1): y = 1 - 0.5 e^{-t}, y(0) = 0.5 already above 10 %.
   const StepMetrics m = metrics_of({0.5, 1.0}, {1.0, 1.0});
