@@ -204,6 +204,7 @@ class ControllerDesignScenario final : public Scenario {
     TransientAnalysisOptions effort_options;
     effort_options.frequency = false;
     effort_options.metrics.peak_only = true;  // peak_control_effort is all it gives
+    effort_options.step.stop_once_peak_is_bounded = true;
     const TransientAnalysis effort = analyze_transient(loop.effort, poles, effort_options, memory.analysis);
     const TransientAnalysis a =
         analyze_transient(loop.output, std::move(poles), TransientAnalysisOptions{}, memory.analysis);

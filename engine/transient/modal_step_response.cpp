@@ -400,6 +400,7 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
     out_slopes[size] = slope;
     ++size;
   };
+  double largest = 0.0;  // max |y| over the samples the recurrence made
   // Advance every live mode by one step and store the sample at the new time. The order
   // of the additions is fixed by the mode order, so results depend only on the inputs.
   // Written with local pointers and accumulators: through the lambdas' captures the
@@ -437,7 +438,19 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
         slope_odd -= si[i] * im;
       }
     }
-    push(t, final_value_ + (value_even + value_odd), slope_even + slope_odd);
+    const double value = final_value_ + (value_even + value_odd);
+    largest = std::max(largest, std::abs(value));
+    push(t, value, slope_even + slope_odd);
+  };
+  // Whether |G(0)| + sum |v_i z_i| (|re| + |im| for a pair: an upper bound of its modulus)
+  // is below the largest |y| so far: then no later sample can exceed it.
+  const auto peak_is_bounded = [&] {
+    double bound = std::abs(final_value_);
+    for (int i = 0; i < real.live; ++i) bound += std::abs(real.v[i] * real.z[i]);
+    for (int i = 0; i < pairs.live; ++i) {
+      bound += (std::abs(pairs.vr[i]) + std::abs(pairs.vi[i])) * (std::abs(pairs.zr[i]) + std::abs(pairs.zi[i]));
+    }
+    return bound < largest;
   };
   const auto flush = [&] {
     for (int i = real.live - 1; i >= 0; --i) {
@@ -492,7 +505,10 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
     }
     t += h;
     advance_and_push(t);
-    if ((step & 7) == 7) flush();  // a mode below 1e-200 stays there: checking now and then suffices
+    if ((step & 7) == 7) {
+      flush();  // a mode below 1e-200 stays there: checking now and then suffices
+      if (options.stop_once_peak_is_bounded && peak_is_bounded()) break;
+    }
     if (static_cast<int>(size) >= options.max_samples) {
       throw std::runtime_error(fmt::format(
           "step response needs more than {} samples (horizon {:.6g} s)", options.max_samples, horizon));

@@ -22,8 +22,8 @@ struct StepMetricsOptions {
   double rise_low = 0.1;
   double rise_high = 0.9;
   // Only final_value, peak, peak_time, overshoot_pct and undershoot_pct (the extremes);
-  // the times that need crossing searches are NaN. For a signal only its size is read from
-  // (a control effort).
+  // the times that need crossing searches are NaN. For a signal whose size is all that is
+  // read (a control effort).
   bool peak_only = false;
 };
 

@@ -42,6 +42,13 @@ struct StepResponseOptions {
   // bounds the step once a single real mode or none is alive (with floors of 2 and 128,
   // no metric of 46,000 systems moved by more than 2e-10).
   int modal_min_samples = 16;
+  // Partial-fraction path (ModalStepResponse) only: end the grid as soon as |G(0)| plus a
+  // bound on the modes' amplitudes, sum |w r_i| |e^{p_i t}|, falls below the largest |y|
+  // sampled, since no later value can exceed it. Up to there the grid is the one the full
+  // horizon would have, so the peak, max |y|, and its time are unchanged; every other
+  // metric may read a cut response (an overshoot smaller than a deep undershoot can come
+  // later). For a signal whose size is all that is read (a control effort).
+  bool stop_once_peak_is_bounded = false;
   // A real mode limits the partial-fraction path's step to resolution / |p| while its
   // amplitude is above this share of |G(0)|, and below it to twice as much for each
   // further fall by 16 (the cubic Hermite screen's error, ~ amplitude (h |p|)^4 / 384, stays

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -308,6 +309,51 @@ TEST(ModalStepResponse, TheGradedStepMovesNoMetric) {
   const GridComparison c = compare_grids(grid_test_systems(20261216, 1500), StepResponseOptions{}, ungraded, 4 * 201);
   EXPECT_GT(c.compared, 1800);
   EXPECT_LT(static_cast<double>(c.samples_a), 0.8 * static_cast<double>(c.samples_b));
+}
+
+// stop_once_peak_is_bounded ends the grid where |G(0)| + sum |v_i z_i| falls below the
+// largest sample: the peak, max |y|, and its time are bit for bit those of the full
+// horizon (an overshoot smaller than a deep undershoot may come later), on the test systems and on versions of them that return to zero (a zero at
+// s = 0 instead of the DC gain), with far fewer samples.
+TEST(ModalStepResponse, StoppingOnceThePeakIsBoundedKeepsThePeak) {
+  std::vector<TransferFunction> systems = grid_test_systems(20261222, 1500);
+  const std::size_t count = systems.size();
+  for (std::size_t i = 0; i < count; i += 2) {
+    systems.emplace_back(Polynomial{0.0, systems[i].numerator().coefficient(0)}, systems[i].denominator());
+  }
+  StepResponseOptions stop;
+  stop.stop_once_peak_is_bounded = true;
+  StepMetricsOptions peak_only;
+  peak_only.peak_only = true;
+  int compared = 0, zero_gain = 0;
+  long samples_full = 0, samples_stopped = 0;
+  for (std::size_t i = 0; i < systems.size(); ++i) {
+    const TransferFunction& tf = systems[i];
+    std::vector<Cplx> poles;
+    try {
+      poles = tf.poles();
+      require_stable_poles(poles);
+    } catch (const InputError&) {
+      continue;
+    }
+    const auto full = ModalStepResponse::simulate(tf, poles);
+    const auto stopped = ModalStepResponse::simulate(tf, poles, stop);
+    ASSERT_EQ(full.has_value(), stopped.has_value()) << "system " << i;
+    if (!full) continue;
+    ++compared;
+    zero_gain += full->final_value() == 0.0 ? 1 : 0;
+    samples_full += full->samples();
+    samples_stopped += stopped->samples();
+    const StepMetrics a = step_metrics(*full, full->final_value(), peak_only);
+    const StepMetrics b = step_metrics(*stopped, stopped->final_value(), peak_only);
+    EXPECT_EQ(a.peak, b.peak) << "system " << i;
+    EXPECT_EQ(a.peak_time, b.peak_time) << "system " << i;
+  }
+  EXPECT_GT(compared, 2500);
+  EXPECT_GT(zero_gain, 500);
+  EXPECT_LT(static_cast<double>(samples_stopped), 0.6 * static_cast<double>(samples_full));
+  std::printf("%d systems (%d returning to zero): %ld samples stopped, %ld full\n", compared, zero_gain, samples_stopped,
+              samples_full);
 }
 
 TEST(ModalStepResponse, NearlyLevelTurningPointsAreAllSolved) {
