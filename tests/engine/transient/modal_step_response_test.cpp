@@ -243,6 +243,17 @@ std::vector<TransferFunction> grid_test_systems(unsigned seed, int random_count)
 // The metrics of two grids for each system, to 1e-9 (relative, or percentage points).
 // Returns how many systems took the modal path, and the samples each grid took on the
 // first `counted` systems.
+// The poles of tf, or none where one is unstable.
+std::optional<std::vector<Cplx>> stable_poles_of(const TransferFunction& tf) {
+  try {
+    std::vector<Cplx> poles = tf.poles();
+    require_stable_poles(poles);
+    return poles;
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+}
+
 struct GridComparison {
   int compared = 0;
   long samples_a = 0, samples_b = 0;
@@ -252,13 +263,9 @@ GridComparison compare_grids(const std::vector<TransferFunction>& systems, const
   GridComparison out;
   for (std::size_t i = 0; i < systems.size(); ++i) {
     const TransferFunction& tf = systems[i];
-    std::vector<Cplx> poles;
-    try {
-      poles = tf.poles();
-      require_stable_poles(poles);
-    } catch (const InputError&) {
-      continue;  // a ratio scaling past the stable range
-    }
+    const std::optional<std::vector<Cplx>> stable = stable_poles_of(tf);
+    if (!stable) continue;  // a ratio scaling past the stable range
+    const std::vector<Cplx>& poles = *stable;
     const auto a = ModalStepResponse::simulate(tf, poles, options_a);
     const auto b = ModalStepResponse::simulate(tf, poles, options_b);
     EXPECT_EQ(a.has_value(), b.has_value());
@@ -329,13 +336,9 @@ TEST(ModalStepResponse, StoppingOnceThePeakIsBoundedKeepsThePeak) {
   long samples_full = 0, samples_stopped = 0;
   for (std::size_t i = 0; i < systems.size(); ++i) {
     const TransferFunction& tf = systems[i];
-    std::vector<Cplx> poles;
-    try {
-      poles = tf.poles();
-      require_stable_poles(poles);
-    } catch (const InputError&) {
-      continue;
-    }
+    const std::optional<std::vector<Cplx>> stable = stable_poles_of(tf);
+    if (!stable) continue;  // a ratio scaling past the stable range
+    const std::vector<Cplx>& poles = *stable;
     const auto full = ModalStepResponse::simulate(tf, poles);
     const auto stopped = ModalStepResponse::simulate(tf, poles, stop);
     ASSERT_EQ(full.has_value(), stopped.has_value()) << "system " << i;
