@@ -11,7 +11,8 @@
 //                                        control effort and the loop metrics besides
 //   BM_StateFeedbackPoint                `controller_design` with state feedback on an
 //                                        n-state chain of integrators ss(...) plant
-// Arguments of the last three: the closed-loop order n.
+// Arguments of the last three: the closed-loop order n. Their points cycle through tau = 1,
+// 1.1, 1.2, 1.3, so that no point repeats the one before.
 #include <string>
 #include <vector>
 
@@ -26,16 +27,28 @@ namespace {
 using Sets = std::vector<std::pair<std::string, std::string>>;
 const char* const kMethods[] = {"none", "didf_averaged", "afc_fixed", "didf", "adaptive_pll"};
 
+// `tau_axis`: the points cycle through four values of the CRA time constant tau (a pure
+// time scaling: the same design, the same paths), as a sweep's consecutive points differ
+// (a workspace that kept something of the last point would otherwise be timed on repeats
+// of one point).
 void evaluate_point(benchmark::State& state, const std::string& scenario_name, const Sets& sets,
-                    const std::vector<std::string>& model_parameters = {}) {
+                    const std::vector<std::string>& model_parameters = {}, bool tau_axis = false) {
   const Scenario& scenario = find_scenario(scenario_name);
   const ParameterSchema schema = scenario.schema().with_model_parameters(model_parameters);
-  const ParameterSet values = schema.resolve(sets, scenario_name);
+  std::vector<ParameterSet> points;
+  for (const char* tau : {"1", "1.1", "1.2", "1.3"}) {
+    Sets with_tau = sets;
+    if (tau_axis) with_tau.emplace_back("tau", tau);
+    points.push_back(schema.resolve(with_tau, scenario_name));
+    if (!tau_axis) break;
+  }
   const auto workspace = scenario.make_workspace();
   const EvaluateOptions options;
   std::string status;
+  std::size_t next = 0;
   for (auto _ : state) {
-    PointOutcome out = scenario.evaluate(values, *workspace, options);
+    PointOutcome out = scenario.evaluate(points[next], *workspace, options);
+    next = next + 1 == points.size() ? 0 : next + 1;
     benchmark::DoNotOptimize(out);
     status = out.status;
   }
@@ -53,7 +66,7 @@ void BM_LoopPoint(benchmark::State& state) {
 }
 
 void BM_TransientCraPoint(benchmark::State& state) {
-  evaluate_point(state, "transient", {{"design", "cra"}, {"order", std::to_string(state.range(0))}});
+  evaluate_point(state, "transient", {{"design", "cra"}, {"order", std::to_string(state.range(0))}}, {}, true);
 }
 
 // 1/(s (s + 1) (s + 2) ...): an all-pole plant of order (n + 1) / 2 (n odd).
@@ -65,7 +78,7 @@ std::string chain_plant(int order) {
 
 void BM_ControllerDesignPoint(benchmark::State& state) {
   const int plant_order = (static_cast<int>(state.range(0)) + 1) / 2;
-  evaluate_point(state, "controller_design", {{"design", "cra"}, {"plant", chain_plant(plant_order)}});
+  evaluate_point(state, "controller_design", {{"design", "cra"}, {"plant", chain_plant(plant_order)}}, {}, true);
 }
 
 void BM_StateFeedbackPoint(benchmark::State& state) {
@@ -80,7 +93,8 @@ void BM_StateFeedbackPoint(benchmark::State& state) {
     c += fmt::format("{}{}", i == 0 ? "" : ", ", i == 0 ? 1 : 0);
   }
   evaluate_point(state, "controller_design",
-                 {{"design", "cra"}, {"feedback", "state"}, {"plant", fmt::format("ss([{}], [{}], [{}], 0)", a, b, c)}});
+                 {{"design", "cra"}, {"feedback", "state"}, {"plant", fmt::format("ss([{}], [{}], [{}], 0)", a, b, c)}}, {},
+                 true);
 }
 
 BENCHMARK(BM_PresetPoint)->DenseRange(0, 4)->Unit(benchmark::kMicrosecond);

@@ -84,8 +84,42 @@ struct DesignedLoop {
   double coefficient_error = 0.0;
 };
 
-// `cache`: the workspace's last plant (reused while the text and its values repeat).
-DesignedLoop design_loop(const ParameterSet& v, PointModelCache& cache) {
+// The workspace's designers for `plant` and `options`: the cached one where both are
+// those it was made for, else a new one.
+const OutputFeedbackDesigner& output_designer(std::optional<OutputFeedbackDesigner>& cached, const TransferFunction& plant,
+                                              const OutputFeedbackOptions& options) {
+  const auto same = [&](const OutputFeedbackDesigner& d) {
+    return d.plant().numerator().coefficients() == plant.numerator().coefficients() &&
+           d.plant().denominator().coefficients() == plant.denominator().coefficients() &&
+           d.options().controller_order == options.controller_order && d.options().integral == options.integral &&
+           d.options().common_factor_rcond == options.common_factor_rcond;
+  };
+  if (!cached || !same(*cached)) {
+    cached.reset();
+    cached.emplace(plant, options);
+  }
+  return *cached;
+}
+
+const StateFeedbackDesigner& state_designer(std::optional<StateFeedbackDesigner>& cached, const StateSpace& plant,
+                                            const PolePlacementOptions& options) {
+  const auto same = [&](const StateFeedbackDesigner& d) {
+    const StateSpace& p = d.plant();
+    return p.a() == plant.a() && p.b() == plant.b() && p.c() == plant.c() && p.d() == plant.d() &&
+           d.options().uncontrollable_rcond == options.uncontrollable_rcond &&
+           d.options().compare_with_target_roots == options.compare_with_target_roots;
+  };
+  if (!cached || !same(*cached)) {
+    cached.reset();
+    cached.emplace(plant, options);
+  }
+  return *cached;
+}
+
+// `memory`: the workspace's last plant (reused while the text and its values repeat) and
+// its output-feedback designer.
+DesignedLoop design_loop(const ParameterSet& v, TransientWorkspace& memory) {
+  PointModelCache& cache = memory.plant;
   const std::string& plant_text = v.choice("plant");
   if (plant_text.empty()) throw InputError("controller_design needs plant (an expression in s, zpk(...) or ss(...))");
   const ModelExpression& model = cache.model(plant_text, "plant", v);
@@ -102,7 +136,7 @@ DesignedLoop design_loop(const ParameterSet& v, PointModelCache& cache) {
     const TargetDesign target = build_target_design(v, realization.states(), false);
     PolePlacementOptions placement;
     placement.compare_with_target_roots = false;  // coefficient_error checks the placement
-    const StateFeedbackDesign d = design_state_feedback(realization, target.denominator, placement);
+    const StateFeedbackDesign d = state_designer(memory.state_designer, realization, placement).design(target.denominator);
     const double nr = d.reference_gain;
     loop.characteristic = d.characteristic;
     loop.poles = d.placement.poles;  // the eigenvalues of A - BK, whose product P is
@@ -138,7 +172,7 @@ DesignedLoop design_loop(const ParameterSet& v, PointModelCache& cache) {
                                    e.what(), n, m, n + m));
     }
   }();
-  const OutputFeedbackDesign d = design_output_feedback(plant, target.denominator, options);
+  const OutputFeedbackDesign d = output_designer(memory.output_designer, plant, options).design(target.denominator);
   const double t0 = d.reference_gain;
   loop.characteristic = d.characteristic;
   loop.output = TransferFunction(plant.numerator() * t0, d.characteristic);
@@ -165,8 +199,8 @@ class ControllerDesignScenario final : public Scenario {
   std::string_view method_parameter() const override { return "design"; }
   const std::vector<ResultColumn>& result_columns() const override { return columns_; }
   void check(const ParameterSet& values) const override {
-    PointModelCache cache;
-    (void)design_loop(values, cache);
+    TransientWorkspace memory;
+    (void)design_loop(values, memory);
   }
   bool uses_parameter(std::string_view design, std::string_view parameter) const override {
     return target_uses_parameter(design, parameter);
@@ -178,7 +212,7 @@ class ControllerDesignScenario final : public Scenario {
   PointOutcome evaluate(const ParameterSet& v, ScenarioWorkspace& workspace,
                         const EvaluateOptions& options) const override {
     TransientWorkspace& memory = static_cast<TransientWorkspace&>(workspace);
-    const DesignedLoop loop = design_loop(v, memory.plant);
+    const DesignedLoop loop = design_loop(v, memory);
     const Polynomial& p = loop.characteristic;
     PointOutcome out;
     CellRow row(columns_);

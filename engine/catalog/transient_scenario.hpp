@@ -23,7 +23,11 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "engine/catalog/point_model_cache.hpp"
+#include "engine/controller/output_feedback.hpp"
+#include "engine/controller/state_feedback.hpp"
 #include "engine/numerics/polynomial.hpp"
 #include "engine/transient/transient_analysis.hpp"
 #include "engine/scenario/scenario.hpp"
@@ -59,7 +63,11 @@ void append_step_trace(PointTrace& trace, const TransferFunction& tf, int max_sa
 // One thread's reusable memory for the points of either transient-family scenario.
 struct TransientWorkspace final : ScenarioWorkspace {
   TransientAnalysisWorkspace analysis;
-  PointModelCache plant;  // controller_design's plant
+  // controller_design's plant, and its half of the last output- or state-feedback design
+  // (reused while the plant and the design options repeat).
+  PointModelCache plant;
+  std::optional<OutputFeedbackDesigner> output_designer;
+  std::optional<StateFeedbackDesigner> state_designer;
 };
 
 // The schema entries of the target's parameters that both scenarios take (alpha, tau,

@@ -22,6 +22,10 @@
 // decades) by a pivoted QR and one step of iterative refinement; the characteristic
 // polynomial is then recomputed from the solved coefficients and compared with P.
 
+#include <vector>
+
+#include <Eigen/QR>
+
 #include "engine/models/transfer_function.hpp"
 #include "engine/numerics/polynomial.hpp"
 
@@ -49,9 +53,41 @@ struct OutputFeedbackDesign {
 // Minimum controller order for a plant of order n: n - 1 + integral.
 int minimum_controller_order(int plant_order, bool integral);
 
-// Throws InputError for an improper plant, a plant of order 0, a target whose degree is
-// not n + m, an order that leaves the equation unsolvable or underdetermined, a common
-// factor of A_p and B_p, or B_p(0) = 0 (no reference gain gives unit DC gain).
+// The plant's half of the design, prepared once for any number of targets: the checks of
+// the plant and the orders, the scaled Sylvester matrix, its pivoted QR and the
+// common-factor test (a sweep over targets for one plant factors it once). Copyable and
+// movable; design() is const, so one designer serves several threads.
+class OutputFeedbackDesigner {
+ public:
+  // Throws InputError for an improper plant, a plant of order 0, an order that leaves the
+  // equation unsolvable or underdetermined, a common factor of A_p and B_p, or B_p(0) = 0
+  // (no reference gain gives unit DC gain).
+  explicit OutputFeedbackDesigner(const TransferFunction& plant, const OutputFeedbackOptions& options = {});
+
+  // Throws InputError for a target whose degree is not n + m, and where the solved
+  // controller is not finite or loses its leading coefficient.
+  OutputFeedbackDesign design(const Polynomial& target) const;
+
+  const TransferFunction& plant() const { return plant_; }
+  const OutputFeedbackOptions& options() const { return options_; }
+
+ private:
+  struct Unknown {
+    bool numerator;  // a coefficient of B_c (else of A_c)
+    int power;
+  };
+  TransferFunction plant_;
+  OutputFeedbackOptions options_;
+  int n_ = 0, m_ = 0;
+  bool strictly_proper_ = false;
+  std::vector<Unknown> unknowns_;
+  Eigen::MatrixXd scaled_;                 // the Sylvester matrix, rows and columns scaled by powers of two
+  Eigen::VectorXd row_scale_, col_scale_;
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_;
+  double rcond_ = 0.0;
+};
+
+// OutputFeedbackDesigner(plant, options).design(target).
 OutputFeedbackDesign design_output_feedback(const TransferFunction& plant, const Polynomial& target,
                                             const OutputFeedbackOptions& options = {});
 

@@ -47,8 +47,13 @@ double max_relative_coefficient_error(const Polynomial& p, const Polynomial& q) 
   return error;
 }
 
-StateFeedbackDesign design_state_feedback(const StateSpace& plant, const Polynomial& target,
-                                          const PolePlacementOptions& options) {
+StateFeedbackDesigner::StateFeedbackDesigner(const StateSpace& plant, const PolePlacementOptions& options)
+    : plant_(plant), options_(options), placement_(checked_pair(plant), plant.b(), options) {
+  plant_characteristic_ = characteristic_polynomial(plant.a());
+  plant_numerator_ = markov_numerator(plant.a(), plant.b(), plant.c(), plant_characteristic_);
+}
+
+const Eigen::MatrixXd& StateFeedbackDesigner::checked_pair(const StateSpace& plant) {
   if (plant.inputs() != 1 || plant.outputs() != 1) {
     throw InputError(fmt::format("state feedback needs a single-input single-output plant ({} inputs, {} outputs)",
                                  plant.inputs(), plant.outputs()));
@@ -56,6 +61,11 @@ StateFeedbackDesign design_state_feedback(const StateSpace& plant, const Polynom
   if (plant.d()(0, 0) != 0.0) {
     throw InputError(fmt::format("state feedback needs D = 0 (a strictly proper plant); D = {}", plant.d()(0, 0)));
   }
+  return plant.a();
+}
+
+StateFeedbackDesign StateFeedbackDesigner::design(const Polynomial& target) const {
+  const StateSpace& plant = plant_;
   if (target.degree() != plant.states()) {
     throw InputError(fmt::format("target polynomial has degree {}; state feedback on {} states places {} poles",
                                  target.degree(), plant.states(), plant.states()));
@@ -63,7 +73,7 @@ StateFeedbackDesign design_state_feedback(const StateSpace& plant, const Polynom
   StateFeedbackDesign design;
   const Polynomial monic_target = target.monic();
   // The target as given: Ackermann makes it monic itself (once; twice may move an ulp).
-  design.placement = place_poles_ackermann(plant.a(), plant.b(), target, options);
+  design.placement = placement_.place(target);
   const Eigen::MatrixXd closed_loop = plant.a() - plant.b() * design.placement.gain;
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(closed_loop);
   // Solved as a matrix right-hand side, as the Pendubot always did: Eigen's vector and
@@ -76,14 +86,19 @@ StateFeedbackDesign design_state_feedback(const StateSpace& plant, const Polynom
     throw InputError("reference gain undefined: the plant has zero DC gain from u to y (a zero at s = 0)");
   }
   design.reference_gain = -1.0 / dc;
-  design.plant_characteristic = characteristic_polynomial(plant.a());
-  design.plant_numerator = markov_numerator(plant.a(), plant.b(), plant.c(), design.plant_characteristic);
+  design.plant_characteristic = plant_characteristic_;
+  design.plant_numerator = plant_numerator_;
   design.characteristic = Polynomial::from_roots(design.placement.poles);
   design.max_coefficient_error = max_relative_coefficient_error(design.characteristic, monic_target);
   design.open_loop = TransferFunction(
       markov_numerator(plant.a(), plant.b(), design.placement.gain, design.plant_characteristic),
       design.plant_characteristic);
   return design;
+}
+
+StateFeedbackDesign design_state_feedback(const StateSpace& plant, const Polynomial& target,
+                                          const PolePlacementOptions& options) {
+  return StateFeedbackDesigner(plant, options).design(target);
 }
 
 }  // namespace ctrlsweep

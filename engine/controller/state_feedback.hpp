@@ -31,8 +31,32 @@ struct StateFeedbackDesign {
   TransferFunction open_loop{Polynomial{0.0}, Polynomial{1.0}};  // (P - A_p) / A_p
 };
 
-// Throws InputError for D != 0, more than one input or output, a target of another
-// degree, an uncontrollable pair (A, B), or a zero DC gain from u to y (N undefined).
+// The plant's half of the design, prepared once for any number of targets: the checks,
+// Ackermann's controllability factorization, A_p = det(sI - A) and B_p. Copyable and
+// movable; design() is const.
+class StateFeedbackDesigner {
+ public:
+  // Throws InputError for D != 0, more than one input or output, or an uncontrollable
+  // pair (A, B).
+  explicit StateFeedbackDesigner(const StateSpace& plant, const PolePlacementOptions& options = {});
+  // Throws InputError for a target of another degree than the plant's order, or a zero DC
+  // gain from u to y (N undefined).
+  StateFeedbackDesign design(const Polynomial& target) const;
+
+  const StateSpace& plant() const { return plant_; }
+  const PolePlacementOptions& options() const { return options_; }
+
+ private:
+  // plant.a() once the plant passes the checks above (they precede the placement's).
+  static const Eigen::MatrixXd& checked_pair(const StateSpace& plant);
+
+  StateSpace plant_;
+  PolePlacementOptions options_;
+  AckermannPlacement placement_;
+  Polynomial plant_characteristic_, plant_numerator_;
+};
+
+// StateFeedbackDesigner(plant, options).design(target): InputError as those throw.
 StateFeedbackDesign design_state_feedback(const StateSpace& plant, const Polynomial& target,
                                           const PolePlacementOptions& options = {});
 

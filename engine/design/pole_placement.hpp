@@ -30,8 +30,26 @@ struct PolePlacementResult {
   double controllability_rcond = 0.0;
 };
 
-// Throws InputError when A is not square, B is not an n x 1 column, the target
-// polynomial's degree differs from n, or (A, B) is uncontrollable (naming the rcond).
+// Ackermann's formula with the pair (A, B) prepared once for any number of targets: W_c,
+// its LU, the controllability test and q^T = e_n^T W_c^{-1}; place() then costs n
+// vector-matrix products and the eigenvalues of A - BK. Copyable and movable; place() is
+// const.
+class AckermannPlacement {
+ public:
+  // Throws InputError when A is not square, B is not an n x 1 column, or (A, B) is
+  // uncontrollable (naming the rcond).
+  AckermannPlacement(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const PolePlacementOptions& options = {});
+  // Throws InputError when the target polynomial's degree differs from n.
+  PolePlacementResult place(const Polynomial& target) const;
+
+ private:
+  Eigen::MatrixXd a_, b_;
+  PolePlacementOptions options_;
+  Eigen::RowVectorXd q_;
+  double rcond_ = 0.0;
+};
+
+// AckermannPlacement(a, b, options).place(target): InputError as those throw.
 PolePlacementResult place_poles_ackermann(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
                                           const Polynomial& target,
                                           const PolePlacementOptions& options = {});

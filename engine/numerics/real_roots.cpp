@@ -188,6 +188,11 @@ std::size_t real_roots_scratch_size(std::size_t stored_degree) {
 
 std::size_t real_roots_in(std::span<const double> coefficients, double lo, double hi, std::span<double> scratch,
                           std::span<double> roots_out) {
+  return real_roots_in(coefficients, lo, hi, scratch, roots_out, RealRootsOptions{});
+}
+
+std::size_t real_roots_in(std::span<const double> coefficients, double lo, double hi, std::span<double> scratch,
+                          std::span<double> roots_out, const RealRootsOptions& options) {
   const int degree = trimmed_degree(coefficients);
   if (degree == 0 && coefficients[0] == 0.0) throw InputError("the zero polynomial has no defined roots");
   if (degree < 1) return 0;  // a nonzero constant
@@ -197,8 +202,21 @@ std::size_t real_roots_in(std::span<const double> coefficients, double lo, doubl
   std::size_t k = 0;
   while (coefficients[k] == 0.0) ++k;
   if (k > 0) {
-    std::size_t count =
-        real_roots_in(coefficients.subspan(k, static_cast<std::size_t>(degree) - k + 1), lo, hi, scratch, roots_out);
+    const std::span<const double> g = coefficients.subspan(k, static_cast<std::size_t>(degree) - k + 1);
+    std::size_t count = 0;
+    if (options.crossing != 0 && k % 2 == 1 && lo < 0.0) {
+      // Below 0 an odd x^k flips the sign of g, and with it the direction asked for; the
+      // exact zero at 0 is returned as any exact zero is.
+      RealRootsOptions negative = options;
+      negative.crossing = -options.crossing;
+      count = real_roots_in(g, lo, std::min(hi, 0.0), scratch, roots_out, negative);
+      if (0.0 < hi) {
+        roots_out[count++] = 0.0;
+        count += real_roots_in(g, 0.0, hi, scratch, roots_out.subspan(count), options);
+      }
+      return count;
+    }
+    count = real_roots_in(g, lo, hi, scratch, roots_out, options);
     if (lo < 0.0 && 0.0 < hi) {
       std::size_t at = count;
       while (at > 0 && roots_out[at - 1] > 0.0) {
@@ -245,11 +263,12 @@ std::size_t real_roots_in(std::span<const double> coefficients, double lo, doubl
       const double f_right = evaluate_lowest_first(c, b);
       if (i > 0 && f_left == 0.0) {
         if (count == 0 || roots_out[count - 1] != a) roots_out[count++] = a;
-      } else if (f_right != 0.0 && (f_left < 0.0) != (f_right < 0.0) && f_left != 0.0) {
+      } else if (f_right != 0.0 && (f_left < 0.0) != (f_right < 0.0) && f_left != 0.0 &&
+                 (level > 0 || options.crossing == 0 || (options.crossing > 0) == (f_right > 0.0))) {
         const bool flat_left = i > 0, flat_right = i + 2 < break_count;  // c' = 0 there
         roots_out[count++] =
             solve_in_bracket(c, dc, a, b, f_left, start_estimate(a, b, f_left, f_right, flat_left, flat_right, curvature_at),
-                             level == 0 ? kFullPrecision : kBreakPrecision);
+                             level == 0 ? options.tolerance : kBreakPrecision);
       }
       f_left = f_right;
     }

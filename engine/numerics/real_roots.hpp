@@ -35,6 +35,21 @@ std::size_t real_roots_scratch_size(std::size_t stored_degree);
 std::size_t real_roots_in(std::span<const double> coefficients, double lo, double hi, std::span<double> scratch,
                           std::span<double> roots);
 
+// Which roots the span form returns, for a caller that needs fewer: the stationary points
+// of R = P/Q where it falls (the roots at which P'Q - PQ' turns from + to -, the maxima of R),
+// each to the step at which R's value is already exact.
+struct RealRootsOptions {
+  // +1: only roots where p rises through 0 (- to + as x grows); -1: only where it falls;
+  // 0: every root. A zero that p reaches exactly at a piece end is returned either way.
+  int crossing = 0;
+  // Newton's last step, relative to x, below which a root is returned; the default is
+  // full precision (2 eps). Applies to the roots returned; the derivatives' roots stop at
+  // 1e-9 whatever it is.
+  double tolerance = 2.0 * 2.220446049250313e-16;
+};
+std::size_t real_roots_in(std::span<const double> coefficients, double lo, double hi, std::span<double> scratch,
+                          std::span<double> roots, const RealRootsOptions& options);
+
 // The root of c (lowest power first, c' = dc) in [a, b], 0 <= a < b, where c(a) = fa and
 // c(b) are nonzero and of opposite signs and the bracket holds exactly one root (as each
 // piece of real_roots_in does): the safeguarded Newton above, to ~4 eps relative, from

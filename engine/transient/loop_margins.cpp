@@ -82,10 +82,10 @@ Coefficients magnitude_squared_of(std::span<const double> p) {
 
 // The roots in (0, inf), ascending; none for a constant (the zero polynomial included:
 // the callers treat an identically vanishing polynomial apart).
-std::vector<double> positive_roots(std::span<const double> c) {
+std::vector<double> positive_roots(std::span<const double> c, const RealRootsOptions& options = {}) {
   if (trimmed_degree(c) < 1) return {};
   std::vector<double> scratch(real_roots_scratch_size(c.size() - 1)), roots(c.size() - 1);
-  const std::size_t count = real_roots_in(c, 0.0, root_magnitude_bound(c), scratch, roots);
+  const std::size_t count = real_roots_in(c, 0.0, root_magnitude_bound(c), scratch, roots, options);
   roots.resize(count);
   return roots;
 }
@@ -132,12 +132,17 @@ struct Peak {
 };
 
 // sup over x = w^2 >= 0 of |a(jw)|^2 / |b(jw)|^2, p = |a|^2 and q = |b|^2 as polynomials
-// in x: at x = 0, at a stationary point (a root of p'q - pq'), or the limit at infinity; the
-// first of equal values (ascending x).
+// in x: at x = 0, at a local maximum (a root where p'q - pq', the sign of the slope, falls
+// through 0), or the limit at infinity; the first of equal values (ascending x). The
+// maxima stop at a Newton step of 1e-9 relative: the ratio is stationary there, so its
+// value is exact to rounding all the same.
 Peak ratio_peak(std::span<const double> a, std::span<const double> b, std::span<const double> p,
                 std::span<const double> q) {
   Peak best{limit_at_zero(p, q), 0.0};
-  for (const double x : positive_roots(slope_numerator(p, q))) {
+  RealRootsOptions maxima;
+  maxima.crossing = -1;
+  maxima.tolerance = 1e-9;
+  for (const double x : positive_roots(slope_numerator(p, q), maxima)) {
     const double w = std::sqrt(x);
     const double px = std::norm(at_jw(a, w)), qx = std::norm(at_jw(b, w));
     const double value = qx == 0.0 ? (px == 0.0 ? 0.0 : kInf) : px / qx;

@@ -119,78 +119,35 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
   const double y_final = b[0] / d[0];
   if (!std::isfinite(y_final)) return std::nullopt;
 
-  // Representatives: real poles and the upper member of each conjugate pair. (The arrays
-  // are the storage's, which the response takes over below.)
-  std::vector<Complex>& representatives = storage.representatives_;
-  representatives.clear();
-  int lower = 0, upper = 0;
-  for (const Complex& p : poles) {
-    if (p.imag() > 0.0) ++upper, representatives.push_back(p);
-    else if (p.imag() < 0.0) ++lower;
-    else representatives.push_back(p);
-  }
-  if (lower != upper) return std::nullopt;
-  std::vector<double>& residuals = storage.residuals_;  // |D| at each polished representative
-  residuals.clear();
-  for (Complex& p : representatives) {
-    const PolishedPole polished = polish(d, n, p);
-    // A pair whose Newton steps reach the real axis is a (near-)double real pole: its two
-    // members are no longer one conjugate mode, and the clustered path takes it.
-    if (p.imag() > 0.0 && !(polished.pole.imag() > 0.0)) return std::nullopt;
-    p = polished.pole;
-    residuals.push_back(polished.residual);
-  }
-  storage.all_poles_.clear();
-  for (const Complex& p : representatives) {
-    storage.all_poles_.push_back(p);
-    if (p.imag() > 0.0) storage.all_poles_.push_back(std::conj(p));
-  }
+  // The decomposition of D alone (polished poles, p D'(p) and the poles' uncertainty),
+  // kept in the storage: a second response over the same D and poles (a loop's output and
+  // its control effort) reuses it.
+  if (!storage.decomposition_matches(d, poles) && !storage.decompose(d, n, poles)) return std::nullopt;
+  const double lead = d[static_cast<std::size_t>(n)];
 
   ModalStepResponse r;
   r.storage_ = std::move(storage);
-  const std::vector<Complex>& all = r.storage_.all_poles_;
   r.final_value_ = y_final;
   r.storage_.modes_.clear();
   const auto declined = [&]() -> std::optional<ModalStepResponse> {  // the arrays back to the caller
     storage = std::move(r.storage_);
     return std::nullopt;
   };
-  const double lead = d[n];
   double amplitude_sum = 0.0, y0 = y_final, pole_error = 0.0;
   for (std::size_t index = 0; index < r.storage_.representatives_.size(); ++index) {
     const Complex p = r.storage_.representatives_[index];
-    // D'(p) = a_n prod_{j != i} (p - p_j), from the (polished) roots: accurate where the
-    // coefficients span many decades.
-    // (Products written out, as mul() does: std::complex's operator* guards NaN results
-    // with a library call; the same arithmetic for finite values.)
-    const Cx pc{p.real(), p.imag()};
-    Cx product{lead, 0.0};
-    bool self_skipped = false;
-    for (const Complex& q : all) {
-      if (!self_skipped && std::norm(q - p) <= 1e-24 * std::norm(p)) {  // |q - p| <= 1e-12 |p|
-        self_skipped = true;
-        continue;
-      }
-      product = mul(product, Cx{p.real() - q.real(), p.imag() - q.imag()});
-    }
-    if (!self_skipped) return declined();
-    const Cx denominator = mul(pc, product);
-    const Complex residue = divide(num.evaluate(p), {denominator.re, denominator.im});
+    const PoleTerm& term = r.storage_.pole_terms_[index];
+    const Complex residue = divide(num.evaluate(p), term.denominator);
     const double weight = p.imag() > 0.0 ? 2.0 : 1.0;
     const Complex value = weight * residue;
     if (!std::isfinite(value.real()) || !std::isfinite(value.imag())) return declined();
-    const double value_magnitude = magnitude(value), pole_magnitude = magnitude(p);
+    const double value_magnitude = magnitude(value);
     amplitude_sum += value_magnitude;
-    // A computed pole is uncertain by ~ max(|D(p)|, rounding of D near p) / |D'(p)|, and
-    // moving a pole by dp changes its term w r e^{pt} by at most |w r| |dp| t e^{Re(p) t}
+    // Moving a pole by dp changes its term w r e^{pt} by at most |w r| |dp| t e^{Re(p) t}
     // <= |w r| |dp| / (e |Re p|). Near-repeated poles make both |r| and dp large.
-    double rounding = 0.0, power = 1.0;
-    for (int i = 0; i <= n; ++i, power *= pole_magnitude) rounding += std::abs(d[i]) * power;
-    rounding *= 4.0 * n * std::numeric_limits<double>::epsilon();
-    const double pole_uncertainty =
-        std::max(r.storage_.residuals_[index], rounding) / magnitude(Complex(product.re, product.im));
-    pole_error += value_magnitude * pole_uncertainty / (std::exp(1.0) * -p.real());
+    pole_error += value_magnitude * term.uncertainty / (std::exp(1.0) * -p.real());
     y0 += value.real();
+    const Cx pc{p.real(), p.imag()};
     const Cx slope = mul({value.real(), value.imag()}, pc), curvature = mul(slope, pc);
     r.storage_.modes_.push_back(Mode{p, value, {slope.re, slope.im}, {curvature.re, curvature.im}});
     r.slope_terms_ += magnitude(r.storage_.modes_.back().slope);
@@ -515,6 +472,73 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
     }
   }
   storage_.size_ = size;
+}
+
+bool ModalStepResponse::Storage::decomposition_matches(const std::vector<double>& den,
+                                                       std::span<const Complex> poles) const {
+  return decomposed_ && decomposed_den_ == den && std::equal(poles.begin(), poles.end(), decomposed_poles_.begin(),
+                                                            decomposed_poles_.end());
+}
+
+bool ModalStepResponse::Storage::decompose(const std::vector<double>& d, int n, std::span<const Complex> poles) {
+  decomposed_ = false;
+  // Representatives: real poles and the upper member of each conjugate pair.
+  std::vector<Complex>& representatives = representatives_;
+  representatives.clear();
+  int lower = 0, upper = 0;
+  for (const Complex& p : poles) {
+    if (p.imag() > 0.0) ++upper, representatives.push_back(p);
+    else if (p.imag() < 0.0) ++lower;
+    else representatives.push_back(p);
+  }
+  if (lower != upper) return false;
+  std::vector<double>& residuals = residuals_;  // |D| at each polished representative
+  residuals.clear();
+  for (Complex& p : representatives) {
+    const PolishedPole polished = polish(d, n, p);
+    // A pair whose Newton steps reach the real axis is a (near-)double real pole: its two
+    // members are no longer one conjugate mode, and the clustered path takes it.
+    if (p.imag() > 0.0 && !(polished.pole.imag() > 0.0)) return false;
+    p = polished.pole;
+    residuals.push_back(polished.residual);
+  }
+  all_poles_.clear();
+  for (const Complex& p : representatives) {
+    all_poles_.push_back(p);
+    if (p.imag() > 0.0) all_poles_.push_back(std::conj(p));
+  }
+  const double lead = d[static_cast<std::size_t>(n)];
+  pole_terms_.clear();
+  for (std::size_t index = 0; index < representatives.size(); ++index) {
+    const Complex p = representatives[index];
+    // D'(p) = a_n prod_{j != i} (p - p_j), from the (polished) roots: accurate where the
+    // coefficients span many decades.
+    // (Products written out, as mul() does: std::complex's operator* guards NaN results
+    // with a library call; the same arithmetic for finite values.)
+    const Cx pc{p.real(), p.imag()};
+    Cx product{lead, 0.0};
+    bool self_skipped = false;
+    for (const Complex& q : all_poles_) {
+      if (!self_skipped && std::norm(q - p) <= 1e-24 * std::norm(p)) {  // |q - p| <= 1e-12 |p|
+        self_skipped = true;
+        continue;
+      }
+      product = mul(product, Cx{p.real() - q.real(), p.imag() - q.imag()});
+    }
+    if (!self_skipped) return false;
+    const Cx denominator = mul(pc, product);
+    // A computed pole is uncertain by ~ max(|D(p)|, rounding of D near p) / |D'(p)|.
+    const double pole_magnitude = magnitude(p);
+    double rounding = 0.0, power = 1.0;
+    for (int i = 0; i <= n; ++i, power *= pole_magnitude) rounding += std::abs(d[static_cast<std::size_t>(i)]) * power;
+    rounding *= 4.0 * n * std::numeric_limits<double>::epsilon();
+    pole_terms_.push_back(PoleTerm{{denominator.re, denominator.im},
+                                   std::max(residuals[index], rounding) / magnitude(Complex(product.re, product.im))});
+  }
+  decomposed_den_ = d;
+  decomposed_poles_.assign(poles.begin(), poles.end());
+  decomposed_ = true;
+  return true;
 }
 
 ModalStepResponse::Storage ModalStepResponse::release_storage() && { return std::move(storage_); }

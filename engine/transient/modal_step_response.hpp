@@ -55,6 +55,10 @@ class ModalStepResponse final : public SampledSignal {
     std::complex<double> slope;      // w r p
     std::complex<double> curvature;  // w r p^2
   };
+  struct PoleTerm {
+    std::complex<double> denominator;  // p D'(p)
+    double uncertainty = 0.0;          // of the polished pole
+  };
 
  public:
   // The sample and mode arrays, handed from one response to the next by a caller that
@@ -75,18 +79,33 @@ class ModalStepResponse final : public SampledSignal {
       modes_ = std::move(other.modes_);
       representatives_ = std::move(other.representatives_), all_poles_ = std::move(other.all_poles_);
       residuals_ = std::move(other.residuals_);
+      pole_terms_ = std::move(other.pole_terms_);
+      decomposed_den_ = std::move(other.decomposed_den_), decomposed_poles_ = std::move(other.decomposed_poles_);
+      decomposed_ = std::exchange(other.decomposed_, false);
       size_ = std::exchange(other.size_, 0);
       return *this;
     }
 
    private:
     friend class ModalStepResponse;
+    // Whether the decomposition held is that of `den` (lowest power first) and `poles`.
+    bool decomposition_matches(const std::vector<double>& den, std::span<const std::complex<double>> poles) const;
+    // Polishes the poles and computes each representative's p D'(p) and uncertainty;
+    // false (nothing held) where the modal path does not apply to D.
+    bool decompose(const std::vector<double>& den, int degree, std::span<const std::complex<double>> poles);
+
     std::vector<double> times_, values_, slopes_;  // capacity; samples in use: size_
     std::vector<double> scratch_;                  // the sampler's per-mode arrays
     std::vector<Mode> modes_;
     // simulate()'s per-pole arrays: one pole per mode (polished), all poles, |D| at each.
     std::vector<std::complex<double>> representatives_, all_poles_;
     std::vector<double> residuals_;
+    // Per representative: p D'(p), and the pole's uncertainty max(|D(p)|, rounding of D)
+    // / |D'(p)|; for the denominator and poles below, while decomposed_.
+    std::vector<PoleTerm> pole_terms_;
+    std::vector<double> decomposed_den_;
+    std::vector<std::complex<double>> decomposed_poles_;
+    bool decomposed_ = false;
     std::size_t size_ = 0;
   };
 

@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include "engine/catalog/scenario_catalog.hpp"
 #include "engine/common/input_error.hpp"
 #include "engine/numerics/polynomial.hpp"
 #include "engine/pendubot/pendubot.hpp"
@@ -146,6 +147,41 @@ TEST(ControllerDesignScenario, RefusesWhatCannotBeDesigned) {
   refused({{"design", "cra"}, {"plant", "s^3/(s+1)"}}, "improper");
   refused({{"design", "poly"}, {"plant", "1/(s+1)^2"}, {"den", "1,2,1"}}, "order = 3 but P(s) has degree 2");
   refused({{"design", "cra"}, {"plant", "1/(s+1)"}, {"feedback", "state"}, {"integral", "yes"}}, "output-feedback");
+}
+
+// One workspace through a sequence of points, as a sweep thread evaluates them (its caches:
+// the parsed plant, the plant's half of each design, the modal decomposition of the last
+// denominator), gives every cell exactly as a fresh workspace per point: repeats, a plant
+// parameter that changes, output and state feedback in turn, orders, a point that fails.
+TEST(ControllerDesignScenario, AReusedWorkspaceGivesTheCellsOfAFreshOne) {
+  const Scenario& scenario = find_scenario("controller_design");
+  const ParameterSchema schema = scenario.schema().with_model_parameters({"kp"});
+  const std::string chain = "ss([0, 1, 0; 0, 0, 1; 0, 0, 0], [0; 0; kp], [1, 0, 0], 0)";
+  const std::vector<std::vector<std::pair<std::string, std::string>>> points{
+      {{"design", "cra"}, {"plant", "kp/(s*(s+1))"}, {"kp", "2"}},
+      {{"design", "cra"}, {"plant", "kp/(s*(s+1))"}, {"kp", "2"}},
+      {{"design", "cra"}, {"plant", "kp/(s*(s+1))"}, {"kp", "2"}, {"k", "1.5"}},
+      {{"design", "cdm"}, {"plant", "kp/(s*(s+1))"}, {"kp", "3"}},
+      {{"design", "cdm"}, {"plant", "kp/(s*(s+1))"}, {"kp", "3"}, {"integral", "yes"}},
+      {{"design", "dominant"}, {"plant", chain}, {"kp", "3"}, {"feedback", "state"}},
+      {{"design", "dominant"}, {"plant", chain}, {"kp", "3"}, {"feedback", "state"}, {"tau", "2"}},
+      {{"design", "cra"}, {"plant", chain}, {"kp", "0.5"}, {"feedback", "state"}},
+      {{"design", "cra"}, {"plant", "kp*(s+3)/((s+1)*(s+2)*(s+4))"}, {"kp", "0.5"}},
+      {{"design", "cra"}, {"plant", "kp/(s*(s+1))"}, {"kp", "2"}},
+  };
+  const auto reused = scenario.make_workspace();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    SCOPED_TRACE("point " + std::to_string(i));
+    const ParameterSet values = schema.resolve(points[i], "controller_design");
+    const PointOutcome again = scenario.evaluate(values, *reused, EvaluateOptions{});
+    const auto fresh_workspace = scenario.make_workspace();
+    const PointOutcome fresh = scenario.evaluate(values, *fresh_workspace, EvaluateOptions{});
+    EXPECT_EQ(again.status, fresh.status);
+    ASSERT_EQ(again.cells.size(), fresh.cells.size());
+    for (std::size_t c = 0; c < fresh.cells.size(); ++c) {
+      EXPECT_TRUE(again.cells[c] == fresh.cells[c]) << scenario.result_columns()[c].name;
+    }
+  }
 }
 
 }  // namespace

@@ -88,6 +88,44 @@ TEST(RealRoots, RootsAtZeroAreDeflatedExactly) {
   EXPECT_TRUE(real_roots_in(Polynomial{0.0, 0.0, 3.0}, 0.0, 1.0).empty());
 }
 
+// RealRootsOptions::crossing keeps the roots where p rises (or falls) through 0, also
+// below 0 behind a factor x^k of odd k (which flips the sign there), and exact zeros.
+TEST(RealRoots, CrossingDirectionSelectsRisingOrFallingRoots) {
+  std::vector<double> scratch(real_roots_scratch_size(16)), roots(16);
+  const auto found = [&](const Polynomial& p, double lo, double hi, int crossing) {
+    RealRootsOptions options;
+    options.crossing = crossing;
+    const std::size_t n = real_roots_in(std::span(p.coefficients()), lo, hi, scratch, roots, options);
+    return std::vector<double>(roots.begin(), roots.begin() + static_cast<std::ptrdiff_t>(n));
+  };
+  // (x - 1)(x - 2)(x - 3)(x - 4): + at 0; falls at 1 and 3, rises at 2 and 4 (each root
+  // conditioned to ~100 eps).
+  const Polynomial p = Polynomial::from_roots({1.0, 2.0, 3.0, 4.0});
+  EXPECT_EQ(found(p, 0.0, 10.0, -1).size(), 2u);
+  EXPECT_NEAR(found(p, 0.0, 10.0, -1)[0], 1.0, 1e-13);
+  EXPECT_NEAR(found(p, 0.0, 10.0, -1)[1], 3.0, 1e-13);
+  EXPECT_NEAR(found(p, 0.0, 10.0, +1)[0], 2.0, 1e-13);
+  EXPECT_NEAR(found(p, 0.0, 10.0, +1)[1], 4.0, 1e-13);
+  EXPECT_EQ(found(p, 0.0, 10.0, 0).size(), 4u);
+  // x^3 (x + 2)(x - 1): rises through -2, falls through 0 (x^3 times -2), rises through 1.
+  const Polynomial q = Polynomial::from_roots({0.0, 0.0, 0.0, -2.0, 1.0});
+  const std::vector<double> rising = found(q, -10.0, 10.0, +1), falling = found(q, -10.0, 10.0, -1);
+  ASSERT_EQ(rising.size(), 3u);  // -2, the exact zero at 0, 1
+  EXPECT_NEAR(rising[0], -2.0, 1e-13);
+  EXPECT_EQ(rising[1], 0.0);
+  EXPECT_NEAR(rising[2], 1.0, 1e-13);
+  ASSERT_EQ(falling.size(), 1u);
+  EXPECT_EQ(falling[0], 0.0);
+  // The reduced tolerance still lands within it of the root.
+  RealRootsOptions coarse;
+  coarse.tolerance = 1e-9;
+  const Polynomial r = Polynomial::from_roots({0.7, 5.0, std::complex<double>(1.0, 2.0), std::complex<double>(1.0, -2.0)});
+  const std::size_t n = real_roots_in(std::span(r.coefficients()), 0.0, 10.0, scratch, roots, coarse);
+  ASSERT_EQ(n, 2u);
+  EXPECT_NEAR(roots[0], 0.7, 1e-12);
+  EXPECT_NEAR(roots[1], 5.0, 1e-11);
+}
+
 TEST(RealRoots, HonoursTheOpenInterval) {
   const Polynomial p = Polynomial::from_roots({1.0, 2.0, 3.0});
   EXPECT_EQ(real_roots_in(p, 1.5, 2.5).size(), 1u);
