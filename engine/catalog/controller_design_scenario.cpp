@@ -216,19 +216,25 @@ class ControllerDesignScenario final : public Scenario {
     const Polynomial& p = loop.characteristic;
     PointOutcome out;
     CellRow row(columns_);
+    // Cells set in the columns' order (CellRow looks each name up from the last one set).
     row.set("design", v.choice("design"));
     row.set("base", std::string("none"));
     row.set("k", v.number("k"));
     row.set("scaling", v.choice("scaling"));
-    row.set("plant", v.choice("plant"));
-    row.set("feedback", v.choice("feedback"));
-    row.set("controller", loop.controller);
-    if (loop.controller_order >= 0) row.set("controller_order", static_cast<long long>(loop.controller_order));
-    row.set("reference_gain", real_cell(loop.reference_gain));
-    row.set("coefficient_error", real_cell(loop.coefficient_error));
     std::vector<std::complex<double>> poles = loop.poles.empty() ? p.roots() : loop.poles;
-    set_loop_metrics(row, loop.open_loop, poles);
-    if (!set_polynomial_columns(row, p, poles)) {
+    const bool stable = set_polynomial_columns(row, p, poles);
+    const auto set_design_and_loop_columns = [&](const TransientAnalysis* effort) {
+      row.set("plant", v.choice("plant"));
+      row.set("feedback", v.choice("feedback"));
+      row.set("controller", loop.controller);
+      if (loop.controller_order >= 0) row.set("controller_order", static_cast<long long>(loop.controller_order));
+      row.set("reference_gain", real_cell(loop.reference_gain));
+      row.set("coefficient_error", real_cell(loop.coefficient_error));
+      if (effort != nullptr) row.set("peak_control_effort", real_cell(effort->step.peak));
+      set_loop_metrics(row, loop.open_loop, poles);
+    };
+    if (!stable) {
+      set_design_and_loop_columns(nullptr);
       out.status = "unstable";
       out.message = fmt::format("the designed closed loop has a pole with real part {:.6g} >= 0",
                                 pole_metrics(poles).max_real_part);
@@ -240,10 +246,9 @@ class ControllerDesignScenario final : public Scenario {
     effort_options.metrics.peak_only = true;  // peak_control_effort is all it gives
     effort_options.step.stop_once_peak_is_bounded = true;
     const TransientAnalysis effort = analyze_transient(loop.effort, poles, effort_options, memory.analysis);
-    const TransientAnalysis a =
-        analyze_transient(loop.output, std::move(poles), TransientAnalysisOptions{}, memory.analysis);
+    const TransientAnalysis a = analyze_transient(loop.output, poles, TransientAnalysisOptions{}, memory.analysis);
     set_analysis_columns(row, a);
-    row.set("peak_control_effort", real_cell(effort.step.peak));
+    set_design_and_loop_columns(&effort);
     out.cells = row.take();
     if (options.keep_trace) append_step_trace(out.trace, loop.output, options.max_trace_samples);
     return out;

@@ -128,18 +128,19 @@ OutputFeedbackDesign OutputFeedbackDesigner::design(const Polynomial& target) co
   // Iterative refinement with the residual in long double: each step gains what the
   // conditioning allows, up to the double rounding of the solution (a CRA target of
   // order 11 has coefficients over many decades, and each is wanted to ~1e-12 relative).
-  // A step that leaves y unchanged would be repeated exactly by every later one (the same
-  // residual, the same correction): the loop ends there, with the result of all three.
-  Eigen::VectorXd residual(rows), refined(rows);
+  // A correction below the rounding of y's largest entry ends it: a further step could
+  // only move the last bits of the smaller ones (where a step changes nothing, every later
+  // one would repeat it exactly).
+  Eigen::VectorXd residual(rows), correction(rows);
   for (int step = 0; step < 3; ++step) {
     for (int k = 0; k < rows; ++k) {
       long double r = static_cast<long double>(scaled_rhs(k));
       for (int j = 0; j < cols; ++j) r -= static_cast<long double>(scaled_(k, j)) * static_cast<long double>(y(j));
       residual(k) = static_cast<double>(r);
     }
-    refined = y + qr_.solve(residual);
-    if (refined == y) break;
-    y = refined;
+    correction = qr_.solve(residual);
+    y += correction;
+    if (correction.cwiseAbs().maxCoeff() <= std::numeric_limits<double>::epsilon() * y.cwiseAbs().maxCoeff()) break;
   }
   const Eigen::VectorXd x = col_scale_.asDiagonal() * y;
 

@@ -86,11 +86,13 @@ double start_estimate(double a, double b, double fa, double fb, bool flat_left, 
 
 // Newton's last step, relative to x, below which a root is returned: 2 eps for the roots
 // asked for (the step is then below x's rounding); for the roots of the derivatives, which
-// only split the next level into monotone pieces, 1e-9 (quadratic convergence puts x - step
-// within ~1e-18 relative of the root, and c at a turning point is second order in the
-// error of its position, so the signs read there do not change).
+// only split the next level into monotone pieces, 1e-6: quadratic convergence puts x - step
+// within ~1e-12 relative of the root (a step fewer than full precision), and c at a turning
+// point is second order in the error of its position, so a sign read there could only
+// change for a pair of roots of c closer than that, below what double precision resolves
+// of a double root (~1e-8) anyway.
 constexpr double kFullPrecision = 2.0 * std::numeric_limits<double>::epsilon();
-constexpr double kBreakPrecision = 1e-9;
+constexpr double kBreakPrecision = 1e-6;
 
 double solve_in_bracket(std::span<const double> c, std::span<const double> dc, double a, double b, double fa,
                         double start, double step_tolerance);

@@ -8,8 +8,8 @@
 // be missed. A root without a sign change (even multiplicity) is reported only where p
 // vanishes exactly at a piece end. Newton starts from a model of p on its piece (a cubic
 // with zero slope at two turning points, a parabola at one); the roots of the
-// derivatives, which only split the pieces, stop at a Newton step of 1e-9 relative, the
-// roots asked for at full precision. Cost ~ degree^3 evaluations at worst.
+// derivatives, which only split the pieces, stop at a Newton step of 1e-6 relative (then
+// ~1e-12 from the root), the roots asked for at full precision. Cost ~ degree^3 evaluations at worst.
 //
 // Two forms with one algorithm: on a Polynomial (allocates its result), and on a span of
 // coefficients with caller-provided memory (allocates nothing; the frequency metrics of
@@ -44,7 +44,7 @@ struct RealRootsOptions {
   int crossing = 0;
   // Newton's last step, relative to x, below which a root is returned; the default is
   // full precision (2 eps). Applies to the roots returned; the derivatives' roots stop at
-  // 1e-9 whatever it is.
+  // 1e-6 whatever it is.
   double tolerance = 2.0 * 2.220446049250313e-16;
 };
 std::size_t real_roots_in(std::span<const double> coefficients, double lo, double hi, std::span<double> scratch,

@@ -74,11 +74,14 @@
 //    precision), so frequency metrics and loop metrics may move in their last bits. The
 //    closed-loop poles of a state-feedback design (the Pendubot's included) come from a
 //    Hessenberg reduction and the engine's own QR instead of Eigen's general solver, and
-//    Ackermann's gain from n vector-matrix products instead of phi(A). Measured against
-//    version 9 on the shipped specs: the transient specs bit for bit; controller_design's
-//    peak_control_effort and loop metrics within 3e-15 relative; the Pendubot's gains
-//    within 3e-15, its step metrics within ~1e-11 (3e-11 percentage points of overshoot:
-//    the placed poles themselves are only that exact, max_pole_error ~1e-11).
+//    Ackermann's gain from n vector-matrix products instead of phi(A). The Diophantine
+//    refinement ends at a correction below the rounding of the solution's largest entry.
+//    Measured against version 9 on the shipped specs: the transient specs bit for bit
+//    apart from one row of cra_theorem2_families (bandwidth 6e-16, resonant_peak_db 4e-12
+//    relative: a peak of 0.005 dB); controller_design's peak_control_effort and loop
+//    metrics within 3e-15 relative; the Pendubot's gains within 3e-15, its step metrics
+//    within ~1e-11 (3e-11 percentage points of overshoot: the placed poles themselves are
+//    only that exact, max_pole_error ~1e-11).
 
 #include <string_view>
 

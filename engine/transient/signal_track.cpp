@@ -149,10 +149,12 @@ double SignalTrack::hermite_extreme_estimate(int k, int sense) const {
 }
 
 template <std::size_t N>
-std::array<Extremum, N> SignalTrack::extremes_from(double t_from, const std::array<int, N>& senses) const {
+SignalTrack::ExtremeScan<N> SignalTrack::scan_extremes(double t_from, const std::array<int, N>& senses) const {
   const int last = static_cast<int>(values_.size()) - 1;
-  std::array<Extremum, N> best;
-  best.fill(Extremum{t_from, t_from == 0.0 ? values_[0] : signal_.at(t_from).value});
+  ExtremeScan<N> scan;
+  scan.t_from = t_from;
+  scan.senses = senses;
+  scan.best.fill(Extremum{t_from, t_from == 0.0 ? values_[0] : signal_.at(t_from).value});
   // First sample at or after t_from (up to rounding of the grid times).
   const double t_key = t_from - 1e-12 * std::max(std::abs(t_from), times_[std::min(1, last)]);
   const int first_full = std::min(
@@ -160,7 +162,7 @@ std::array<Extremum, N> SignalTrack::extremes_from(double t_from, const std::arr
   // Sample candidates.
   for (int k = first_full; k <= last; ++k) {
     for (std::size_t i = 0; i < N; ++i) {
-      if (senses[i] * values_[k] > senses[i] * best[i].value) best[i] = Extremum{times_[k], values_[k]};
+      if (senses[i] * values_[k] > senses[i] * scan.best[i].value) scan.best[i] = Extremum{times_[k], values_[k]};
     }
   }
   // Interior candidates: slope changes from +sense to -sense inside an interval, ranked by
@@ -168,53 +170,88 @@ std::array<Extremum, N> SignalTrack::extremes_from(double t_from, const std::arr
   // scale (resolution 0.5: (h |p|)^4 / 384): every candidate within that of the best
   // estimate is solved exactly, not only the best (which missed the true extremum where
   // two turning points of the same sense were that close).
-  const double scale = std::max(std::abs(values_[last]), std::abs(values_[0]));
-  const auto candidate_estimate = [&](int k, int sense) {
-    // A sign change, unless one of the two slopes is rounding (asked only then).
-    if (sense * slopes_[k] > 0.0 && sense * slopes_[k + 1] < 0.0 && !signal_.slope_is_rounding(k) &&
-        !signal_.slope_is_rounding(k + 1)) {
-      return sense * hermite_extreme_estimate(k, sense);
-    }
-    return -std::numeric_limits<double>::infinity();
-  };
+  scan.scale = std::max(std::abs(values_[last]), std::abs(values_[0]));
   // The two best estimates and where the best is; a second pass only where the runner-up
   // is within the margin too (rare: two turning points of one sense nearly level).
   constexpr double kNone = -std::numeric_limits<double>::infinity();
-  std::array<double, N> top, runner_up;
-  std::array<int, N> top_interval;
-  top.fill(kNone);
-  runner_up.fill(kNone);
-  top_interval.fill(-1);
-  const int first_interval = std::max(0, first_full - 1);
-  for (int k = first_interval; k < last; ++k) {
+  scan.top.fill(kNone);
+  scan.runner_up.fill(kNone);
+  scan.top_interval.fill(-1);
+  scan.first_interval = std::max(0, first_full - 1);
+  for (int k = scan.first_interval; k < last; ++k) {
     for (std::size_t i = 0; i < N; ++i) {
       const double estimate = candidate_estimate(k, senses[i]);
-      if (estimate > top[i]) {
-        runner_up[i] = top[i];
-        top[i] = estimate;
-        top_interval[i] = k;
-      } else if (estimate > runner_up[i]) {
-        runner_up[i] = estimate;
+      if (estimate > scan.top[i]) {
+        scan.runner_up[i] = scan.top[i];
+        scan.top[i] = estimate;
+        scan.top_interval[i] = k;
+      } else if (estimate > scan.runner_up[i]) {
+        scan.runner_up[i] = estimate;
       }
     }
   }
-  for (std::size_t i = 0; i < N; ++i) {
-    const double margin = 2e-4 * std::max(scale, std::abs(best[i].value));
-    const double threshold = std::max(top[i], senses[i] * best[i].value) - margin;
-    const auto consider = [&](int k) {
-      const Extremum candidate = extremum_in_interval(k);
-      if (candidate.time >= t_from && senses[i] * candidate.value > senses[i] * best[i].value) best[i] = candidate;
-    };
-    if (!(top[i] >= threshold)) continue;
-    if (!(runner_up[i] >= threshold)) {
-      consider(top_interval[i]);
-      continue;
-    }
-    for (int k = first_interval; k < last; ++k) {
-      if (candidate_estimate(k, senses[i]) >= threshold) consider(k);
-    }
+  return scan;
+}
+
+double SignalTrack::candidate_estimate(int k, int sense) const {
+  // A sign change, unless one of the two slopes is rounding (asked only then).
+  if (sense * slopes_[k] > 0.0 && sense * slopes_[k + 1] < 0.0 && !signal_.slope_is_rounding(k) &&
+      !signal_.slope_is_rounding(k + 1)) {
+    return sense * hermite_extreme_estimate(k, sense);
+  }
+  return -std::numeric_limits<double>::infinity();
+}
+
+template <std::size_t N>
+double SignalTrack::ExtremeScan<N>::margin(std::size_t i) const {
+  return 2e-4 * std::max(scale, std::abs(best[i].value));
+}
+
+template <std::size_t N>
+Extremum SignalTrack::resolve_extreme(const ExtremeScan<N>& scan, std::size_t i) const {
+  const int last = static_cast<int>(values_.size()) - 1;
+  const int sense = scan.senses[i];
+  Extremum best = scan.best[i];
+  const double threshold = std::max(scan.top[i], sense * best.value) - scan.margin(i);
+  const auto consider = [&](int k) {
+    const Extremum candidate = extremum_in_interval(k);
+    if (candidate.time >= scan.t_from && sense * candidate.value > sense * best.value) best = candidate;
+  };
+  if (!(scan.top[i] >= threshold)) return best;
+  if (!(scan.runner_up[i] >= threshold)) {
+    consider(scan.top_interval[i]);
+    return best;
+  }
+  for (int k = scan.first_interval; k < last; ++k) {
+    if (candidate_estimate(k, sense) >= threshold) consider(k);
   }
   return best;
+}
+
+template <std::size_t N>
+std::array<Extremum, N> SignalTrack::extremes_from(double t_from, const std::array<int, N>& senses) const {
+  const ExtremeScan<N> scan = scan_extremes<N>(t_from, senses);
+  std::array<Extremum, N> best;
+  for (std::size_t i = 0; i < N; ++i) best[i] = resolve_extreme(scan, i);
+  return best;
+}
+
+Extremum SignalTrack::largest_magnitude() const {
+  const ExtremeScan<2> scan = scan_extremes<2>(0.0, {+1, -1});
+  // How far each sense can reach: its best sample or its best estimate, plus the
+  // estimates' error margin; the sense that reaches farther is solved first.
+  const auto reach = [&](std::size_t i) {
+    return std::max(scan.senses[i] * scan.best[i].value, scan.top[i]) + scan.margin(i);
+  };
+  const std::size_t first = reach(0) >= reach(1) ? 0 : 1, second = 1 - first;
+  const Extremum a = resolve_extreme(scan, first);
+  // The other only where it might exceed it (the two as extremes() and its peak rule:
+  // the larger magnitude, the highest on a tie).
+  if (reach(second) < std::abs(a.value)) return a;
+  const Extremum b = resolve_extreme(scan, second);
+  const Extremum& highest = first == 0 ? a : b;
+  const Extremum& lowest = first == 0 ? b : a;
+  return std::abs(highest.value) >= std::abs(lowest.value) ? highest : lowest;
 }
 
 Extremum SignalTrack::maximum(double t_from) const { return extremes_from<1>(t_from, {+1})[0]; }

@@ -42,6 +42,9 @@ class SignalTrack {
     Extremum highest, lowest;
   };
   Extremes extremes() const;
+  // The larger in magnitude of extremes()' two (the highest on a tie), the same extremum,
+  // with the other sense solved only where its samples or estimates might exceed it.
+  Extremum largest_magnitude() const;
 
   // Smallest T such that |signal(t) - center| <= band for all t in [T, horizon]; NaN when
   // the signal is outside the band at the horizon.
@@ -59,6 +62,28 @@ class SignalTrack {
   // senses in one pass over the samples.
   template <std::size_t N>
   std::array<Extremum, N> extremes_from(double t_from, const std::array<int, N>& senses) const;
+  // extremes_from in two steps: the pass over the samples (the best sample of each sense
+  // and the two best Hermite estimates of its interior turning points), then the exact
+  // solve of one sense's candidates.
+  template <std::size_t N>
+  struct ExtremeScan {
+    double t_from = 0.0;
+    std::array<int, N> senses{};
+    std::array<Extremum, N> best{};
+    std::array<double, N> top{}, runner_up{};  // sense * estimate
+    std::array<int, N> top_interval{};
+    int first_interval = 0;
+    double scale = 0.0;
+    // What an estimate may be off by, for sense i.
+    double margin(std::size_t i) const;
+  };
+  template <std::size_t N>
+  ExtremeScan<N> scan_extremes(double t_from, const std::array<int, N>& senses) const;
+  template <std::size_t N>
+  Extremum resolve_extreme(const ExtremeScan<N>& scan, std::size_t i) const;
+  // sense * the Hermite estimate of a turning point of that sense in interval k; -inf
+  // where there is none.
+  double candidate_estimate(int k, int sense) const;
 
   const SampledSignal& signal_;
   std::span<const double> times_, values_, slopes_;

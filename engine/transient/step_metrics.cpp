@@ -28,6 +28,15 @@ StepMetrics step_metrics(const SampledSignal& y, double y_final, const StepMetri
   StepMetrics m;
   m.final_value = y_final;
 
+  if (options.peak_only && (y_final == 0.0 || !std::isfinite(y_final))) {
+    // Only max |y|: the other sense is solved only where it might be larger.
+    const Extremum peak = track.largest_magnitude();
+    m.peak = std::abs(peak.value);
+    m.peak_time = peak.time;
+    m.rise_time = m.settling_time = m.transient_time = m.settling_min = m.settling_max = kNaN;
+    m.overshoot_pct = m.undershoot_pct = kNaN;
+    return m;
+  }
   const auto [highest, lowest] = track.extremes();
   const auto set_peak = [&m](const Extremum& a, const Extremum& b) {
     const Extremum& peak = std::abs(a.value) >= std::abs(b.value) ? a : b;

@@ -320,7 +320,7 @@ TEST(ModalStepResponse, TheGradedStepMovesNoMetric) {
 
 // stop_once_peak_is_bounded ends the grid where |G(0)| + sum |v_i z_i| falls below the
 // largest sample: the peak, max |y|, and its time are bit for bit those of the full
-// horizon (an overshoot smaller than a deep undershoot may come later), on the test systems and on versions of them that return to zero (a zero at
+// horizon and of the full metrics (an overshoot smaller than a deep undershoot may come later), on the test systems and on versions of them that return to zero (a zero at
 // s = 0 instead of the DC gain), with far fewer samples.
 TEST(ModalStepResponse, StoppingOnceThePeakIsBoundedKeepsThePeak) {
   std::vector<TransferFunction> systems = grid_test_systems(20261222, 1500);
@@ -351,6 +351,11 @@ TEST(ModalStepResponse, StoppingOnceThePeakIsBoundedKeepsThePeak) {
     const StepMetrics b = step_metrics(*stopped, stopped->final_value(), peak_only);
     EXPECT_EQ(a.peak, b.peak) << "system " << i;
     EXPECT_EQ(a.peak_time, b.peak_time) << "system " << i;
+    // peak_only (for G(0) = 0 SignalTrack::largest_magnitude, which solves the smaller
+    // sense only where it might win) gives the full metrics' peak.
+    const StepMetrics all = step_metrics(*full, full->final_value());
+    EXPECT_EQ(a.peak, all.peak) << "system " << i;
+    EXPECT_EQ(a.peak_time, all.peak_time) << "system " << i;
   }
   EXPECT_GT(compared, 2500);
   EXPECT_GT(zero_gain, 500);
