@@ -243,6 +243,7 @@ class ControllerDesignScenario final : public Scenario {
     }
     TransientAnalysisOptions effort_options;
     effort_options.frequency = false;
+    effort_options.pole_metrics = false;  // the output's are stored
     effort_options.metrics.peak_only = true;  // peak_control_effort is all it gives
     effort_options.step.stop_once_peak_is_bounded = true;
     const TransientAnalysis effort = analyze_transient(loop.effort, poles, effort_options, memory.analysis);

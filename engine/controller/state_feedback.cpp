@@ -74,8 +74,7 @@ StateFeedbackDesign StateFeedbackDesigner::design(const Polynomial& target) cons
   const Polynomial monic_target = target.monic();
   // The target as given: Ackermann makes it monic itself (once; twice may move an ulp).
   design.placement = placement_.place(target);
-  const Eigen::MatrixXd closed_loop = plant.a() - plant.b() * design.placement.gain;
-  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(closed_loop);
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(design.placement.closed_loop);
   // Solved as a matrix right-hand side, as the Pendubot always did: Eigen's vector and
   // matrix triangular solves round differently, and its reference gains stay bit for bit.
   const Eigen::MatrixXd v = lu.solve(plant.b());

@@ -82,7 +82,8 @@ PolePlacementResult AckermannPlacement::place(const Polynomial& target) const {
   }
   result.gain = std::move(gain);
   result.controllability_rcond = rcond_;
-  result.poles = general_eigenvalues(a_ - b_ * result.gain);
+  result.closed_loop = a_ - b_ * result.gain;
+  result.poles = general_eigenvalues(result.closed_loop);
   const auto by_real_then_imag = [](const std::complex<double>& x, const std::complex<double>& y) {
     return x.real() != y.real() ? x.real() < y.real() : x.imag() < y.imag();
   };

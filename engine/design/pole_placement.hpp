@@ -24,6 +24,7 @@ struct PolePlacementOptions {
 
 struct PolePlacementResult {
   Eigen::RowVectorXd gain;                      // K (1 x n)
+  Eigen::MatrixXd closed_loop;                  // A - B K
   std::vector<std::complex<double>> poles;      // eigenvalues of A - B K, sorted
   std::vector<std::complex<double>> target_roots;  // roots of the target polynomial (empty: not compared)
   double max_relative_pole_error = 0.0;         // max_i |pole_i - target_i| / max(1, |target_i|); 0: not compared

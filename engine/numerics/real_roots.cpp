@@ -1,6 +1,8 @@
 #include "engine/numerics/real_roots.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <span>
@@ -23,20 +25,27 @@ std::size_t chain_offset(int degree, int j) {
 // term; the bound only closes a search interval) without a pow per coefficient. With
 // `reversed`, the bound for the reversed polynomial s^n p(1/s), whose reciprocal bounds
 // the roots of p from below (p(0) != 0 required then).
+// std::ilogb of a finite nonzero x from its exponent field, without the library call
+// (subnormals, whose field is 0, are left to std::ilogb): the same value.
+int binary_exponent(double x) {
+  const int field = static_cast<int>((std::bit_cast<std::uint64_t>(x) >> 52) & 0x7ff);
+  return field != 0 ? field - 1023 : std::ilogb(x);
+}
+
 double fujiwara_bound(std::span<const double> coefficients, int n, bool reversed) {
   const auto at = [&](int i) { return coefficients[static_cast<std::size_t>(reversed ? n - i : i)]; };
   // From the binary exponents, not the quotients (which could underflow to 0 and drop a
   // term): |a_i / a_n| < 2^(e_i - e_n + 1), halved once more for i = 0.
   const double lead = at(n);
   if (!std::isfinite(lead)) return std::numeric_limits<double>::infinity();
-  const int lead_exponent = std::ilogb(lead);
+  const int lead_exponent = binary_exponent(lead);
   const auto ceil_div = [](int a, int b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); };
   int exponent = std::numeric_limits<int>::min();
   for (int i = 0; i < n; ++i) {
     const double c = at(i);
     if (c == 0.0) continue;
     if (!std::isfinite(c)) return std::numeric_limits<double>::infinity();
-    const int ratio_exponent = std::ilogb(c) - lead_exponent - (i == 0 ? 1 : 0);
+    const int ratio_exponent = binary_exponent(c) - lead_exponent - (i == 0 ? 1 : 0);
     exponent = std::max(exponent, ceil_div(ratio_exponent + 1, n - i));
   }
   if (exponent == std::numeric_limits<int>::min()) return std::numeric_limits<double>::min();  // a_n s^n

@@ -101,7 +101,7 @@ TransientAnalysis analyze_transient(const TransferFunction& tf, std::vector<std:
                                     const TransientAnalysisOptions& options, TransientAnalysisWorkspace& workspace) {
   TransientAnalysis analysis;
   analysis.poles = std::move(poles);
-  analysis.pole = pole_metrics(analysis.poles);
+  if (options.pole_metrics) analysis.pole = pole_metrics(analysis.poles);
   bool done = false;
   if (options.method != StepMethod::kZeroOrderHold) {
     std::optional<ModalStepResponse> modal =

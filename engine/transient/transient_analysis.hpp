@@ -46,6 +46,7 @@ struct TransientAnalysisOptions {
   FrequencyMetricsOptions frequency_options;
   StepMethod method = StepMethod::kAutomatic;
   bool frequency = true;
+  bool pole_metrics = true;  // false: `pole` left default (a caller that has them already)
 };
 
 struct TransientAnalysis {
