@@ -5,6 +5,8 @@
 // events solved exactly between samples. The sampling density is the engine's default,
 // the one the accuracy tests (tests/engine/transient/step_metrics_test.cpp) validate against the
 // metric tolerances (0.01 percentage points of overshoot, 0.1 % in time).
+#include <vector>
+
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Eigenvalues>
@@ -105,12 +107,21 @@ void BM_EigenSolverRoots(benchmark::State& state) {
 void BM_TransientPoint(benchmark::State& state) {
   const Scenario& scenario = find_scenario("transient");
   const double k = static_cast<double>(state.range(0)) / 100.0;
-  const ParameterSet values = scenario.schema().resolve(
-      {{"design", "scaled"}, {"base", "butterworth6"}, {"scaling", "ratio"}, {"k", std::to_string(k)}},
-      "transient");
+  // k and k + 0.001 in turn: a sweep's consecutive points differ, and a workspace that
+  // kept something of the last point (the modal decomposition of its denominator) would
+  // otherwise be timed on repeats of one point.
+  std::vector<ParameterSet> points;
+  for (const double kk : {k, k + 0.001}) {
+    points.push_back(scenario.schema().resolve(
+        {{"design", "scaled"}, {"base", "butterworth6"}, {"scaling", "ratio"}, {"k", std::to_string(kk)}}, "transient"));
+  }
   const auto workspace = scenario.make_workspace();
   const EvaluateOptions options;
-  for (auto _ : state) benchmark::DoNotOptimize(scenario.evaluate(values, *workspace, options));
+  std::size_t next = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(scenario.evaluate(points[next], *workspace, options));
+    next = 1 - next;
+  }
   const TransientAnalysis a = analyze_transient(TransferFunction::all_pole(
       apply_k_scaling(transient_base_polynomial("butterworth6"), k, KScaling::kRatio)));
   state.counters["samples"] = a.samples;

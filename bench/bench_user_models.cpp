@@ -9,6 +9,8 @@
 //                                        controller for an all-pole plant whose closed loop
 //                                        has order n (plant order (n + 1) / 2), with the
 //                                        control effort and the loop metrics besides
+//   BM_ControllerDesignNewPlantEachPoint the same with the plant's gain changing at every
+//                                        point (nothing of the plant's half reused)
 //   BM_StateFeedbackPoint                `controller_design` with state feedback on an
 //                                        n-state chain of integrators ss(...) plant
 // Arguments of the last three: the closed-loop order n. Their points cycle through tau = 1,
@@ -81,6 +83,27 @@ void BM_ControllerDesignPoint(benchmark::State& state) {
   evaluate_point(state, "controller_design", {{"design", "cra"}, {"plant", chain_plant(plant_order)}}, {}, true);
 }
 
+// The same design where the plant changes at every point (a plant-uncertainty axis: its
+// gain kp cycles through 1, 1.1, 1.2, 1.3), so that nothing of the plant's half of the
+// design can be reused.
+void BM_ControllerDesignNewPlantEachPoint(benchmark::State& state) {
+  const int plant_order = (static_cast<int>(state.range(0)) + 1) / 2;
+  const std::string plant = "kp" + chain_plant(plant_order).substr(1);  // "kp/(s*(s+1)...)"
+  const Scenario& scenario = find_scenario("controller_design");
+  const ParameterSchema schema = scenario.schema().with_model_parameters({"kp"});
+  std::vector<ParameterSet> points;
+  for (const char* kp : {"1", "1.1", "1.2", "1.3"}) {
+    points.push_back(schema.resolve({{"design", "cra"}, {"plant", plant}, {"kp", kp}}, "controller_design"));
+  }
+  const auto workspace = scenario.make_workspace();
+  std::size_t next = 0;
+  for (auto _ : state) {
+    PointOutcome out = scenario.evaluate(points[next], *workspace, EvaluateOptions{});
+    next = (next + 1) % points.size();
+    benchmark::DoNotOptimize(out);
+  }
+}
+
 void BM_StateFeedbackPoint(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   // A chain of integrators x_i' = x_{i+1}, u into the last state, y = x_1.
@@ -101,6 +124,7 @@ BENCHMARK(BM_PresetPoint)->DenseRange(0, 4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_LoopPoint)->DenseRange(0, 4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TransientCraPoint)->Arg(3)->Arg(5)->Arg(7)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ControllerDesignPoint)->Arg(3)->Arg(5)->Arg(7)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ControllerDesignNewPlantEachPoint)->Arg(3)->Arg(5)->Arg(7)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_TransientCraPoint)->Arg(4)->Arg(6)->Arg(8)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StateFeedbackPoint)->Arg(4)->Arg(6)->Arg(8)->Unit(benchmark::kMicrosecond);
 
