@@ -11,6 +11,7 @@
 #include "engine/catalog/target_design.hpp"
 #include "engine/catalog/transient_scenario.hpp"
 #include "engine/common/input_error.hpp"
+#include "engine/common/same_bits.hpp"
 #include "engine/controller/output_feedback.hpp"
 #include "engine/controller/state_feedback.hpp"
 #include "engine/disturbance/scenarios.hpp"
@@ -89,8 +90,8 @@ struct DesignedLoop {
 const OutputFeedbackDesigner& output_designer(std::optional<OutputFeedbackDesigner>& cached, const TransferFunction& plant,
                                               const OutputFeedbackOptions& options) {
   const auto same = [&](const OutputFeedbackDesigner& d) {
-    return d.plant().numerator().coefficients() == plant.numerator().coefficients() &&
-           d.plant().denominator().coefficients() == plant.denominator().coefficients() &&
+    return same_bits(d.plant().numerator().coefficients(), plant.numerator().coefficients()) &&
+           same_bits(d.plant().denominator().coefficients(), plant.denominator().coefficients()) &&
            d.options().controller_order == options.controller_order && d.options().integral == options.integral &&
            d.options().common_factor_rcond == options.common_factor_rcond;
   };
@@ -105,7 +106,8 @@ const StateFeedbackDesigner& state_designer(std::optional<StateFeedbackDesigner>
                                             const PolePlacementOptions& options) {
   const auto same = [&](const StateFeedbackDesigner& d) {
     const StateSpace& p = d.plant();
-    return p.a() == plant.a() && p.b() == plant.b() && p.c() == plant.c() && p.d() == plant.d() &&
+    return same_bits(p.a(), plant.a()) && same_bits(p.b(), plant.b()) && same_bits(p.c(), plant.c()) &&
+           same_bits(p.d(), plant.d()) &&
            d.options().uncontrollable_rcond == options.uncontrollable_rcond &&
            d.options().compare_with_target_roots == options.compare_with_target_roots;
   };

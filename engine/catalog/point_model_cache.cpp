@@ -1,5 +1,6 @@
 #include "engine/catalog/point_model_cache.hpp"
 
+#include "engine/common/same_bits.hpp"
 #include "engine/disturbance/scenarios.hpp"
 
 namespace ctrlsweep {
@@ -20,7 +21,10 @@ const ModelExpression& PointModelCache::model(const std::string& text, std::stri
 bool PointModelCache::same_values(const ParameterSet& values) {
   const std::vector<NameUse>& names = model_->names();
   bool same = values_.size() == names.size();
-  for (std::size_t i = 0; same && i < names.size(); ++i) same = values_[i] == values.number(names[i].name);
+  for (std::size_t i = 0; same && i < names.size(); ++i) {
+    const double value = values.number(names[i].name);
+    same = same_bits(std::span(&values_[i], 1), std::span(&value, 1));  // -0.0 is not 0.0 here
+  }
   if (!same) {
     values_.clear();
     for (const NameUse& use : names) values_.push_back(values.number(use.name));

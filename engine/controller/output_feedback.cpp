@@ -128,9 +128,8 @@ OutputFeedbackDesign OutputFeedbackDesigner::design(const Polynomial& target) co
   // Iterative refinement with the residual in long double: each step gains what the
   // conditioning allows, up to the double rounding of the solution (a CRA target of
   // order 11 has coefficients over many decades, and each is wanted to ~1e-12 relative).
-  // A correction below the rounding of y's largest entry ends it: a further step could
-  // only move the last bits of the smaller ones (where a step changes nothing, every later
-  // one would repeat it exactly).
+  // A correction below the rounding of every entry it corrects ends it: a further step
+  // could only move last bits.
   Eigen::VectorXd residual(rows), correction(rows);
   for (int step = 0; step < 3; ++step) {
     for (int k = 0; k < rows; ++k) {
@@ -140,7 +139,7 @@ OutputFeedbackDesign OutputFeedbackDesigner::design(const Polynomial& target) co
     }
     correction = qr_.solve(residual);
     y += correction;
-    if (correction.cwiseAbs().maxCoeff() <= std::numeric_limits<double>::epsilon() * y.cwiseAbs().maxCoeff()) break;
+    if ((correction.array().abs() <= std::numeric_limits<double>::epsilon() * y.array().abs()).all()) break;
   }
   const Eigen::VectorXd x = col_scale_.asDiagonal() * y;
 

@@ -40,6 +40,7 @@ AckermannPlacement::AckermannPlacement(const Eigen::MatrixXd& a, const Eigen::Ma
                                        const PolePlacementOptions& options)
     : a_(a), b_(b), options_(options) {
   const auto n = a.rows();
+  if (n == 0) throw InputError("pole placement needs a system with at least one state");
   if (a.cols() != n || b.rows() != n || b.cols() != 1) {
     throw InputError(fmt::format("pole placement needs square A and a single-input B column; "
                                  "got A {}x{}, B {}x{}",

@@ -37,8 +37,8 @@ struct PolePlacementResult {
 // const.
 class AckermannPlacement {
  public:
-  // Throws InputError when A is not square, B is not an n x 1 column, or (A, B) is
-  // uncontrollable (naming the rcond).
+  // Throws InputError when A has no states or is not square, B is not an n x 1 column, or
+  // (A, B) is uncontrollable (naming the rcond).
   AckermannPlacement(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const PolePlacementOptions& options = {});
   // Throws InputError when the target polynomial's degree differs from n.
   PolePlacementResult place(const Polynomial& target) const;

@@ -216,13 +216,13 @@ std::size_t real_roots_in(std::span<const double> coefficients, double lo, doubl
     const std::span<const double> g = coefficients.subspan(k, static_cast<std::size_t>(degree) - k + 1);
     std::size_t count = 0;
     if (options.crossing != 0 && k % 2 == 1 && lo < 0.0) {
-      // Below 0 an odd x^k flips the sign of g, and with it the direction asked for; the
-      // exact zero at 0 is returned as any exact zero is.
+      // Below 0 an odd x^k flips the sign of g, and with it the direction asked for; 0
+      // itself is a sign change of p = g(0) x^k, rising where g(0) > 0.
       RealRootsOptions negative = options;
       negative.crossing = -options.crossing;
       count = real_roots_in(g, lo, std::min(hi, 0.0), scratch, roots_out, negative);
       if (0.0 < hi) {
-        roots_out[count++] = 0.0;
+        if ((options.crossing > 0) == (g[0] > 0.0)) roots_out[count++] = 0.0;
         count += real_roots_in(g, 0.0, hi, scratch, roots_out.subspan(count), options);
       }
       return count;
@@ -255,7 +255,9 @@ std::size_t real_roots_in(std::span<const double> coefficients, double lo, doubl
   {
     const std::span<const double> linear = level_of(last);
     const double root = -linear[0] / linear[1];
-    if (root > lo && root < hi) roots_out[count++] = root;
+    // A linear p is the level asked for itself: its slope is the direction of its root.
+    const bool wanted = last > 0 || options.crossing == 0 || (options.crossing > 0) == (linear[1] > 0.0);
+    if (root > lo && root < hi && wanted) roots_out[count++] = root;
   }
   for (int level = last - 1; level >= 0; --level) {
     const std::span<const double> c = level_of(level), dc = level_of(level + 1);

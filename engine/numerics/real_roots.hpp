@@ -40,7 +40,8 @@ std::size_t real_roots_in(std::span<const double> coefficients, double lo, doubl
 // each to the step at which R's value is already exact.
 struct RealRootsOptions {
   // +1: only roots where p rises through 0 (- to + as x grows); -1: only where it falls;
-  // 0: every root. A zero that p reaches exactly at a piece end is returned either way.
+  // 0: every root. A zero that p only touches, reached exactly at a piece end (an even
+  // multiplicity, x^2 at 0 included), is returned either way.
   int crossing = 0;
   // Newton's last step, relative to x, below which a root is returned; the default is
   // full precision (2 eps). Applies to the roots returned; the derivatives' roots stop at

@@ -70,7 +70,7 @@
 //    with an integrator) takes the modal path, measured against its sampled peak, where
 //    it went through the clustered partial fractions; a pair whose polishing reaches the
 //    real axis leaves the modal path. The real-root search starts Newton from a model of
-//    each piece and stops the derivatives' roots at 1e-9 (the roots asked for stay at full
+//    each piece and stops the derivatives' roots a Newton step early (the roots asked for stay at full
 //    precision), so frequency metrics and loop metrics may move in their last bits. The
 //    closed-loop poles of a state-feedback design (the Pendubot's included) come from a
 //    Hessenberg reduction and the engine's own QR instead of Eigen's general solver, and

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "engine/common/input_error.hpp"
+#include "engine/common/same_bits.hpp"
 #include "engine/numerics/complex_magnitude.hpp"
 
 namespace ctrlsweep {
@@ -25,6 +26,11 @@ constexpr double kInactiveAmplitude = 1e-10;
 constexpr double kLn16 = 2.772588722239781;
 // Largest sum |r_i| / |G(0)| accepted: rounding in the cancelling sum stays ~1e-10.
 constexpr double kMaxCancellation = 1e6;
+// Where G(0) = 0 the grid's and the horizon's thresholds are relative to sum |r_i| (the
+// peak is not known before the samples): accepted only while sum |r_i| is at most this
+// many times the sampled peak, so that those thresholds are within a factor 1e3 of the
+// same ones relative to the peak (the horizon's tail below 1e-6 of the peak).
+constexpr double kMaxZeroGainSpread = 1e3;
 constexpr double kIdentityTolerance = 1e-9;
 // A mode factor below this is set to exactly 0: its term is then below 1e-200 of |G(0)|
 // (residues are bounded by 1e6 |G(0)|), far under rounding, and the recurrence never
@@ -188,7 +194,7 @@ std::optional<ModalStepResponse> ModalStepResponse::simulate(const TransferFunct
     // goes to the clustered or the zero-order-hold path instead.
     double peak = 0.0;
     for (const double value : r.values()) peak = std::max(peak, std::abs(value));
-    if (!within_tolerances(peak)) return declined();
+    if (!(amplitude_sum <= kMaxZeroGainSpread * peak) || !within_tolerances(peak)) return declined();
   }
   return r;
 }
@@ -476,8 +482,7 @@ void ModalStepResponse::sample(const StepResponseOptions& options, double horizo
 
 bool ModalStepResponse::Storage::decomposition_matches(const std::vector<double>& den,
                                                        std::span<const Complex> poles) const {
-  return decomposed_ && decomposed_den_ == den && std::equal(poles.begin(), poles.end(), decomposed_poles_.begin(),
-                                                            decomposed_poles_.end());
+  return decomposed_ && same_bits(decomposed_den_, den) && same_bits(decomposed_poles_, poles);
 }
 
 bool ModalStepResponse::Storage::decompose(const std::vector<double>& d, int n, std::span<const Complex> poles) {

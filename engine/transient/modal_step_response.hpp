@@ -22,8 +22,9 @@
 //
 // A response that returns to zero (G(0) = 0: the control effort of a loop around a plant
 // with an integrator, a washout) has no |G(0)| to measure against: every tolerance here
-// is then relative to sum |r_i|, a bound on max |y|, and checked again against the sampled
-// peak once the response is known.
+// is then relative to sum |r_i|, a bound on max |y|, checked again against the sampled
+// peak once the response is known, and the path is kept only where sum |r_i| is at most
+// 1e3 times that peak (the thresholds then stay within 1e3 of their peak-relative values).
 //
 // Partial fractions lose accuracy when residues are large and cancel (repeated or
 // clustered poles): simulate() returns std::nullopt when the sum of |r_i| exceeds 1e6

@@ -239,9 +239,12 @@ std::array<Extremum, N> SignalTrack::extremes_from(double t_from, const std::arr
 Extremum SignalTrack::largest_magnitude() const {
   const ExtremeScan<2> scan = scan_extremes<2>(0.0, {+1, -1});
   // How far each sense can reach: its best sample or its best estimate, plus the
-  // estimates' error margin; the sense that reaches farther is solved first.
+  // estimates' error margin taken at the size of the whole signal (the larger sense's, not
+  // the weaker one's own, where the signal returns to 0); the one that reaches farther is
+  // solved first.
+  const double size = std::max({scan.scale, std::abs(scan.best[0].value), std::abs(scan.best[1].value)});
   const auto reach = [&](std::size_t i) {
-    return std::max(scan.senses[i] * scan.best[i].value, scan.top[i]) + scan.margin(i);
+    return std::max(scan.senses[i] * scan.best[i].value, scan.top[i]) + 2e-4 * size;
   };
   const std::size_t first = reach(0) >= reach(1) ? 0 : 1, second = 1 - first;
   const Extremum a = resolve_extreme(scan, first);

@@ -157,6 +157,7 @@ TEST(ControllerDesignScenario, AReusedWorkspaceGivesTheCellsOfAFreshOne) {
   const Scenario& scenario = find_scenario("controller_design");
   const ParameterSchema schema = scenario.schema().with_model_parameters({"kp"});
   const std::string chain = "ss([0, 1, 0; 0, 0, 1; 0, 0, 0], [0; 0; kp], [1, 0, 0], 0)";
+  const std::string shorter = "ss([0, 1; 0, 0], [0; kp], [1, 0], 0)";
   const std::vector<std::vector<std::pair<std::string, std::string>>> points{
       {{"design", "cra"}, {"plant", "kp/(s*(s+1))"}, {"kp", "2"}},
       {{"design", "cra"}, {"plant", "kp/(s*(s+1))"}, {"kp", "2"}},
@@ -166,6 +167,11 @@ TEST(ControllerDesignScenario, AReusedWorkspaceGivesTheCellsOfAFreshOne) {
       {{"design", "dominant"}, {"plant", chain}, {"kp", "3"}, {"feedback", "state"}},
       {{"design", "dominant"}, {"plant", chain}, {"kp", "3"}, {"feedback", "state"}, {"tau", "2"}},
       {{"design", "cra"}, {"plant", chain}, {"kp", "0.5"}, {"feedback", "state"}},
+      {{"design", "cra"}, {"plant", shorter}, {"kp", "0.5"}, {"feedback", "state"}},  // fewer states
+      {{"design", "cra"}, {"plant", chain}, {"kp", "0.5"}, {"feedback", "state"}},
+      {{"design", "cra"}, {"plant", "(s+kp)/(s*(s+1)*(s+2))"}, {"kp", "0"}},  // a zero at s = 0: refused
+      {{"design", "cra"}, {"plant", "(s+kp)/(s*(s+1)*(s+2))"}, {"kp", "-0"}},
+      {{"design", "cra"}, {"plant", "(s+kp)/(s*(s+1)*(s+2))"}, {"kp", "4"}},
       {{"design", "cra"}, {"plant", "kp*(s+3)/((s+1)*(s+2)*(s+4))"}, {"kp", "0.5"}},
       {{"design", "cra"}, {"plant", "kp/(s*(s+1))"}, {"kp", "2"}},
   };
@@ -173,10 +179,22 @@ TEST(ControllerDesignScenario, AReusedWorkspaceGivesTheCellsOfAFreshOne) {
   for (std::size_t i = 0; i < points.size(); ++i) {
     SCOPED_TRACE("point " + std::to_string(i));
     const ParameterSet values = schema.resolve(points[i], "controller_design");
-    const PointOutcome again = scenario.evaluate(values, *reused, EvaluateOptions{});
+    // A refused point's message stands for its outcome.
+    const auto outcome = [&](ScenarioWorkspace& workspace) {
+      try {
+        return scenario.evaluate(values, workspace, EvaluateOptions{});
+      } catch (const InputError& e) {
+        PointOutcome refused;
+        refused.status = "refused";
+        refused.message = e.what();
+        return refused;
+      }
+    };
+    const PointOutcome again = outcome(*reused);
     const auto fresh_workspace = scenario.make_workspace();
-    const PointOutcome fresh = scenario.evaluate(values, *fresh_workspace, EvaluateOptions{});
+    const PointOutcome fresh = outcome(*fresh_workspace);
     EXPECT_EQ(again.status, fresh.status);
+    EXPECT_EQ(again.message, fresh.message);
     ASSERT_EQ(again.cells.size(), fresh.cells.size());
     for (std::size_t c = 0; c < fresh.cells.size(); ++c) {
       EXPECT_TRUE(again.cells[c] == fresh.cells[c]) << scenario.result_columns()[c].name;

@@ -110,12 +110,17 @@ TEST(RealRoots, CrossingDirectionSelectsRisingOrFallingRoots) {
   // x^3 (x + 2)(x - 1): rises through -2, falls through 0 (x^3 times -2), rises through 1.
   const Polynomial q = Polynomial::from_roots({0.0, 0.0, 0.0, -2.0, 1.0});
   const std::vector<double> rising = found(q, -10.0, 10.0, +1), falling = found(q, -10.0, 10.0, -1);
-  ASSERT_EQ(rising.size(), 3u);  // -2, the exact zero at 0, 1
+  ASSERT_EQ(rising.size(), 2u);
   EXPECT_NEAR(rising[0], -2.0, 1e-13);
-  EXPECT_EQ(rising[1], 0.0);
-  EXPECT_NEAR(rising[2], 1.0, 1e-13);
-  ASSERT_EQ(falling.size(), 1u);
-  EXPECT_EQ(falling[0], 0.0);
+  EXPECT_NEAR(rising[1], 1.0, 1e-13);
+  EXPECT_EQ(falling, std::vector<double>{0.0});
+  // x^2 (x - 1): 0 is touched, not crossed, and returned either way (an exact zero).
+  EXPECT_EQ(found(Polynomial::from_roots({0.0, 0.0, 1.0}), -1.0, 0.5, +1), std::vector<double>{0.0});
+  // A linear p: its slope is its root's direction (1 - x falls through 1, -x through 0).
+  EXPECT_TRUE(found(Polynomial{1.0, -1.0}, 0.0, 2.0, +1).empty());
+  EXPECT_EQ(found(Polynomial{1.0, -1.0}, 0.0, 2.0, -1).size(), 1u);
+  EXPECT_TRUE(found(Polynomial{0.0, -1.0}, -1.0, 1.0, +1).empty());
+  EXPECT_EQ(found(Polynomial{0.0, -1.0}, -1.0, 1.0, -1), std::vector<double>{0.0});
   // The reduced tolerance still lands within it of the root.
   RealRootsOptions coarse;
   coarse.tolerance = 1e-9;
