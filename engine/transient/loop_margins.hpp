@@ -66,7 +66,8 @@
 // exact in binary, so a loop at 1e-3 or 1e4 rad/s is measured as at 1 rad/s.
 //
 // Requires a proper L (InputError otherwise). Cost: a few root searches on polynomials of
-// degree < 2 deg D in x and the roots of D + N; about 30 microseconds at order 10.
+// degree < 2 deg D in x, and the roots of D + N unless the caller gives them (about 5 µs
+// of a 7th-order controller_design point: docs/benchmarks.md).
 
 #include <complex>
 #include <span>
