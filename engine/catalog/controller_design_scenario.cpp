@@ -85,37 +85,36 @@ struct DesignedLoop {
   double coefficient_error = 0.0;
 };
 
-// The workspace's designers for `plant` and `options`: the cached one where both are
-// those it was made for, else a new one.
-const OutputFeedbackDesigner& output_designer(std::optional<OutputFeedbackDesigner>& cached, const TransferFunction& plant,
-                                              const OutputFeedbackOptions& options) {
-  const auto same = [&](const OutputFeedbackDesigner& d) {
-    return same_bits(d.plant().numerator().coefficients(), plant.numerator().coefficients()) &&
-           same_bits(d.plant().denominator().coefficients(), plant.denominator().coefficients()) &&
-           d.options().controller_order == options.controller_order && d.options().integral == options.integral &&
-           d.options().common_factor_rcond == options.common_factor_rcond;
-  };
-  if (!cached || !same(*cached)) {
+// The workspace's designer for `plant` and `options`: the cached one where `made_for` says
+// it was made for both, else a new one (constructed from them, which may throw).
+template <class Designer, class Plant, class Options, class MadeFor>
+const Designer& designer_for(std::optional<Designer>& cached, const Plant& plant, const Options& options,
+                             const MadeFor& made_for) {
+  if (!cached || !made_for(*cached)) {
     cached.reset();
     cached.emplace(plant, options);
   }
   return *cached;
 }
 
+const OutputFeedbackDesigner& output_designer(std::optional<OutputFeedbackDesigner>& cached, const TransferFunction& plant,
+                                              const OutputFeedbackOptions& options) {
+  return designer_for(cached, plant, options, [&](const OutputFeedbackDesigner& d) {
+    return same_bits(d.plant().numerator().coefficients(), plant.numerator().coefficients()) &&
+           same_bits(d.plant().denominator().coefficients(), plant.denominator().coefficients()) &&
+           d.options().controller_order == options.controller_order && d.options().integral == options.integral &&
+           d.options().common_factor_rcond == options.common_factor_rcond;
+  });
+}
+
 const StateFeedbackDesigner& state_designer(std::optional<StateFeedbackDesigner>& cached, const StateSpace& plant,
                                             const PolePlacementOptions& options) {
-  const auto same = [&](const StateFeedbackDesigner& d) {
+  return designer_for(cached, plant, options, [&](const StateFeedbackDesigner& d) {
     const StateSpace& p = d.plant();
     return same_bits(p.a(), plant.a()) && same_bits(p.b(), plant.b()) && same_bits(p.c(), plant.c()) &&
-           same_bits(p.d(), plant.d()) &&
-           d.options().uncontrollable_rcond == options.uncontrollable_rcond &&
+           same_bits(p.d(), plant.d()) && d.options().uncontrollable_rcond == options.uncontrollable_rcond &&
            d.options().compare_with_target_roots == options.compare_with_target_roots;
-  };
-  if (!cached || !same(*cached)) {
-    cached.reset();
-    cached.emplace(plant, options);
-  }
-  return *cached;
+  });
 }
 
 // `memory`: the workspace's last plant (reused while the text and its values repeat) and
