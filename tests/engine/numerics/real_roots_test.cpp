@@ -131,6 +131,42 @@ TEST(RealRoots, CrossingDirectionSelectsRisingOrFallingRoots) {
   EXPECT_NEAR(roots[1], 5.0, 1e-11);
 }
 
+// At most one sign change in the coefficients (Descartes: at most one positive root) is
+// answered without the chain of derivatives: none where the coefficients keep their sign,
+// else the one root, bracketed by the interval only where p changes sign across it.
+TEST(RealRoots, OneOrNoSignChangeGivesTheSinglePositiveRoot) {
+  std::vector<double> scratch(real_roots_scratch_size(16)), roots(16);
+  const auto found = [&](const Polynomial& p, double lo, double hi, int crossing) {
+    RealRootsOptions options;
+    options.crossing = crossing;
+    const std::size_t n = real_roots_in(std::span(p.coefficients()), lo, hi, scratch, roots, options);
+    return std::vector<double>(roots.begin(), roots.begin() + static_cast<std::ptrdiff_t>(n));
+  };
+  // Negative real roots and a left-half-plane pair: every coefficient positive.
+  const Polynomial none = Polynomial::from_roots({-1.0, -2.0, -30.0, std::complex<double>(-0.05, 2.2),
+                                                  std::complex<double>(-0.05, -2.2)});
+  EXPECT_TRUE(found(none, 0.0, 1e6, 0).empty());
+  // One root at 3.7 beside those: p(0) < 0, rising through it.
+  const Polynomial one = Polynomial::from_roots({3.7, -1.0, -2.0, -30.0, std::complex<double>(-0.05, 2.2),
+                                                 std::complex<double>(-0.05, -2.2)});
+  const std::vector<double> all = found(one, 0.0, root_magnitude_bound(one), 0);
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_NEAR(all[0], 3.7, 4.0 * std::numeric_limits<double>::epsilon() * 3.7);
+  EXPECT_EQ(found(one, 0.0, 100.0, +1).size(), 1u);
+  EXPECT_TRUE(found(one, 0.0, 100.0, -1).empty());
+  EXPECT_EQ(found(one * -1.0, 0.0, 100.0, -1).size(), 1u);  // -p falls through it
+  EXPECT_TRUE(found(one, 4.0, 100.0, 0).empty());           // the root outside the interval
+  // x^2 - x - 2 = (x - 2)(x + 1), exactly 0 at the end 2: the interval is open.
+  EXPECT_TRUE(found(Polynomial{-2.0, -1.0, 1.0}, 0.5, 2.0, 0).empty());
+  EXPECT_EQ(found(Polynomial{-2.0, -1.0, 1.0}, 0.5, 2.5, 0), std::vector<double>{2.0});
+  EXPECT_EQ(found(one, 3.0, 4.0, 0).size(), 1u);
+  // A root far below the others (and x^2 deflated first): still to full precision.
+  const Polynomial small = Polynomial::from_roots({0.0, 0.0, 2e-7, -5.0, -9e3});
+  const std::vector<double> tiny = found(small, 0.0, root_magnitude_bound(small), 0);
+  ASSERT_EQ(tiny.size(), 1u);
+  EXPECT_NEAR(tiny[0], 2e-7, 1e-15 * 2e-7 + 8.0 * std::numeric_limits<double>::epsilon() * 2e-7);
+}
+
 TEST(RealRoots, HonoursTheOpenInterval) {
   const Polynomial p = Polynomial::from_roots({1.0, 2.0, 3.0});
   EXPECT_EQ(real_roots_in(p, 1.5, 2.5).size(), 1u);
