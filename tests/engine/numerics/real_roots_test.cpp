@@ -14,6 +14,15 @@
 namespace ctrlsweep {
 namespace {
 
+// The span form's roots in (lo, hi) with the crossing direction asked for (degree <= 16).
+std::vector<double> found(const Polynomial& p, double lo, double hi, int crossing) {
+  std::vector<double> scratch(real_roots_scratch_size(16)), roots(16);
+  RealRootsOptions options;
+  options.crossing = crossing;
+  const std::size_t n = real_roots_in(std::span(p.coefficients()), lo, hi, scratch, roots, options);
+  return std::vector<double>(roots.begin(), roots.begin() + static_cast<std::ptrdiff_t>(n));
+}
+
 TEST(RealRoots, FindsRootsSpreadOverDecades) {
   const std::vector<double> expected{1e-4, 0.3, 2.0, 7e3};
   std::vector<std::complex<double>> roots(expected.begin(), expected.end());
@@ -91,13 +100,6 @@ TEST(RealRoots, RootsAtZeroAreDeflatedExactly) {
 // RealRootsOptions::crossing keeps the roots where p rises (or falls) through 0, also
 // below 0 behind a factor x^k of odd k (which flips the sign there), and exact zeros.
 TEST(RealRoots, CrossingDirectionSelectsRisingOrFallingRoots) {
-  std::vector<double> scratch(real_roots_scratch_size(16)), roots(16);
-  const auto found = [&](const Polynomial& p, double lo, double hi, int crossing) {
-    RealRootsOptions options;
-    options.crossing = crossing;
-    const std::size_t n = real_roots_in(std::span(p.coefficients()), lo, hi, scratch, roots, options);
-    return std::vector<double>(roots.begin(), roots.begin() + static_cast<std::ptrdiff_t>(n));
-  };
   // (x - 1)(x - 2)(x - 3)(x - 4): + at 0; falls at 1 and 3, rises at 2 and 4 (each root
   // conditioned to ~100 eps).
   const Polynomial p = Polynomial::from_roots({1.0, 2.0, 3.0, 4.0});
@@ -125,6 +127,7 @@ TEST(RealRoots, CrossingDirectionSelectsRisingOrFallingRoots) {
   RealRootsOptions coarse;
   coarse.tolerance = 1e-9;
   const Polynomial r = Polynomial::from_roots({0.7, 5.0, std::complex<double>(1.0, 2.0), std::complex<double>(1.0, -2.0)});
+  std::vector<double> scratch(real_roots_scratch_size(4)), roots(4);
   const std::size_t n = real_roots_in(std::span(r.coefficients()), 0.0, 10.0, scratch, roots, coarse);
   ASSERT_EQ(n, 2u);
   EXPECT_NEAR(roots[0], 0.7, 1e-12);
@@ -135,13 +138,6 @@ TEST(RealRoots, CrossingDirectionSelectsRisingOrFallingRoots) {
 // answered without the chain of derivatives: none where the coefficients keep their sign,
 // else the one root, bracketed by the interval only where p changes sign across it.
 TEST(RealRoots, OneOrNoSignChangeGivesTheSinglePositiveRoot) {
-  std::vector<double> scratch(real_roots_scratch_size(16)), roots(16);
-  const auto found = [&](const Polynomial& p, double lo, double hi, int crossing) {
-    RealRootsOptions options;
-    options.crossing = crossing;
-    const std::size_t n = real_roots_in(std::span(p.coefficients()), lo, hi, scratch, roots, options);
-    return std::vector<double>(roots.begin(), roots.begin() + static_cast<std::ptrdiff_t>(n));
-  };
   // Negative real roots and a left-half-plane pair: every coefficient positive.
   const Polynomial none = Polynomial::from_roots({-1.0, -2.0, -30.0, std::complex<double>(-0.05, 2.2),
                                                   std::complex<double>(-0.05, -2.2)});
