@@ -1,9 +1,11 @@
 // Disturbance-cancellation runs: one didf_ex1 run per iteration, reusing the
 // per-thread SolverWorkspace as a sweep does. Integrator 0 = CVODE Adams, 1 = CVODE BDF,
 // 2 = ARKODE ERK (Dormand-Prince 5(4); measured faster here than Verner 8(5)6 and
-// Fehlberg 7(8)), 3 = exact (LTI loops only), 4 = dopri5 (the engine's own
-// Dormand-Prince 5(4), the default for these loops). The scenario's default rtol (1e-6;
-// 1e-7 for adaptive_indirect since engine version 8), 1 s horizon.
+// Fehlberg 7(8)), 3 = exact (the linear loops: none, didf_averaged and the two AFCs
+// exactly discretised, the dithered didf by its one-period map; the default for them since
+// engine version 11), 4 = dopri5 (the engine's own Dormand-Prince 5(4), the default for the
+// nonlinear loops). The scenario's default rtol (1e-6; 1e-7 for adaptive_indirect since
+// engine version 8), 1 s horizon.
 #include <benchmark/benchmark.h>
 
 #include "engine/disturbance/scenarios.hpp"
@@ -36,18 +38,28 @@ void run_scenario(benchmark::State& state, std::vector<std::pair<std::string, st
 }
 
 void BM_DidfDithered(benchmark::State& state) { run_scenario(state, {{"method", "didf"}}); }
-// The dithered run with the default integrator at the disturbance frequency w_d = the
-// argument (rad/s): the peer comparison's three problems (bench/peer/scipy_didf.py).
+// The dithered run at the disturbance frequency w_d = the argument (rad/s), by the
+// default path (the one-period map) and by dopri5: the peer comparison's three problems
+// (bench/peer/scipy_didf.py).
 void BM_DidfDitheredAt(benchmark::State& state) {
+  const std::string w_d = std::to_string(state.range(0));
+  run_scenario(state, {{"method", "didf"}, {"w_d", w_d}}, "auto");
+}
+void BM_DidfDitheredDopri5At(benchmark::State& state) {
   const std::string w_d = std::to_string(state.range(0));
   run_scenario(state, {{"method", "didf"}, {"w_d", w_d}}, "dopri5");
 }
+void BM_AfcFixed(benchmark::State& state) { run_scenario(state, {{"method", "afc_fixed"}}); }
+void BM_AfcKnown(benchmark::State& state) { run_scenario(state, {{"method", "afc_known"}}); }
 void BM_DidfAveraged(benchmark::State& state) { run_scenario(state, {{"method", "didf_averaged"}}); }
 void BM_AdaptivePll(benchmark::State& state) { run_scenario(state, {{"method", "adaptive_pll"}}); }
 void BM_AdaptiveIndirect(benchmark::State& state) { run_scenario(state, {{"method", "adaptive_indirect"}}); }
 
-BENCHMARK(BM_DidfDithered)->DenseRange(0, 2)->Arg(4)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_DidfDitheredAt)->Arg(50)->Arg(100)->Arg(150)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DidfDithered)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DidfDitheredAt)->Arg(50)->Arg(100)->Arg(150)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DidfDitheredDopri5At)->Arg(50)->Arg(100)->Arg(150)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AfcFixed)->Arg(3)->Arg(4)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AfcKnown)->Arg(3)->Arg(4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DidfAveraged)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AdaptivePll)->DenseRange(0, 2)->Arg(4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AdaptiveIndirect)->DenseRange(0, 2)->Arg(4)->Unit(benchmark::kMicrosecond);

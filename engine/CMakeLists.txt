@@ -44,6 +44,7 @@ target_sources(ctrlsweep_engine PRIVATE
   disturbance/dormand_prince.cpp
   disturbance/simulation.cpp
   disturbance/exact_linear_run.cpp
+  disturbance/exact_periodic_run.cpp
   disturbance/scenarios.cpp
   disturbance/oscillation_estimate.cpp
   pendubot/pendubot.cpp

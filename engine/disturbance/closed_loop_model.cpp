@@ -128,12 +128,19 @@ std::complex<double> ClosedLoopModel::cancellation_response(double w) const {
 }
 
 bool ClosedLoopModel::is_linear_time_invariant() const {
-  return (settings_.method == Method::kNone || settings_.method == Method::kDidfAveraged) &&
+  const Method m = settings_.method;
+  return (m == Method::kNone || m == Method::kDidfAveraged || m == Method::kAfcKnown || m == Method::kAfcFixed) &&
          experiment_.disturbance.profile == FrequencyProfile::kConstant;
 }
 
+bool ClosedLoopModel::is_linear_time_periodic() const {
+  return settings_.method == Method::kDidf && experiment_.disturbance.profile == FrequencyProfile::kConstant;
+}
+
 LinearForm ClosedLoopModel::linear_form() const {
-  if (!is_linear_time_invariant()) throw std::logic_error("linear_form of a non-LTI loop");
+  if (!is_linear_time_invariant() && !is_linear_time_periodic()) {
+    throw std::logic_error("linear_form of a loop that is not linear time-invariant or periodic");
+  }
   const CancellationSettings& s = settings_;
   const int core = integrals_, cos_at = core, sin_at = core + 1, one_at = core + 2, n = core + 3;
   LinearForm f;
@@ -148,25 +155,53 @@ LinearForm ClosedLoopModel::linear_form() const {
   f.d = zero();
   f.d(cos_at) = experiment_.disturbance.amplitude;
   f.c = zero();
-  if (s.method == Method::kDidfAveraged) {
+  f.w_hat = s.w0;
+  if (is_didf(s.method)) {
     Eigen::RowVectorXd h = f.v;
     h(method_at_) -= s.shifter == PhaseShifter::kAllpass ? 2.0 * s.w0 : 10.0 * s.w0;
     if (s.shifter == PhaseShifter::kDerivative) h *= 10.0;
+    // c = 2 x2^2 (kp x1 + kq H[x1]) with 2 x2^2 = l^2 (1 - cos(2 (rho w0 t + theta2))):
+    // its mean l^2 is the averaged DIDF's; the dithered one adds the periodic part.
     f.c = s.l * s.l * (s.kp * f.v + s.kq * h);
     f.m.row(method_at_) = f.v;
     f.m(method_at_, method_at_) -= shifter_pole_;
+    if (s.method == Method::kDidf) {
+      f.periodic_frequency = 2.0 * s.rho * s.w0;
+      f.periodic_phase = 2.0 * s.theta2;
+      f.periodic_c = -f.c;
+    }
+  } else if (s.method == Method::kAfcKnown || s.method == Method::kAfcFixed) {
+    // In the regressor's rotating frame, q = R(phi_a) theta with R(phi) = cos phi I + sin
+    // phi J, J = [[0, 1], [-1, 0]]: c = theta . [cos phi_a, sin phi_a] = q1, and since R
+    // commutes with G^T, q' = w_a J q - g G^T e1 e, constant coefficients (q(0) = theta(0)
+    // = 0). w_a and G at w_d (known: phi_a = phi) or at w0 (fixed: phi_a = w0 t).
+    const double w_a = s.method == Method::kAfcKnown ? experiment_.disturbance.w_d : s.w0;
+    const std::complex<double> p = cancellation_response(w_a);
+    f.m.row(method_at_) = -s.g * p.real() * f.e;
+    f.m.row(method_at_ + 1) = -s.g * p.imag() * f.e;
+    f.m(method_at_, method_at_ + 1) += w_a;
+    f.m(method_at_ + 1, method_at_) -= w_a;
+    f.c(method_at_) = 1.0;
+    f.w_hat = w_a;
   }
-  const double sign = s.injection == Injection::kAdd && s.method == Method::kDidfAveraged ? 1.0 : -1.0;
+  const double sign = s.injection == Injection::kAdd && is_didf(s.method) ? 1.0 : -1.0;
   f.u = f.v + f.d + sign * f.c;
+  if (f.periodic_frequency != 0.0) f.periodic_u = sign * f.periodic_c;
+  f.periodic_column = Eigen::VectorXd::Zero(n);
   for (int i = 0; i < plant_.n; ++i) {
     Eigen::RowVectorXd row = plant_.b[i] * f.u;
     for (int j = 0; j < plant_.n; ++j) row(plant_at_ + j) += plant_.a[i * plant_.n + j];
     f.m.row(plant_at_ + i) = row;
+    f.periodic_column(plant_at_ + i) = plant_.b[i];
   }
   for (int i = 0; i < controller_.n; ++i) {
     Eigen::RowVectorXd row = controller_.b[i] * f.e;
     for (int j = 0; j < controller_.n; ++j) row(controller_at_ + j) += controller_.a[i * controller_.n + j];
     f.m.row(controller_at_ + i) = row;
+  }
+  if (f.periodic_frequency == 0.0) {
+    f.periodic_c = zero();
+    f.periodic_u = zero();
   }
   const double w = experiment_.disturbance.w_d;
   f.m(cos_at, sin_at) = -w;  // (cos phi)' = -w sin phi

@@ -38,13 +38,24 @@ struct LoopSignals {
   double w_hat = 0.0;  // the method's frequency estimate (w0 for non-adaptive methods)
 };
 
-// The loop as x' = M x for a linear time-invariant configuration, with the disturbance as
-// an oscillator: X = [model states (no integrals) | cos phi | sin phi | 1], the last a
+// The loop as X' = M(t) X for a linear configuration, with the disturbance as an
+// oscillator: X = [model states (no integrals) | cos phi | sin phi | 1], the last a
 // constant state carrying the reference. Each signal is a row: signal = row . X.
+// Time-invariant loops have M(t) = m. The dithered DIDF is linear time-periodic: with
+// q(t) = cos(periodic_frequency t + periodic_phase) (the dither's square, 2 x2^2 = l^2 (1 -
+// q), at twice the dither frequency),
+//   M(t) = m + q(t) periodic_column periodic_u,   c(t) = (c + q(t) periodic_c) . X,
+//   u(t) = (u + q(t) periodic_u) . X
+// (the varying part of u drives the plant through its input column); periodic_frequency
+// is 0 for a time-invariant loop.
 struct LinearForm {
   Eigen::MatrixXd m;
   Eigen::VectorXd initial;
   Eigen::RowVectorXd y, e, v, c, u, d;
+  double periodic_frequency = 0.0, periodic_phase = 0.0;
+  Eigen::VectorXd periodic_column;
+  Eigen::RowVectorXd periodic_c, periodic_u;
+  double w_hat = 0.0;  // the method's (constant) frequency estimate
 };
 
 struct Experiment {
@@ -65,9 +76,14 @@ class ClosedLoopModel {
   const CancellationSettings& settings() const { return settings_; }  // defaults resolved
   std::complex<double> cancellation_response(double w) const;         // P(jw)
 
-  // True for method none or didf_averaged with a constant disturbance frequency.
+  // True at a constant disturbance frequency for method none, didf_averaged, afc_known
+  // and afc_fixed (the two AFCs in the rotating frame of their regressor, where their
+  // parameter update is time-invariant: docs/methods.md).
   bool is_linear_time_invariant() const;
-  LinearForm linear_form() const;  // requires is_linear_time_invariant()
+  // True for the dithered didf at a constant disturbance frequency: linear, with the
+  // period of the dither's square.
+  bool is_linear_time_periodic() const;
+  LinearForm linear_form() const;  // requires one of the two
 
   std::vector<double> initial_state() const;
   LoopSignals signals(double t, const double* x) const;

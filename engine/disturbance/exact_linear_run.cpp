@@ -53,15 +53,21 @@ struct StepOperators {
   }
 };
 
-LoopSignals signals_of(const LinearForm& f, const Eigen::VectorXd& x, double w0) {
+}  // namespace
+
+LoopSignals signals_of(const LinearForm& f, const Eigen::VectorXd& x, double q) {
   LoopSignals s;
   s.y = f.y.dot(x);
   s.e = f.e.dot(x);
   s.v = f.v.dot(x);
   s.c = f.c.dot(x);
   s.u = f.u.dot(x);
+  if (q != 0.0) {
+    s.c += q * f.periodic_c.dot(x);
+    s.u += q * f.periodic_u.dot(x);
+  }
   s.d = f.d.dot(x);
-  s.w_hat = w0;
+  s.w_hat = f.w_hat;
   return s;
 }
 
@@ -69,16 +75,18 @@ LoopSignals signals_of(const LinearForm& f, const Eigen::VectorXd& x, double w0)
 // r' = r D, X'(0) = D^{-1} X(0). The same loop exactly; but a plant's gain sits in its
 // canonical realization's C, so the feedback couples states whose scales differ by that
 // gain (1e15 for 1e6/(s (s + 12.5)) times a resonance at 2.5e4 rad/s), which the
-// exponential cannot resolve unbalanced (its Phi came out non-finite).
+// exponential cannot resolve unbalanced (its Phi came out non-finite). The periodic part
+// q(t) column row transforms alike (column D^{-1}, row D).
 LinearForm balanced(LinearForm f) {
   Eigen::VectorXd scale = Eigen::VectorXd::Ones(f.m.rows());
   balance_by_powers_of_two(f.m, &scale);
-  for (Eigen::RowVectorXd* row : {&f.y, &f.e, &f.v, &f.c, &f.u, &f.d}) *row = row->cwiseProduct(scale.transpose());
+  for (Eigen::RowVectorXd* row : {&f.y, &f.e, &f.v, &f.c, &f.u, &f.d, &f.periodic_c, &f.periodic_u}) {
+    *row = row->cwiseProduct(scale.transpose());
+  }
   f.initial = f.initial.cwiseQuotient(scale);
+  f.periodic_column = f.periodic_column.cwiseQuotient(scale);
   return f;
 }
-
-}  // namespace
 
 SimulationResult run_exact(const ClosedLoopModel& model, const SimulationOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -93,30 +101,41 @@ SimulationResult run_exact(const ClosedLoopModel& model, const SimulationOptions
   const StepOperators lead = irregular ? StepOperators(form, first_step) : regular;
 
   Eigen::VectorXd x = form.initial, next(x.size());
-  double ise = 0.0, iae = 0.0, effort = 0.0;
-  LoopSignals last = signals_of(form, x, model.settings().w0);
+  double ise = 0.0, iae = 0.0, effort = 0.0, window_ise = 0.0, window_effort = 0.0;
+  LoopSignals last = signals_of(form, x, 0.0);
   long steps = 0;
   if (recorder.record(0.0, last, true)) {
     for (long j = first; j <= plan.grid_points; ++j) {
       const StepOperators& op = j == first ? lead : regular;
-      ise += x.dot(op.ise * x);
-      effort += x.dot(op.effort * x);
+      const double step_ise = x.dot(op.ise * x), step_effort = x.dot(op.effort * x);
+      ise += step_ise;
+      effort += step_effort;
+      if (j > plan.window_index) {  // the step ending at t_j lies inside the window
+        window_ise += step_ise;
+        window_effort += step_effort;
+      }
       double abs_e = 0.0;
       for (int i = 0; i < 3; ++i) abs_e += kGaussWeights[i] * std::abs(form.e.dot(op.nodes[i] * x));
       iae += abs_e * op.h;
       next.noalias() = op.phi * x;
       x.swap(next);
       ++steps;
-      last = signals_of(form, x, model.settings().w0);
+      last = signals_of(form, x, 0.0);
       if (!recorder.record(plan.time(j), last, std::isfinite(ise))) break;
       if (j == plan.window_index) recorder.mark_window(ise, effort);
     }
   }
+  recorder.set_window_integrals(window_ise, window_effort);
+  finish_exact_run(recorder, result, start, steps, ise, iae, effort, last);
+  return result;
+}
+
+void finish_exact_run(MetricsRecorder& recorder, SimulationResult& result, std::chrono::steady_clock::time_point start,
+                      long steps, double ise, double iae, double effort, const LoopSignals& last) {
   result.stats.steps = steps;
   result.stats.rhs_evaluations = 0;
   result.stats.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   recorder.finish(ise, iae, effort, last);
-  return result;
 }
 
 }  // namespace ctrlsweep::disturbance::detail

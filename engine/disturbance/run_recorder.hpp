@@ -4,6 +4,7 @@
 // linear time-invariant loops (exact_linear_run.cpp), so both report identical metrics
 // definitions.
 
+#include <chrono>
 #include <vector>
 
 #include "engine/disturbance/simulation.hpp"
@@ -32,8 +33,13 @@ class MetricsRecorder {
                   SimulationResult& result);
   // Records one sample; false when the run must stop (status and message set).
   bool record(double t, const LoopSignals& s, bool finite_integrals);
-  // Integrals accumulated up to the window start (ise, effort).
+  // Integrals accumulated up to the window start (ise, effort); the window's own are the
+  // totals at the horizon less these.
   void mark_window(double ise, double effort);
+  // The window's integrals summed over the window itself (the exact paths): where a method
+  // cancels far below the transient's energy, the difference of two running totals would
+  // lose them to rounding.
+  void set_window_integrals(double ise, double effort);
   // Fills the metrics from the totals at the horizon (or NaNs for a failed run).
   void finish(double ise, double iae, double effort, const LoopSignals& last);
 
@@ -43,11 +49,27 @@ class MetricsRecorder {
   const RunPlan& plan_;
   SimulationResult& result_;
   double divergence_ = 0.0, peak_ = 0.0, window_ise_ = 0.0, window_effort_ = 0.0;
+  bool window_summed_ = false;
+  double window_sum_ise_ = 0.0, window_sum_effort_ = 0.0;
   std::vector<float> envelope_;
   std::vector<double> envelope_times_;
 };
 
+// The end of an exact run (no right-hand side evaluated): its statistics, `steps` the
+// steps of its discretisation, and the recorder's metrics.
+void finish_exact_run(MetricsRecorder& recorder, SimulationResult& result, std::chrono::steady_clock::time_point start,
+                      long steps, double ise, double iae, double effort, const LoopSignals& last);
+
+// The loop's signals at state x of its linear form, q = cos(periodic_frequency t +
+// periodic_phase) (0 for a time-invariant loop).
+LoopSignals signals_of(const LinearForm& form, const Eigen::VectorXd& x, double q);
+// The same loop with its states balanced (exactly, by powers of two).
+LinearForm balanced(LinearForm form);
+
 // The exact run of a linear time-invariant loop (model.is_linear_time_invariant()).
 SimulationResult run_exact(const ClosedLoopModel& model, const SimulationOptions& options);
+// The run of a linear time-periodic loop (model.is_linear_time_periodic()) by its
+// one-period map (exact_periodic_run.cpp).
+SimulationResult run_exact_periodic(const ClosedLoopModel& model, const SimulationOptions& options);
 
 }  // namespace ctrlsweep::disturbance::detail

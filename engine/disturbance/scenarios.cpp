@@ -107,8 +107,9 @@ std::vector<ParameterSpec> common_parameters(double w, double amplitude, double 
       real("rtol", kDerived, "", 0.0, true, "relative tolerance", "1e-6; 1e-7 for adaptive_indirect"),
       real("atol", 1e-9, "", 0.0, true, "absolute tolerance"),
       choice("integrator", {"auto", "exact", "adams", "bdf", "erk", "dopri5"},
-             "auto: exact for LTI loops, else dopri5 (own Dormand-Prince 5(4)); adams, bdf = CVODE; "
-             "erk = ARKODE Dormand-Prince 5(4)"),
+             "auto: exact for the linear loops at the constant profile (none, didf_averaged, afc_known, afc_fixed "
+             "exactly discretised; didf by its one-period map), else dopri5 (own Dormand-Prince 5(4)); adams, "
+             "bdf = CVODE; erk = ARKODE Dormand-Prince 5(4)"),
       bounded(real("max_steps", 1e6, "", 1.0, false, "solver step limit for the whole run"), 1e9, Kind::kInteger),
   };
   return p;

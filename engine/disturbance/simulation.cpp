@@ -282,6 +282,12 @@ void MetricsRecorder::mark_window(double ise, double effort) {
   window_effort_ = effort;
 }
 
+void MetricsRecorder::set_window_integrals(double ise, double effort) {
+  window_summed_ = true;
+  window_sum_ise_ = ise;
+  window_sum_effort_ = effort;
+}
+
 void MetricsRecorder::finish(double ise, double iae, double effort, const LoopSignals& last) {
   DisturbanceMetrics& m = result_.metrics;
   const DisturbanceSignal& disturbance = model_.experiment().disturbance;
@@ -298,8 +304,10 @@ void MetricsRecorder::finish(double ise, double iae, double effort, const LoopSi
   const double window = plan_.horizon - plan_.window_start;
   m.ise = ise;
   m.iae = iae;
-  m.residual_amplitude = std::sqrt(2.0 * std::max(0.0, ise - window_ise_) / window);
-  m.effort_rms = std::sqrt(std::max(0.0, effort - window_effort_) / window);
+  const double window_ise = window_summed_ ? window_sum_ise_ : ise - window_ise_;
+  const double window_effort = window_summed_ ? window_sum_effort_ : effort - window_effort_;
+  m.residual_amplitude = std::sqrt(2.0 * std::max(0.0, window_ise) / window);
+  m.effort_rms = std::sqrt(std::max(0.0, window_effort) / window);
   m.attenuation_db = 20.0 * std::log10(m.residual_amplitude / m.baseline_amplitude);
   const double threshold = std::max(2.0 * m.residual_amplitude, 0.05 * m.baseline_amplitude);
   long last_above = -1;
@@ -341,15 +349,17 @@ SimulationResult SolverWorkspace::run(const ClosedLoopModel& model, const Simula
     detail::MetricsRecorder(model, options, plan, result).finish(kNaN, kNaN, kNaN, LoopSignals{});
     return result;
   }
+  const bool invariant = model.is_linear_time_invariant(), periodic = model.is_linear_time_periodic();
   const bool exact = options.integrator == Integrator::kExact ||
-                     (options.integrator == Integrator::kAuto && model.is_linear_time_invariant());
+                     (options.integrator == Integrator::kAuto && (invariant || periodic));
   if (exact) {
-    if (!model.is_linear_time_invariant()) {
-      throw InputError(fmt::format("integrator = exact needs a linear time-invariant loop (method none "
-                                   "or didf_averaged, constant profile); method {} is not",
-                                   to_string(model.settings().method)));
+    if (!invariant && !periodic) {
+      throw InputError(fmt::format("integrator = exact needs a linear loop (method none, didf, didf_averaged, "
+                                   "afc_known or afc_fixed, at the constant profile); method {} with profile {} "
+                                   "is not",
+                                   to_string(model.settings().method), to_string(experiment.disturbance.profile)));
     }
-    return detail::run_exact(model, options);
+    return periodic ? detail::run_exact_periodic(model, options) : detail::run_exact(model, options);
   }
   SimulationOptions solver_options = options;
   // The loops that reach here are non-stiff with fast periodic forcing (the dither, the

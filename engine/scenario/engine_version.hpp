@@ -83,10 +83,25 @@
 //    within ~1e-11 (3e-11 percentage points of overshoot: the placed poles themselves are
 //    only that exact, max_pole_error ~1e-11).
 
+// 11: the linear loops at a constant disturbance frequency take exact paths by default:
+//    afc_known and afc_fixed as time-invariant loops in their regressor's rotating frame,
+//    the dithered didf by its one-period map (engine/disturbance/exact_periodic_run.cpp).
+//    Their metrics move from dopri5's rtol-1e-6 values to the exact ones: on the shipped
+//    specs didf within 1e-5 relative (3e-5 on the amplifying corners of
+//    didf_ex1_kp_kq_map), the AFCs' residuals within 7e-5 relative where they are well
+//    above the integrator's resolution; where an AFC cancels below it (hdd_servo_runout at
+//    w_d = w0) the residual that read 0 (-inf dB) is now resolved (7e-10, -176 dB): the
+//    exact paths sum the window's integrals over the window instead of differencing two
+//    running totals (none and didf_averaged: last bits). The real-root search answers a
+//    polynomial with at most one sign change in its coefficients by Descartes' rule
+//    without the chain of derivatives, so frequency and loop metrics may move in their
+//    last bit (2e-16 relative on the shipped specs). adaptive_indirect, adaptive_pll and
+//    the non-constant profiles are simulated bit for bit as in version 10.
+
 #include <string_view>
 
 namespace ctrlsweep {
 
-inline constexpr std::string_view kEngineVersion = "10";
+inline constexpr std::string_view kEngineVersion = "11";
 
 }  // namespace ctrlsweep

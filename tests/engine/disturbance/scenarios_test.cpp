@@ -65,7 +65,9 @@ TEST(DisturbanceScenarios, EveryMethodIsWithinOneHundredthOfADecibelAtTheDefault
                                bool tight) {
     const DisturbanceScenario& s = find_disturbance_scenario(scenario);
     std::vector<std::pair<std::string, std::string>> sets{{"method", method}, {"w_d", w_d}};
-    if (tight) sets.insert(sets.end(), {{"rtol", "1e-10"}, {"atol", "1e-13"}});
+    // The reference integrated at tight tolerances (the default path of didf and the AFCs
+    // is exact, which the reference must not share).
+    if (tight) sets.insert(sets.end(), {{"rtol", "1e-10"}, {"atol", "1e-13"}, {"integrator", "dopri5"}});
     const ScenarioRun run = build_scenario_run(s, s.schema.resolve(sets, s.name));
     const SimulationResult result = workspace.run(ClosedLoopModel(run.experiment), run.options);
     EXPECT_EQ(result.status, RunStatus::kOk) << scenario << " " << method << " " << w_d;

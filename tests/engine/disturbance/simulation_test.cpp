@@ -189,7 +189,9 @@ TEST(DisturbanceSimulation, Dopri5MatchesATightReferenceOnTheNonlinearLoops) {
     EXPECT_NEAR(fast.metrics.ise, r.ise, 1e-4 * r.ise);
     EXPECT_NEAR(fast.metrics.iae, r.iae, 1e-4 * r.iae);
     EXPECT_NEAR(fast.metrics.peak_error, r.peak_error, 1e-4 * r.peak_error);
-    EXPECT_EQ(automatic.metrics.residual_amplitude, fast.metrics.residual_amplitude);  // auto = dopri5
+    if (c.sets.front().second != "didf") {  // auto = dopri5 (the dithered didf takes its one-period map)
+      EXPECT_EQ(automatic.metrics.residual_amplitude, fast.metrics.residual_amplitude);
+    }
     EXPECT_GT(fast.stats.steps, 0);
     EXPECT_EQ(fast.stats.rhs_evaluations % 6, 2);  // FSAL: 6 per attempt, f(0), the start probe
   }
@@ -241,7 +243,9 @@ TEST(DisturbanceSimulation, UnstableCompensatedLoopIsReportedAsDiverged) {
 }
 
 TEST(DisturbanceSimulation, ExactPathRefusesNonlinearLoops) {
-  EXPECT_THROW(simulate("didf_ex1", {{"method", "didf"}, {"integrator", "exact"}}), InputError);
+  EXPECT_THROW(simulate("didf_ex1", {{"method", "adaptive_pll"}, {"integrator", "exact"}}), InputError);
+  EXPECT_THROW(simulate("didf_ex1", {{"method", "didf"}, {"profile", "fm"}, {"dw", "5"}, {"integrator", "exact"}}),
+               InputError);
   EXPECT_THROW(simulate("didf_ex1", {{"method", "none"}, {"profile", "drift"}, {"integrator", "exact"}}),
                InputError);
 }

@@ -41,6 +41,7 @@ methods = ["didf", "afc_fixed"]
 w_d = { linspace = [60.0, 140.0, 101] }
 [solver]
 horizon = 4.0
+integrator = "dopri5"  # integrated, not the exact paths: long enough to be killed midway
 )";
 
 const char* kMetrics =
