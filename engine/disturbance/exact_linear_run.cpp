@@ -23,7 +23,7 @@ namespace {
 
 struct StepOperators {
   Eigen::MatrixXd phi, ise, effort;
-  std::array<Eigen::MatrixXd, 3> nodes;  // Phi at the Gauss nodes
+  Eigen::MatrixXd error_at_nodes;  // row i: c_e Phi at Gauss node i (e there = row . X_k)
   double h = 0.0;
 
   StepOperators(const LinearForm& f, double step) : h(step) {
@@ -49,7 +49,8 @@ struct StepOperators {
     phi = (f.m * step).exp();
     ise = gramian(f.e);
     effort = gramian(f.c);
-    for (int i = 0; i < 3; ++i) nodes[i] = (f.m * (kGaussNodes[i] * step)).exp();
+    error_at_nodes.resize(3, n);
+    for (int i = 0; i < 3; ++i) error_at_nodes.row(i) = f.e * (f.m * (kGaussNodes[i] * step)).exp();
   }
 };
 
@@ -100,14 +101,18 @@ SimulationResult run_exact(const ClosedLoopModel& model, const SimulationOptions
   const bool irregular = std::abs(first_step - plan.dt) > 1e-12 * plan.dt;
   const StepOperators lead = irregular ? StepOperators(form, first_step) : regular;
 
-  Eigen::VectorXd x = form.initial, next(x.size());
+  Eigen::VectorXd x = form.initial, next(x.size()), weighted(x.size());
+  Eigen::Vector3d node_errors;
   double ise = 0.0, iae = 0.0, effort = 0.0, window_ise = 0.0, window_effort = 0.0;
   LoopSignals last = signals_of(form, x, 0.0);
   long steps = 0;
   if (recorder.record(0.0, last, true)) {
     for (long j = first; j <= plan.grid_points; ++j) {
       const StepOperators& op = j == first ? lead : regular;
-      const double step_ise = x.dot(op.ise * x), step_effort = x.dot(op.effort * x);
+      weighted.noalias() = op.ise * x;
+      const double step_ise = x.dot(weighted);
+      weighted.noalias() = op.effort * x;
+      const double step_effort = x.dot(weighted);
       ise += step_ise;
       effort += step_effort;
       if (j > plan.window_index) {  // the step ending at t_j lies inside the window
@@ -115,7 +120,8 @@ SimulationResult run_exact(const ClosedLoopModel& model, const SimulationOptions
         window_effort += step_effort;
       }
       double abs_e = 0.0;
-      for (int i = 0; i < 3; ++i) abs_e += kGaussWeights[i] * std::abs(form.e.dot(op.nodes[i] * x));
+      node_errors.noalias() = op.error_at_nodes * x;
+      for (int i = 0; i < 3; ++i) abs_e += kGaussWeights[i] * std::abs(node_errors(i));
       iae += abs_e * op.h;
       next.noalias() = op.phi * x;
       x.swap(next);

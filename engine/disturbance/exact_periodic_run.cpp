@@ -8,7 +8,8 @@
 //   Phi(tau_i + s) = sum_k M_k s^k,  M_0 = Phi(tau_i),
 //   (k + 1) M_{k+1} = m M_k + b sum_{j <= k} q_j (r M_{k-j}),  q_j = q's Taylor coefficients,
 // truncated at kOrder with rate h <= kReach (rate: ||m|| + ||b|| ||r|| + w_p), so that the
-// first omitted term is below kReach^(kOrder+1) / (kOrder+1)! ~ 2e-18. Any signal at
+// first omitted term is below kReach^(kOrder+1) / (kOrder+1)! ~ 2e-17 (fewer terms on more
+// pieces measured slower: building the map dominates then). Any signal at
 // t = kT + tau_i + s is then sum_k s^k (row_k . X(kT)) with rows row_k = r_signal M_k (+ the
 // periodic part of c and u), n multiply-adds per term; the quadratic integrals of e and c
 // over a piece are polynomial in s and integrate in closed form, so ISE and the effort
@@ -28,8 +29,8 @@
 namespace ctrlsweep::disturbance::detail {
 namespace {
 
-constexpr int kOrder = 12;
-constexpr double kReach = 0.25;
+constexpr int kOrder = 14;
+constexpr double kReach = 0.5;
 constexpr int kTerms = kOrder + 1;
 
 // Taylor coefficients of q(t0 + s) = cos(w s + theta): w^j cos(theta + j pi / 2) / j!.
@@ -66,6 +67,7 @@ class PeriodicMap {
     Eigen::MatrixXd phi = Eigen::MatrixXd::Identity(n_, n_);
     std::vector<Eigen::MatrixXd> terms(kTerms, Eigen::MatrixXd(n_, n_));
     Eigen::MatrixXd r_terms(kTerms, n_), c_terms(kTerms, n_);  // periodic_u M_j, periodic_c M_j
+    Eigen::RowVectorXd forcing(n_), c_forcing(n_);
     ise_period_ = Eigen::MatrixXd::Zero(n_, n_);
     effort_period_ = Eigen::MatrixXd::Zero(n_, n_);
     for (int i = 0; i < pieces_; ++i) {
@@ -80,7 +82,8 @@ class PeriodicMap {
         r_terms.row(k) = f.periodic_u * terms[k];
         c_terms.row(k) = f.periodic_c * terms[k];
         // The k-th coefficients of q(t) periodic_u Phi(t) and q(t) periodic_c Phi(t).
-        Eigen::RowVectorXd forcing = Eigen::RowVectorXd::Zero(n_), c_forcing = Eigen::RowVectorXd::Zero(n_);
+        forcing.setZero();
+        c_forcing.setZero();
         for (int j = 0; j <= k; ++j) {
           forcing += q[static_cast<std::size_t>(j)] * r_terms.row(k - j);
           c_forcing += q[static_cast<std::size_t>(j)] * c_terms.row(k - j);
@@ -200,7 +203,7 @@ SimulationResult run_exact_periodic(const ClosedLoopModel& model, const Simulati
   const double period = map.period();
 
   // X at the start of the current period, and the integrals over the periods before it.
-  Eigen::VectorXd x = form.initial, next(x.size());
+  Eigen::VectorXd x = form.initial, next(x.size()), weighted(x.size());
   long period_index = 0;
   double ise_done = 0.0, effort_done = 0.0;
   // The window's integrals summed from its start (no difference of running totals): minus
@@ -217,7 +220,10 @@ SimulationResult run_exact_periodic(const ClosedLoopModel& model, const Simulati
     if (t - static_cast<double>(k) * period < 0.0) --k;
     if (t - static_cast<double>(k) * period >= period) ++k;
     while (period_index < k) {
-      const double period_ise = x.dot(map.ise_period() * x), period_effort = x.dot(map.effort_period() * x);
+      weighted.noalias() = map.ise_period() * x;
+      const double period_ise = x.dot(weighted);
+      weighted.noalias() = map.effort_period() * x;
+      const double period_effort = x.dot(weighted);
       ise_done += period_ise;
       effort_done += period_effort;
       if (in_window) {
