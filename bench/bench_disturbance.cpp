@@ -8,6 +8,14 @@
 // engine version 8), 1 s horizon.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/disturbance/dormand_prince.hpp"
+#include "engine/disturbance/run_recorder.hpp"
 #include "engine/disturbance/scenarios.hpp"
 
 namespace ctrlsweep::disturbance {
@@ -49,6 +57,42 @@ void BM_DidfDitheredDopri5At(benchmark::State& state) {
   const std::string w_d = std::to_string(state.range(0));
   run_scenario(state, {{"method", "didf"}, {"w_d", w_d}}, "dopri5");
 }
+// The alternative to the one-period map's Taylor build: Phi(T) alone by integrating the
+// variational equation Phi' = M(t) Phi over one dither period with dopri5 at rtol 1e-12
+// (n^2 states), on didf_ex1's loop. It gives Phi(T) only; the one-period map also needs
+// the signals inside the period, which dopri5's order-4 dense output does not give to
+// 1e-12.
+void BM_DidfPeriodMapByIntegration(benchmark::State& state) {
+  const DisturbanceScenario& scenario = find_disturbance_scenario("didf_ex1");
+  const ScenarioRun run = build_scenario_run(scenario, scenario.schema.resolve({{"method", "didf"}}, "didf_ex1"));
+  const ClosedLoopModel model(run.experiment);
+  const LinearForm form = detail::balanced(model.linear_form());
+  const int n = static_cast<int>(form.m.rows());
+  const double period = 2.0 * std::numbers::pi / form.periodic_frequency;
+  const OdeFunction variational{[](const void* context, double t, const double* x, double* dx) {
+                                  const LinearForm& f = *static_cast<const LinearForm*>(context);
+                                  const auto size = f.m.rows();
+                                  const double q = std::cos(f.periodic_frequency * t + f.periodic_phase);
+                                  const Eigen::Map<const Eigen::MatrixXd> phi(x, size, size);
+                                  Eigen::Map<Eigen::MatrixXd> derivative(dx, size, size);
+                                  derivative.noalias() = f.m * phi;
+                                  derivative.noalias() += (q * f.periodic_column) * (f.periodic_u * phi);
+                                },
+                                &form};
+  std::vector<double> identity(static_cast<std::size_t>(n * n), 0.0), phi(identity.size());
+  for (int i = 0; i < n; ++i) identity[static_cast<std::size_t>(i * n + i)] = 1.0;
+  DormandPrinceOptions options;
+  options.rtol = 1e-12;
+  options.atol.assign(identity.size(), 1e-14);
+  options.end_time = period;
+  DormandPrince54 integrator;
+  for (auto _ : state) {
+    integrator.reset(variational, 0.0, identity, options);
+    integrator.evaluate(period, phi.data());
+    benchmark::DoNotOptimize(phi.data());
+  }
+  state.counters["steps"] = static_cast<double>(integrator.steps());
+}
 void BM_AfcFixed(benchmark::State& state) { run_scenario(state, {{"method", "afc_fixed"}}); }
 void BM_AfcKnown(benchmark::State& state) { run_scenario(state, {{"method", "afc_known"}}); }
 void BM_DidfAveraged(benchmark::State& state) { run_scenario(state, {{"method", "didf_averaged"}}); }
@@ -58,6 +102,7 @@ void BM_AdaptiveIndirect(benchmark::State& state) { run_scenario(state, {{"metho
 BENCHMARK(BM_DidfDithered)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DidfDitheredAt)->Arg(50)->Arg(100)->Arg(150)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DidfDitheredDopri5At)->Arg(50)->Arg(100)->Arg(150)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DidfPeriodMapByIntegration)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AfcFixed)->Arg(3)->Arg(4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_AfcKnown)->Arg(3)->Arg(4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DidfAveraged)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
