@@ -5,7 +5,7 @@
 #   bench_user_models    a user's loop against its preset; controller_design against transient points
 #   bench_storage        ResultWriter insert throughput (SQLite)
 #   bench_messages       what an MPI run's rank 0 pays to decode each received point
-#   bench_sweep          whole sweeps against the thread count
+#   bench_sweep          whole sweeps against the thread count; a controller_design point beside a transient one
 #   bench_report         the report of the 100k-point cra_100k sweep
 set(bench_libs_step_response ctrlsweep_engine)
 set(bench_libs_disturbance ctrlsweep_engine)
