@@ -22,7 +22,10 @@
 #include <utility>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "engine/disturbance/run_recorder.hpp"
 
@@ -50,14 +53,30 @@ std::array<double, kTerms> cosine_series(double w, double theta) {
 // A signal's Taylor rows on one piece: row k times X(kT), times (s / h)^k, summed.
 using Rows = Eigen::Matrix<double, kTerms, Eigen::Dynamic>;
 
+// The map's budget: its pieces per period and the memory they hold (Phi, two quadratic
+// forms and three rows per piece), and the fewest dither periods in the horizon for which
+// building the map pays. Its pieces and dopri5's steps both grow with the loop's fastest
+// rate, so their costs compare as the map's n^3 per piece over the integrator's n^2 per
+// step: measured on didf_ex1 (n = 5) with kp = -100 and on a 9-state resonant loop over
+// rho, the map was faster from about 40 n periods on (rho = 10 on the first: 1.8 against
+// 4.6 ms; rho = 3: 4.8 against 2.9 ms), and a slow dither without a budget took gigabytes.
+constexpr double kMaxPieces = 4096;
+constexpr double kMaxMapBytes = 64.0 * 1024 * 1024;
+constexpr double kMinPeriodsPerState = 40;
+
+double rate_bound(const LinearForm& f) {
+  return f.m.cwiseAbs().colwise().sum().maxCoeff() +
+         f.periodic_column.lpNorm<1>() * f.periodic_u.lpNorm<Eigen::Infinity>() + f.periodic_frequency;
+}
+double period_of(const LinearForm& f) { return 2.0 * std::numbers::pi / f.periodic_frequency; }
+// As a double: the count can exceed any integer type for a slow dither.
+double pieces_for(const LinearForm& f) { return std::max(1.0, std::ceil(rate_bound(f) * period_of(f) / kReach)); }
+
 class PeriodicMap {
  public:
   explicit PeriodicMap(const LinearForm& f) : f_(f), n_(static_cast<int>(f.m.rows())) {
-    period_ = 2.0 * std::numbers::pi / f.periodic_frequency;
-    const double rate = f.m.cwiseAbs().colwise().sum().maxCoeff() +
-                        f.periodic_column.lpNorm<1>() * f.periodic_u.lpNorm<Eigen::Infinity>() +
-                        f.periodic_frequency;
-    pieces_ = std::max(1, static_cast<int>(std::ceil(rate * period_ / kReach)));
+    period_ = period_of(f);
+    pieces_ = static_cast<int>(pieces_for(f));  // within the budget: periodic_map_refusal() checked it
     h_ = period_ / pieces_;
     // h / (k + l + 1): the integral over a piece of s^(k + l) with s scaled by h.
     Eigen::MatrixXd hilbert(kTerms, kTerms);
@@ -193,6 +212,24 @@ class PeriodicMap {
 
 }  // namespace
 
+std::string periodic_map_refusal(const ClosedLoopModel& model, const SimulationOptions& options) {
+  const LinearForm form = balanced(model.linear_form());
+  const double pieces = pieces_for(form), n = static_cast<double>(form.m.rows());
+  const double bytes = pieces * (3.0 * n * n + 3.0 * kTerms * n) * sizeof(double);
+  const double periods = options.horizon / period_of(form);
+  if (pieces > kMaxPieces || bytes > kMaxMapBytes) {
+    return fmt::format("the one-period map would need {:.3g} pieces of the {:.4g} s dither period ({:.3g} MB; at "
+                       "most {:.0f} pieces and {:.0f} MB): the dither is slow against the loop's fastest rate",
+                       pieces, period_of(form), bytes / 1e6, kMaxPieces, kMaxMapBytes / 1e6);
+  }
+  if (periods < kMinPeriodsPerState * n) {
+    return fmt::format("the horizon holds {:.3g} dither periods of {:.4g} s; the one-period map of this {:.0f}-state "
+                       "loop pays from {:.0f}",
+                       periods, period_of(form), n, kMinPeriodsPerState * n);
+  }
+  return {};
+}
+
 SimulationResult run_exact_periodic(const ClosedLoopModel& model, const SimulationOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const RunPlan plan = make_run_plan(model, options);
@@ -270,7 +307,7 @@ SimulationResult run_exact_periodic(const ClosedLoopModel& model, const Simulati
         last.u = map.u_at(w.piece, w.u, x);
         last.w_hat = form.w_hat;
       }
-      if (!recorder.record(t, last, std::isfinite(iae))) break;
+      if (!recorder.record(t, last, std::isfinite(iae) && std::isfinite(ise_done))) break;
       if (j == plan.window_index) {
         const auto [ise, effort, ise_part, effort_part] = integrals_at(t);
         recorder.mark_window(ise, effort);

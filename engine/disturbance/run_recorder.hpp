@@ -5,6 +5,7 @@
 // definitions.
 
 #include <chrono>
+#include <string>
 #include <vector>
 
 #include "engine/disturbance/simulation.hpp"
@@ -69,7 +70,11 @@ LinearForm balanced(LinearForm form);
 // The exact run of a linear time-invariant loop (model.is_linear_time_invariant()).
 SimulationResult run_exact(const ClosedLoopModel& model, const SimulationOptions& options);
 // The run of a linear time-periodic loop (model.is_linear_time_periodic()) by its
-// one-period map (exact_periodic_run.cpp).
+// one-period map (exact_periodic_run.cpp), where periodic_map_refusal() is empty.
 SimulationResult run_exact_periodic(const ClosedLoopModel& model, const SimulationOptions& options);
+// Why the one-period map does not suit this run (too many pieces or too much memory for a
+// slow dither against a fast loop, or too few periods in the horizon to pay for it); empty
+// where it does.
+std::string periodic_map_refusal(const ClosedLoopModel& model, const SimulationOptions& options);
 
 }  // namespace ctrlsweep::disturbance::detail

@@ -349,10 +349,20 @@ SimulationResult SolverWorkspace::run(const ClosedLoopModel& model, const Simula
     detail::MetricsRecorder(model, options, plan, result).finish(kNaN, kNaN, kNaN, LoopSignals{});
     return result;
   }
-  const bool invariant = model.is_linear_time_invariant(), periodic = model.is_linear_time_periodic();
+  const bool invariant = model.is_linear_time_invariant();
+  const bool auto_or_exact = options.integrator == Integrator::kAuto || options.integrator == Integrator::kExact;
+  // The one-period map where it pays; auto integrates the others.
+  const std::string periodic_refusal = auto_or_exact && model.is_linear_time_periodic()
+                                           ? detail::periodic_map_refusal(model, options)
+                                           : std::string("not periodic");
+  const bool periodic = model.is_linear_time_periodic() && periodic_refusal.empty();
   const bool exact = options.integrator == Integrator::kExact ||
                      (options.integrator == Integrator::kAuto && (invariant || periodic));
   if (exact) {
+    if (model.is_linear_time_periodic() && !periodic) {
+      throw InputError(fmt::format("integrator = exact: {}; use integrator = auto (dopri5 here) or another integrator",
+                                   periodic_refusal));
+    }
     if (!invariant && !periodic) {
       throw InputError(fmt::format("integrator = exact needs a linear loop (method none, didf, didf_averaged, "
                                    "afc_known or afc_fixed, at the constant profile); method {} with profile {} "

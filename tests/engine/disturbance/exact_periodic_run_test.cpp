@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "engine/common/input_error.hpp"
 #include "engine/disturbance/scenarios.hpp"
 #include "engine/disturbance/simulation.hpp"
 
@@ -96,9 +97,11 @@ TEST(ExactPeriodicRun, AgreesWithTheIntegratorOnRandomUserLoops) {
     const std::string controller = trial % 2 == 0 ? fmt::format("{:.3g}*(s+{:.3g})/s", 0.2 + unit(generator), 1.0 + 5.0 * unit(generator))
                                                   : fmt::format("{:.3g}*(s+{:.3g})/(s+{:.3g})", 0.5 + unit(generator),
                                                                 5.0 + 10.0 * unit(generator), 40.0 + 40.0 * unit(generator));
-    const double w_d = 20.0 + 80.0 * unit(generator);
+    // Enough dither periods in the horizon that auto takes the one-period map (40 per
+    // state: at least 3 s x 20 x 40 / pi = 764 periods against at most 8 x 40).
+    const double w_d = 40.0 + 60.0 * unit(generator);
     Sets sets{{"plant", plant}, {"controller", controller}, {"w_d", fmt::format("{:.6g}", w_d)},
-              {"horizon", "1.5"}, {"rho", fmt::format("{:.6g}", 5.0 + 20.0 * unit(generator))},
+              {"horizon", "3"}, {"rho", fmt::format("{:.6g}", 20.0 + 20.0 * unit(generator))},
               {"theta2", "0.4"}, {"phi_d", "0.7"}, {"r", "0.5"}};
     const SimulationResult none = simulate("loop", sets, "auto");
     if (none.status != RunStatus::kOk) continue;  // an unstable nominal loop: another draw
@@ -113,7 +116,7 @@ TEST(ExactPeriodicRun, AgreesWithTheIntegratorOnRandomUserLoops) {
     ++compared;
   }
   EXPECT_EQ(compared, 20);
-  EXPECT_GE(completed, 45);  // of 60 (49 with this seed): most loops stay stable under every method
+  EXPECT_GE(completed, 40);  // of 60 (44 with this seed): most loops stay stable under every method
 }
 
 // The trace of the one-period map is the integrator's at every sample (signals inside a
@@ -145,6 +148,34 @@ TEST(ExactPeriodicRun, UnstableDitheredLoopDivergesAsOnTheIntegrator) {
   EXPECT_EQ(exact.status, RunStatus::kDiverged);
   EXPECT_EQ(reference.status, RunStatus::kDiverged);
   EXPECT_EQ(exact.message.substr(exact.message.find("at t =")), reference.message.substr(reference.message.find("at t =")));
+}
+
+// Where the map would not pay (few dither periods in the horizon against the loop's
+// states) or would not fit (a slow dither against a fast loop: pieces of the period without
+// bound), auto integrates and exact refuses with the reason; the piece count never
+// overflows (rho = 1e-12 made it wrap to one piece, and the run diverge).
+TEST(ExactPeriodicRun, SlowDitherOrFewPeriodsTakeTheIntegrator) {
+  for (const char* rho : {"1e-12", "1e-9", "0.001", "1"}) {
+    const Sets sets{{"method", "didf"}, {"rho", rho}, {"design", "manual"}, {"kp", "-100"}, {"kq", "-3"}};
+    const SimulationResult automatic = simulate("didf_ex1", sets, "auto");
+    ASSERT_EQ(automatic.status, RunStatus::kOk) << rho << ": " << automatic.message;
+    EXPECT_GT(automatic.stats.rhs_evaluations, 0) << rho;
+    try {
+      simulate("didf_ex1", sets, "exact");
+      ADD_FAILURE() << "exact accepted rho = " << rho;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("one-period map"), std::string::npos) << e.what();
+    }
+  }
+  // No dither at all, in effect: the baseline, as the integrator says.
+  const SimulationResult none = simulate("didf_ex1", {{"method", "didf"}, {"rho", "1e-12"}}, "auto");
+  ASSERT_EQ(none.status, RunStatus::kOk);
+  EXPECT_NEAR(none.metrics.residual_amplitude, none.metrics.baseline_amplitude, 1e-6);
+  // Enough periods: the map.
+  EXPECT_EQ(simulate("didf_ex1", {{"method", "didf"}, {"rho", "10"}, {"design", "manual"}, {"kp", "-100"},
+                                  {"kq", "-3"}}, "auto")
+                .stats.rhs_evaluations,
+            0);
 }
 
 // The other profiles and the nonlinear methods keep the integrator.

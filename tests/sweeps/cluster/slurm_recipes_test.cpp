@@ -30,6 +30,8 @@ scenario = "didf_ex1"
 methods = ["didf", "afc_fixed", "none"]
 [grid]
 w_d = { linspace = [60.0, 140.0, 2000] }
+[solver]
+integrator = "dopri5"  # integrated, not the exact paths: long enough to be signalled midway
 )";
 
 std::string mpirun_environment() {
