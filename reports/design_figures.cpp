@@ -332,7 +332,11 @@ std::vector<GnuplotFigure> polynomial_family_figures(const SweepInfo& sweep,
     const double step = std::pow(10.0, std::floor(std::log10(reach)));
     for (double wn = step; wn <= reach * 1.0001; wn += step) {
       poles.extra.push_back(fmt::format(
-          "set object circle at 0,0 size {:.10g} arc [90:270] fs empty border lc rgb '#dddddd' dt 3 back", wn));
+          // fc as well as the border's lc: with `fs empty` alone the SVG terminal strokes the
+          // arc in the background colour (white on white).
+          "set object circle at 0,0 size {:.10g} arc [90:270] fc rgb '#bbbbbb' fs empty border lc rgb '#bbbbbb' dt 3 "
+          "back",
+          wn));
     }
     poles.extra.push_back(fmt::format("set xrange [{:.10g}:{:.10g}]", -1.2 * reach, 0.2 * reach));
     poles.extra.push_back(fmt::format("set yrange [{:.10g}:{:.10g}]", -0.7 * reach, 0.7 * reach));

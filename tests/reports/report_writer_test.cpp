@@ -291,6 +291,21 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
         << base;
   }
   EXPECT_FALSE(fs::exists(dir_ / "report" / "figures" / "cra-theorem2-families-pole-map.svg"));
+  // The pole maps' dotted grid (zeta rays, omega_n arcs) is drawn grey: no dashed stroke in
+  // the background's white (gnuplot's SVG terminal strokes an `fs empty` object's border in
+  // the background colour unless the object has a fill colour).
+  for (const char* base : {"ex1_4th", "butterworth6", "chebyshev7", "arbitrary5"}) {
+    const std::string svg = read(dir_ / "report" / "figures" / (std::string("cra-theorem2-families-pole-map-base_") + base + ".svg"));
+    std::size_t dashed = 0;
+    for (std::size_t at = svg.find("stroke-dasharray"); at != std::string::npos; at = svg.find("stroke-dasharray", at + 1)) {
+      const std::size_t path = svg.rfind("<path", at);
+      const std::string head = svg.substr(path, at - path);
+      EXPECT_EQ(head.find("#FFFFFF"), std::string::npos) << base << ": " << head;
+      EXPECT_EQ(head.find("'white'"), std::string::npos) << base << ": " << head;
+      ++dashed;
+    }
+    EXPECT_GE(dashed, 2u) << base;  // the rays and at least one arc
+  }
   // 6 orders x 4 tau: dash per tau, colour per order, a legend of 4 + 6 entries.
   const std::string family = read(dir_ / "report" / "figures" / "tau-order-trace-y.gp");
   const auto count = [](const std::string& text, const std::string& needle) {
