@@ -220,6 +220,32 @@ methods = ["none"]
   EXPECT_EQ(finding(all, "Pendubot").verdict, "not tested");
 }
 
+// Theorem 1's finding can fail: the same points with one overshoot moved by 0.01
+// percentage points, or one settling time by 0.1 %, read "fails"; as stored they hold.
+TEST_F(ReportTest, TheoremOneFailsOnFalseData) {
+  const std::string copy = (dir_ / "theorem1_false.db").string();
+  RunOptions options;
+  options.threads = 1;
+  run_sweep(load_sweep_spec(spec_path("cra_theorem1_family")), copy, options);
+  {
+    const storage::Database db = storage::open_results_database_readonly(copy);
+    const std::vector<Finding> all = compute_findings(db);  // finding() refers into it
+    const Finding& f = finding(all, "Theorem 1");
+    EXPECT_EQ(f.verdict, "holds") << f.evidence;
+    EXPECT_NE(f.evidence.find("7 points"), std::string::npos) << f.evidence;
+    EXPECT_EQ(f.evidence.find("by at most 0 (exact) relative"), std::string::npos) << f.evidence;  // not all exact
+  }
+  for (const char* falsify : {"UPDATE results_transient SET overshoot_pct = overshoot_pct + 0.01 WHERE abs(k - 1.3) < 1e-9",
+                              "UPDATE results_transient SET overshoot_pct = overshoot_pct - 0.01 WHERE abs(k - 1.3) < 1e-9; "
+                              "UPDATE results_transient SET settling_time = settling_time * 1.001 WHERE abs(k - 3.1) < 1e-9"}) {
+    storage::open_results_database(copy).execute(falsify);
+    const storage::Database db = storage::open_results_database_readonly(copy);
+    const std::vector<Finding> all = compute_findings(db);
+    const Finding& f = finding(all, "Theorem 1");
+    EXPECT_EQ(f.verdict, "fails") << falsify << ": " << f.evidence;
+  }
+}
+
 // Deviations read as numbers for people: an exact invariance is "0 (exact)", not 0.00e+00.
 TEST_F(ReportTest, ExactDeviationsReadAsExact) {
   const storage::Database db = storage::open_results_database_readonly(db_);
