@@ -8,6 +8,9 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "engine/disturbance/didf_design.hpp"
+#include "engine/disturbance/scenarios.hpp"
+
 namespace ctrlsweep::reports {
 namespace {
 
@@ -257,27 +260,53 @@ Finding injection_sign(const Database& db) {
       "under which the designed kp, kq = -2, -1 put the loop on the stability boundary (the disturbance resonates) "
       "and the manual -100, -3 are unstable.";
   Statement s = db.prepare(
-      "SELECT injection, kp, kq, status, residual_amplitude, baseline_amplitude FROM v_disturbance WHERE scenario = "
-      "'didf_ex1' AND method = 'didf' AND profile = 'constant' AND abs(w_d - 100) < 1e-9 AND abs(w0 - 100) < 1e-9 "
-      "AND abs(l - 1) < 1e-12 AND ((abs(kp + 2) < 1e-9 AND abs(kq + 1) < 1e-9) OR (abs(kp + 100) < 1e-9 AND "
-      "abs(kq + 3) < 1e-9)) GROUP BY injection, round(kp), round(kq) ORDER BY injection DESC, kp DESC");
+      "SELECT injection, kp, kq, status, residual_amplitude, baseline_amplitude, shifter FROM v_disturbance WHERE "
+      "scenario = 'didf_ex1' AND method = 'didf' AND profile = 'constant' AND abs(w_d - 100) < 1e-9 AND abs(w0 - 100) < "
+      "1e-9 AND abs(l - 1) < 1e-12 AND ((abs(kp + 2) < 1e-9 AND abs(kq + 1) < 1e-9) OR (abs(kp + 100) < 1e-9 AND "
+      "abs(kq + 3) < 1e-9)) GROUP BY injection, round(kp), round(kq), shifter ORDER BY injection DESC, kp DESC, shifter");
   std::vector<std::string> parts;
   bool boundary = false, manual_unstable = false, subtract_helps = false;
   bool have_subtract = false, have_add_designed = false, have_add_manual = false;
+  const disturbance::FeedbackLoop loop = disturbance::scenario_loop("didf_ex1", 5.0);
   while (s.step()) {
     const std::string injection = s.column_text(0), status = s.column_text(3);
-    const double kp = value(s, 1), residual = value(s, 4), baseline = value(s, 5);
+    const double kp = value(s, 1), kq = value(s, 2), residual = value(s, 4), baseline = value(s, 5);
+    // The claim is the design's, exact with the all-pass shifter (unit gain and +90
+    // degrees at w0); rows with the derivative shifter are shown, not judged.
+    const bool allpass = s.column_text(6) == "allpass";
+    const bool add = injection == "add" && allpass;
     have_subtract = have_subtract || injection == "subtract";
-    have_add_designed = have_add_designed || (injection == "add" && kp == -2.0);
-    have_add_manual = have_add_manual || (injection == "add" && kp == -100.0);
+    have_add_designed = have_add_designed || (add && kp == -2.0);
+    have_add_manual = have_add_manual || (add && kp == -100.0);
     if (status == "ok") {
-      parts.push_back(fmt::format("{} ({:.0f}, {:.0f}): residual {:.4g} = {:.2f} x baseline", injection, kp, value(s, 2),
-                                  residual, residual / baseline));
+      parts.push_back(fmt::format("{} ({:.0f}, {:.0f}, {}): residual {:.4g} = {:.2f} x baseline", injection, kp, kq,
+                                  s.column_text(6), residual, residual / baseline));
     } else {
-      parts.push_back(fmt::format("{} ({:.0f}, {:.0f}): {}", injection, kp, value(s, 2), status));
+      parts.push_back(fmt::format("{} ({:.0f}, {:.0f}, {}): {}", injection, kp, kq, s.column_text(6), status));
     }
-    if (injection == "add" && kp == -2.0) boundary = status != "ok" || residual > 5.0 * baseline;
-    if (injection == "add" && kp == -100.0) manual_unstable = status != "ok";
+    if (add) {
+      // The averaged loop's roots with the real phase shifter (the engine's root locus in
+      // l): on the boundary, its crossing lies at the stored l = 1 and at w_d = 100 rad/s,
+      // and the simulation resonates (its residual grows past the baseline without
+      // diverging within the run); unstable, its largest real part at l = 1 is positive
+      // and the simulation diverges.
+      const auto shifter = disturbance::parse_phase_shifter(s.column_text(6));
+      const disturbance::RootLocusResult locus = disturbance::didf_root_locus(
+          loop, kp, kq, 100.0, disturbance::Injection::kAdd, shifter, {0.5, 0.9, 1.0 - 1e-3, 1.0 + 1e-3, 1.1, 2.0});
+      if (kp == -2.0) {
+        const auto& crossing = locus.real_crossing;
+        const bool on_boundary =
+            crossing && std::abs(crossing->l - 1.0) <= 1e-6 && std::abs(crossing->frequency - 100.0) <= 1e-4;
+        parts.back() += crossing ? fmt::format(" (the roots cross the imaginary axis at l = {:.7g}, {:.6g} rad/s)",
+                                               crossing->l, crossing->frequency)
+                                 : " (the roots do not cross the imaginary axis for l in [0.5, 2])";
+        boundary = on_boundary && status == "ok" && residual > 2.0 * baseline;
+      } else {
+        const double max_real = locus.points[2].real_max_real;  // l just below 1
+        parts.back() += fmt::format(" (largest real part {:.4g} 1/s at l = 1)", max_real);
+        manual_unstable = max_real > 0.0 && status == "diverged";
+      }
+    }
     if (injection == "subtract" && status == "ok" && residual < baseline) subtract_helps = true;
   }
   // The claim contrasts the two signs: each of its three parts needs its own points.
@@ -287,7 +316,7 @@ Finding injection_sign(const Database& db) {
   if (!have_add_manual) missing.push_back("injection = add and (kp, kq) = (-100, -3)");
   if (!missing.empty()) {
     return not_tested(claim,
-                      fmt::format("{} (dithered DIDF, Example 1, w_d = w0 = 100 rad/s, l = 1)", fmt::join(missing, ", nor ")),
+                      fmt::format("{} (dithered DIDF, Example 1, w_d = w0 = 100 rad/s, l = 1, the all-pass shifter for add)", fmt::join(missing, ", nor ")),
                       "didf_ex1_time_responses.toml");
   }
   return {claim, boundary && manual_unstable && subtract_helps ? "holds" : "fails",

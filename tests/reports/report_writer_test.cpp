@@ -107,7 +107,7 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
     EXPECT_EQ(finding(all, "Theorem 2").verdict, "holds");
     EXPECT_NE(finding(all, "Theorem 2").evidence.find("4/4"), std::string::npos) << finding(all, "Theorem 2").evidence;
     EXPECT_EQ(finding(all, "Pendubot").verdict, "holds");
-    EXPECT_EQ(finding(all, "DIDF injection sign").verdict, "holds");
+    EXPECT_EQ(finding(all, "DIDF injection sign").verdict, "holds") << finding(all, "DIDF injection sign").evidence;
     EXPECT_EQ(finding(all, "DIDF Example 2's printed gain").verdict, "holds");
     EXPECT_NE(finding(all, "DIDF Example 2's printed gain").evidence.find("kc = 50: unstable_nominal"), std::string::npos);
     EXPECT_NE(finding(all, "DIDF with").evidence.find("Sweep didf-ex1-frequency"), std::string::npos);  // the largest
@@ -243,6 +243,37 @@ TEST_F(ReportTest, TheoremOneFailsOnFalseData) {
     const std::vector<Finding> all = compute_findings(db);
     const Finding& f = finding(all, "Theorem 1");
     EXPECT_EQ(f.verdict, "fails") << falsify << ": " << f.evidence;
+  }
+}
+
+// The injection-sign finding judges the boundary by the loop's exact crossing and the
+// simulation's resonance together: "any unstable or large residual" no longer passes. False
+// data read "fails": the designed add row cancelling (residual below the baseline), or
+// diverging, or the manual add row completing.
+TEST_F(ReportTest, InjectionSignFailsOnFalseData) {
+  const std::string copy = (dir_ / "injection_false.db").string();
+  RunOptions options;
+  options.threads = 1;
+  run_sweep(load_sweep_spec(spec_path("didf_ex1_time_responses")), copy, options);
+  const auto verdict = [&] {
+    const storage::Database db = storage::open_results_database_readonly(copy);
+    const std::vector<Finding> all = compute_findings(db);  // finding() refers into it
+    const Finding& f = finding(all, "DIDF injection sign");
+    return f.verdict + ": " + f.evidence;
+  };
+  ASSERT_EQ(verdict().substr(0, 5), "holds") << verdict();
+  EXPECT_NE(verdict().find("cross the imaginary axis at l = 1, 100 rad/s"), std::string::npos) << verdict();
+  const std::string designed_add = " WHERE method = 'didf' AND injection = 'add' AND abs(kp + 2) < 1e-9";
+  const std::string manual_add = " WHERE method = 'didf' AND injection = 'add' AND abs(kp + 100) < 1e-9";
+  for (const std::string& falsify :
+       {"UPDATE results_disturbance SET residual_amplitude = 0.5 * baseline_amplitude" + designed_add,
+        "UPDATE results_disturbance SET status = 'diverged'" + designed_add,
+        "UPDATE results_disturbance SET status = 'ok', residual_amplitude = 0.1" + manual_add}) {
+    const std::string backup = copy + ".orig";
+    fs::copy_file(copy, backup, fs::copy_options::overwrite_existing);
+    storage::open_results_database(copy).execute(falsify);
+    EXPECT_EQ(verdict().substr(0, 5), "fails") << falsify << "\n" << verdict();
+    fs::copy_file(backup, copy, fs::copy_options::overwrite_existing);
   }
 }
 
