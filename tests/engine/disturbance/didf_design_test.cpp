@@ -100,8 +100,8 @@ TEST(DidfDesign, SimulatedOscillationFollowsTheRealShifterRoot) {
   };
   const C real = rightmost(locus.points[0].real_roots);
   const C ideal = rightmost(locus.points[0].ideal_roots);
-  EXPECT_NEAR(simulated.frequency, std::abs(real.imag()), 0.01 * std::abs(real.imag()));
-  EXPECT_NEAR(simulated.growth_rate, real.real(), 0.02 * real.real());
+  EXPECT_NEAR(simulated.frequency, std::abs(real.imag()), 0.002 * std::abs(real.imag()));
+  EXPECT_NEAR(simulated.growth_rate, real.real(), 0.002 * real.real());
   EXPECT_GT(ideal.real(), 1.2 * real.real());  // the ideal-j prediction is off the boundary
 }
 
