@@ -146,46 +146,71 @@ Finding cra_vs_cdm(const Database& db) {
           std::move(table)};
 }
 
+// Table 1 of the CRA paper as printed (two decimals; k = 1.1, the proposed method's scaling):
+// Kt at TOP, Km at MID, for the dominant-pole, CDM, CRA and proposed designs.
+struct PrintedGains {
+  const char* linearization;
+  const char* design;
+  std::array<const char*, 4> gains;
+};
+constexpr PrintedGains kTable1[] = {
+    {"top", "dominant", {"-10.20", "-2.27", "-14.07", "-1.95"}}, {"mid", "dominant", {"9.68", "1.63", "14.07", "1.94"}},
+    {"top", "cdm", {"-4.06", "-1.15", "-8.01", "-0.96"}},        {"mid", "cdm", {"3.70", "0.78", "8.01", "0.96"}},
+    {"top", "cra", {"-5.24", "-1.44", "-9.13", "-1.21"}},        {"mid", "cra", {"4.77", "0.98", "9.13", "1.21"}},
+    {"top", "proposed", {"-6.15", "-1.57", "-10.00", "-1.29"}},  {"mid", "proposed", {"5.59", "1.01", "10.00", "1.29"}},
+};
+
+// One unit in the last printed place: the printed value is the computed one rounded or
+// truncated to its digits (the paper does both), so they differ by less than that.
+double last_place(std::string_view printed) {
+  const std::size_t point = printed.find('.');
+  const int decimals = point == std::string_view::npos ? 0 : static_cast<int>(printed.size() - point - 1);
+  return std::pow(10.0, -decimals);
+}
+
 Finding pendubot_table(const Database& db) {
   const std::string claim =
-      "Pendubot Table 1: TOP dominant K = [-10.20, -2.27, -14.07, -1.95], MID dominant K = [9.68, 1.63, 14.07, 1.94], "
-      "TOP cdm K = [-4.06, -1.15, -8.01, -0.96].";
-  const std::map<std::pair<std::string, std::string>, std::array<double, 4>> paper = {
-      {{"top", "dominant"}, {-10.20, -2.27, -14.07, -1.95}},
-      {{"mid", "dominant"}, {9.68, 1.63, 14.07, 1.94}},
-      {{"top", "cdm"}, {-4.06, -1.15, -8.01, -0.96}}};
-  Statement s = db.prepare("SELECT linearization, design, k1, k2, k3, k4 FROM v_pendubot WHERE status = 'ok' "
-                           "AND design IN ('dominant', 'cdm')");
+      "Pendubot Table 1: the state-feedback gains K of the dominant-pole, CDM, CRA and proposed (k = 1.1) designs at "
+      "the TOP and MID linearizations are the printed ones, each to the last printed digit.";
+  Statement s = db.prepare(
+      "SELECT linearization, design, k1, k2, k3, k4 FROM v_pendubot WHERE status = 'ok' AND abs(k - 1.1) < 1e-9 "
+      "GROUP BY linearization, design");
+  std::map<std::pair<std::string, std::string>, std::array<double, 4>> stored;
+  while (s.step()) stored[{s.column_text(0), s.column_text(1)}] = {value(s, 2), value(s, 3), value(s, 4), value(s, 5)};
+  std::vector<std::vector<std::string>> table = {
+      {"linearization", "design", "K printed", "K stored", "largest difference / last printed place"}};
+  std::vector<std::string> missing, off;
   double worst = 0.0;
   int matched = 0;
-  std::map<std::pair<std::string, std::string>, bool> seen;
-  std::vector<std::vector<std::string>> table = {{"linearization", "design", "K printed", "K stored", "largest difference"}};
-  while (s.step()) {
-    const auto it = paper.find({s.column_text(0), s.column_text(1)});
-    if (it == paper.end()) continue;
+  for (const PrintedGains& row : kTable1) {
+    const auto it = stored.find({row.linearization, row.design});
+    if (it == stored.end()) {
+      missing.push_back(fmt::format("{} {}", row.linearization, row.design));
+      continue;
+    }
     ++matched;
-    seen[it->first] = true;
-    double row_worst = 0.0;
-    std::vector<std::string> stored;
+    double row_worst = 0.0;  // in units of the last printed place
+    std::vector<std::string> computed;
     for (int i = 0; i < 4; ++i) {
-      row_worst = std::max(row_worst, std::abs(value(s, 2 + i) - it->second[i]));
-      stored.push_back(fmt::format("{:.4f}", value(s, 2 + i)));
+      const std::string_view printed = row.gains[static_cast<std::size_t>(i)];
+      const double difference = std::abs(it->second[static_cast<std::size_t>(i)] - std::stod(std::string(printed)));
+      row_worst = std::max(row_worst, difference / last_place(printed));
+      computed.push_back(fmt::format("{:.4f}", it->second[static_cast<std::size_t>(i)]));
     }
     worst = std::max(worst, row_worst);
-    table.push_back({it->first.first, it->first.second, fmt::format("[{:.2f}]", fmt::join(it->second, ", ")),
-                     fmt::format("[{}]", fmt::join(stored, ", ")), fmt::format("{:.4f}", row_worst)});
+    if (!(row_worst < 1.0)) off.push_back(fmt::format("{} {}", row.linearization, row.design));
+    table.push_back({row.linearization, row.design, fmt::format("[{}]", fmt::join(row.gains, ", ")),
+                     fmt::format("[{}]", fmt::join(computed, ", ")), fmt::format("{:.2f}", row_worst)});
   }
   if (matched == 0) {
-    return not_tested(claim, "the TOP or MID linearization under the dominant-pole or CDM design", "pendubot_table1.toml");
+    return not_tested(claim, "the TOP or MID linearization at k = 1.1 under the Table 1 designs", "pendubot_table1.toml");
   }
-  std::vector<std::string> missing;
-  for (const auto& [row, gains] : paper) {
-    if (!seen.count(row)) missing.push_back(fmt::format("{} {}", row.first, row.second));
-  }
-  return {claim, worst <= 0.011 ? "holds" : "fails",
-          fmt::format("{} stored gain vector(s) of these rows differ from the printed ones by at most {:.4f} (the "
-                      "paper prints 2 decimals, some truncated){}.",
-                      matched, worst,
+  const std::string verdict = !off.empty() ? "fails" : missing.empty() ? "holds" : "mixed";
+  return {claim, verdict,
+          fmt::format("{} of the table's {} rows stored; the largest difference is {:.2f} of the last printed place "
+                      "(the claim: below 1){}{}.",
+                      matched, std::size(kTable1), worst,
+                      off.empty() ? "" : fmt::format("; off: {}", fmt::join(off, ", ")),
                       missing.empty() ? "" : fmt::format("; not in the database: {}", fmt::join(missing, ", "))),
           std::move(table)};
 }

@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "engine/common/input_error.hpp"
@@ -106,7 +107,9 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
     EXPECT_EQ(finding(all, "Theorem 1").verdict, "holds");
     EXPECT_EQ(finding(all, "Theorem 2").verdict, "holds");
     EXPECT_NE(finding(all, "Theorem 2").evidence.find("4/4"), std::string::npos) << finding(all, "Theorem 2").evidence;
-    EXPECT_EQ(finding(all, "Pendubot").verdict, "holds");
+    EXPECT_EQ(finding(all, "Pendubot").verdict, "holds") << finding(all, "Pendubot").evidence;
+    EXPECT_NE(finding(all, "Pendubot").evidence.find("8 of the table's 8 rows"), std::string::npos)
+        << finding(all, "Pendubot").evidence;
     EXPECT_EQ(finding(all, "DIDF injection sign").verdict, "holds") << finding(all, "DIDF injection sign").evidence;
     EXPECT_EQ(finding(all, "DIDF Example 2's printed gain").verdict, "holds");
     EXPECT_NE(finding(all, "DIDF Example 2's printed gain").evidence.find("kc = 50: unstable_nominal"), std::string::npos);
@@ -152,12 +155,15 @@ TEST_F(ReportTest, FindingsComeFromTheData) {
   const storage::Database db = storage::open_results_database_readonly(copy);
   const std::vector<Finding> all = compute_findings(db);
   EXPECT_EQ(finding(all, "Pendubot").verdict, "fails");
-  EXPECT_NE(finding(all, "Pendubot").evidence.find("0.4965"), std::string::npos) << finding(all, "Pendubot").evidence;
+  // 0.5 + 0.0035 off in units of 0.01 (two printed decimals), the row named.
+  EXPECT_NE(finding(all, "Pendubot").evidence.find("49.65 of the last printed place"), std::string::npos)
+      << finding(all, "Pendubot").evidence;
+  EXPECT_NE(finding(all, "Pendubot").evidence.find("off: top cdm"), std::string::npos) << finding(all, "Pendubot").evidence;
   const auto& gains = finding(all, "Pendubot").table;
   const auto cdm = std::find_if(gains.begin(), gains.end(), [](const auto& row) { return row[1] == "cdm"; });
   ASSERT_NE(cdm, gains.end());
   EXPECT_EQ((*cdm)[2], "[-4.06, -1.15, -8.01, -0.96]");
-  EXPECT_EQ((*cdm)[4].substr(0, 5), "0.496") << (*cdm)[4];
+  EXPECT_EQ((*cdm)[4], "49.65") << (*cdm)[4];
   // A method with no ok point has no mean: last in the table, never "best".
   const auto& methods = finding(all, "DIDF with").table;
   EXPECT_EQ(methods[1][0], "adaptive_indirect");
@@ -275,6 +281,29 @@ TEST_F(ReportTest, InjectionSignFailsOnFalseData) {
     EXPECT_EQ(verdict().substr(0, 5), "fails") << falsify << "\n" << verdict();
     fs::copy_file(backup, copy, fs::copy_options::overwrite_existing);
   }
+}
+
+// Every row of Table 1 is held to its last printed digit: 0.4 of a unit more still holds
+// (the stored -8.0104 against the printed -8.01 is 0.04 of one), 1.1 more fails, naming the row.
+TEST_F(ReportTest, PendubotTableIsHeldToTheLastPrintedDigit) {
+  const std::string copy = (dir_ / "pendubot_false.db").string();
+  RunOptions options;
+  options.threads = 1;
+  run_sweep(load_sweep_spec(spec_path("pendubot_table1")), copy, options);
+  const auto shifted = [&](double by) {
+    storage::open_results_database(copy).execute(
+        fmt::format("UPDATE results_pendubot SET k2 = k2 + {} WHERE linearization = 'mid' AND design = 'proposed'", by));
+    const storage::Database db = storage::open_results_database_readonly(copy);
+    const std::vector<Finding> all = compute_findings(db);  // finding() refers into it
+    const Finding& f = finding(all, "Pendubot");
+    return f.verdict + ": " + f.evidence;
+  };
+  EXPECT_EQ(shifted(0.0).substr(0, 5), "holds") << shifted(0.0);
+  const std::string within = shifted(0.004);
+  EXPECT_EQ(within.substr(0, 5), "holds") << within;
+  const std::string off = shifted(0.007);  // 0.011 in all beyond the stored value
+  EXPECT_EQ(off.substr(0, 5), "fails") << off;
+  EXPECT_NE(off.find("off: mid proposed"), std::string::npos) << off;
 }
 
 // Deviations read as numbers for people: an exact invariance is "0 (exact)", not 0.00e+00.
