@@ -80,7 +80,11 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
     }
   }
   if (!std::isfinite(y_max)) y_max = 1.0, y_min = 0.0;
-  const double top = y_max + 0.05 * std::max(y_max - y_min, 1e-12);
+  // A positive metric spanning more than two decades is drawn on a log axis: on a linear
+  // one the small values flatten onto zero (an overshoot from 25 % down to 1e-5 %, a
+  // residual from 1e-3 up to 4.6e5). The failed points' crosses sit just above the top.
+  f.log_y = y_min > 0.0 && y_max / y_min > 100.0;
+  const double top = f.log_y ? y_max * std::pow(y_max / y_min, 0.05) : y_max + 0.05 * std::max(y_max - y_min, 1e-12);
   for (const auto& p : points) {
     const double x = axis_value(p, axis), y = p.metrics[metric];
     if (p.status != "ok" || !std::isfinite(y)) {
@@ -179,10 +183,10 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
                            best->method, axis, axis_value(*best, axis), worst->metrics[metric], worst->method, axis,
                            axis_value(*worst, axis));
   }
-  f.caption = fmt::format("{} {} against {}; {} ok, {} failed{}.{}", label.first,
+  f.caption = fmt::format("{} {} against {}{}; {} ok, {} failed{}.{}", label.first,
                           aggregate ? "(mean and range over the other axes, per method)" : "of every stored point",
-                          axis, sweep.ok, sweep.failed,
-                          failures.empty() ? "" : " (failed points are the crosses at the top)", extremes);
+                          axis, f.log_y ? " (log scale: the values span more than two decades)" : "", sweep.ok,
+                          sweep.failed, failures.empty() ? "" : " (failed points are the crosses at the top)", extremes);
   return f;
 }
 

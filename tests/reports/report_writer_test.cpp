@@ -371,6 +371,13 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
   // The CSV holds every stored point of its sweep.
   const std::string csv = read(dir_ / "report" / "csv" / "demo-didf-frequency.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 106);
+  // A positive metric over more than two decades gets a log axis (the AFC's notch at w0
+  // spans 1e-4 to 0.5); attenuation in dB (negative) and a metric within two decades stay linear.
+  const std::string residual = read(dir_ / "report" / "figures" / "demo-didf-frequency-residual_amplitude-vs-w_d.gp");
+  EXPECT_NE(residual.find("set logscale y"), std::string::npos);
+  EXPECT_EQ(read(dir_ / "report" / "figures" / "demo-didf-frequency-attenuation_db-vs-w_d.gp").find("set logscale y"),
+            std::string::npos);
+  EXPECT_NE(html.find("log scale: the values span more than two decades"), std::string::npos);
   // Theorem 2's four unrelated bases (poles decades apart) get a pole map each, not one.
   for (const char* base : {"ex1_4th", "butterworth6", "chebyshev7", "arbitrary5"}) {
     EXPECT_TRUE(fs::exists(dir_ / "report" / "figures" / (std::string("cra-theorem2-families-pole-map-base_") + base + ".svg")))
