@@ -2,6 +2,7 @@
 // views with the columns the spec names.
 #include "storage/schema.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -274,6 +275,64 @@ TEST(Schema, ReadersOpenAFileWhoseSharedMemoryFileCannotBeCreated) {
   Database db = open_results_database_readonly(path);
   EXPECT_EQ(db.scalar_int("SELECT count(*) FROM sweeps"), 0);
   std::filesystem::remove(path + "-shm");
+}
+
+// The README's statements about the database hold for the schema this build writes: the
+// schema version it names, and every column it lists for each view (v_disturbance and
+// v_points completely; v_transient and v_pendubot, whose lists elide with "...", each
+// named column, and the loop metrics where it says so).
+TEST(Schema, TheReadmeDescribesTheSchemaThisBuildWrites) {
+  std::ifstream in(std::string(CTRLSWEEP_SOURCE_DIR) + "/README.md");
+  const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(readme.empty());
+  EXPECT_NE(readme.find(fmt::format("Tables (schema version {})", kSchemaVersion)), std::string::npos);
+  const std::string path = temp_db("schema_readme");
+  const Database db = open_results_database(path);
+  const std::vector<std::string> loop_metrics = {"gain_margin_db", "phase_margin_deg", "gain_crossover_frequency",
+                                                 "phase_crossover_frequency", "delay_margin", "sensitivity_peak",
+                                                 "complementary_sensitivity_peak"};
+  for (const char* view : {"v_disturbance", "v_transient", "v_pendubot", "v_points"}) {
+    SCOPED_TRACE(view);
+    const std::string row_start = std::string("| `") + view + "` | ";
+    const std::size_t at = readme.find(row_start);
+    ASSERT_NE(at, std::string::npos);
+    const std::string row = readme.substr(at + row_start.size(), readme.find('\n', at) - at - row_start.size());
+    // The listed names: words of the row outside parentheses, split at commas.
+    std::vector<std::string> listed;
+    std::string clean;
+    int depth = 0;
+    for (const char c : row) {
+      if (c == '(') ++depth;
+      else if (c == ')') --depth;
+      else if (depth == 0) clean += c;
+    }
+    std::size_t from = 0;
+    while (from < clean.size()) {
+      const std::size_t comma = std::min(clean.find(',', from), clean.size());
+      std::string item = clean.substr(from, comma - from);
+      item.erase(0, item.find_first_not_of(" `"));
+      item.erase(item.find_last_not_of(" `|") + 1);
+      if (!item.empty() && item.find(' ') == std::string::npos && item != "\u2026" && item != "…") listed.push_back(item);
+      from = comma + 1;
+    }
+    const std::vector<std::string> actual = columns_of(db, view);
+    for (const std::string& name : listed) {
+      EXPECT_NE(std::find(actual.begin(), actual.end(), name), actual.end()) << name << " is not a column of " << view;
+    }
+    if (row.find("the loop metrics") != std::string::npos) {
+      for (const std::string& name : loop_metrics) {
+        EXPECT_NE(std::find(actual.begin(), actual.end(), name), actual.end()) << name;
+      }
+    }
+    if (row.find("…") == std::string::npos) {  // a complete list: every column named
+      for (const std::string& name : actual) {
+        const bool named = std::find(listed.begin(), listed.end(), name) != listed.end() ||
+                           std::find(loop_metrics.begin(), loop_metrics.end(), name) != loop_metrics.end() ||
+                           row.find(name) != std::string::npos;
+        EXPECT_TRUE(named) << view << "." << name << " is not in the README";
+      }
+    }
+  }
 }
 
 }  // namespace
