@@ -1,5 +1,6 @@
 #include "engine/disturbance/oscillation_estimate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -52,7 +53,50 @@ OscillationEstimate estimate_oscillation(const std::vector<TraceSample>& trace, 
   }
   const double denominator = n * stt - st * st;
   estimate.growth_rate = denominator > 0.0 ? (n * stl - st * sl) / denominator : 0.0;
+  // How well one mode describes the record.
+  double sum = 0.0, sum_squares = 0.0;
+  for (std::size_t i = 1; i < crossings.size(); ++i) {
+    const double w = std::numbers::pi / (crossings[i] - crossings[i - 1]);
+    sum += w;
+    sum_squares += w * w;
+  }
+  const double count = static_cast<double>(crossings.size() - 1);
+  const double mean = sum / count;
+  estimate.frequency_spread = std::sqrt(std::max(0.0, sum_squares / count - mean * mean)) / mean;
+  const double intercept = n > 0.0 ? (sl - estimate.growth_rate * st) / n : 0.0;
+  double scatter = 0.0;
+  for (std::size_t i = 0; i < peak_times.size(); ++i) {
+    const double r = peak_logs[i] - (intercept + estimate.growth_rate * peak_times[i]);
+    scatter += r * r;
+  }
+  estimate.peak_scatter = n > 0.0 ? std::sqrt(scatter / n) : 0.0;
+  if (estimate.half_cycles < 6) {
+    estimate.why_unreliable = fmt::format("{} half-cycles (at least 6 wanted)", estimate.half_cycles);
+  } else if (estimate.frequency_spread > 0.02) {
+    estimate.why_unreliable =
+        fmt::format("the half-cycles' frequencies spread by {:.1f} % (more than one mode)", 100.0 * estimate.frequency_spread);
+  } else if (estimate.peak_scatter > 0.1) {
+    estimate.why_unreliable = fmt::format("the peaks scatter by {:.2f} about one exponential (more than one mode)",
+                                          estimate.peak_scatter);
+  }
+  estimate.reliable = estimate.why_unreliable.empty();
   return estimate;
+}
+
+void flag_forcing_alias(OscillationEstimate& estimate, double forcing_frequency, double sample_interval) {
+  const double sampling = 2.0 * std::numbers::pi / sample_interval;
+  for (const int harmonic : {1, 2}) {
+    const double w = harmonic * forcing_frequency;
+    const double alias = std::abs(w - sampling * std::round(w / sampling));
+    if (alias > 0.0 && std::abs(estimate.frequency - alias) <= 0.02 * alias) {
+      estimate.reliable = false;
+      estimate.why_unreliable = fmt::format(
+          "its frequency is where the forcing at {:.6g} rad/s (harmonic {}) appears in samples {:.3g} s apart, {:.6g} "
+          "rad/s: a periodic steady state, not a mode",
+          forcing_frequency, harmonic, sample_interval, alias);
+      return;
+    }
+  }
 }
 
 }  // namespace ctrlsweep::disturbance

@@ -145,8 +145,13 @@ void add_design_didf(CLI::App& design, std::ostream& out) {
       ScenarioRun run = build_scenario_run(scenario, scenario.schema.resolve(sets, scenario.name));
       run.options.keep_trace = true;
       SolverWorkspace workspace;
-      const SimulationResult sim = workspace.run(ClosedLoopModel(run.experiment), run.options);
-      const OscillationEstimate estimate = estimate_oscillation(sim.trace, 0.2 * run.options.horizon);
+      const ClosedLoopModel model(run.experiment);
+      const SimulationResult sim = workspace.run(model, run.options);
+      OscillationEstimate estimate = estimate_oscillation(sim.trace, 0.2 * run.options.horizon);
+      // The dither's square repeats at 2 rho w0; the trace is sampled sim.trace[1].t - [0].t apart.
+      if (sim.trace.size() > 2) {
+        flag_forcing_alias(estimate, 2.0 * model.settings().rho * model.settings().w0, sim.trace[2].t - sim.trace[1].t);
+      }
       const RootLocusResult at = didf_root_locus(loop, c.kp, c.kq, w0, injection,
                                                  parse_phase_shifter(o->shifter), {l});
       const auto rightmost = [](const std::vector<std::complex<double>>& roots) {
@@ -157,11 +162,16 @@ void add_design_didf(CLI::App& design, std::ostream& out) {
       checks.push_back({{"l", l}, {"status", std::string(to_string(sim.status))},
                         {"simulated_frequency", json_number(estimate.frequency)},
                         {"simulated_growth_rate", json_number(estimate.growth_rate)},
+                        {"fit_reliable", estimate.reliable},
+                        {"fit_frequency_spread", json_number(estimate.frequency_spread)},
+                        {"fit_peak_scatter", json_number(estimate.peak_scatter)},
                         {"ideal_root", complex_json(ideal)}, {"real_root", complex_json(real)}});
-      check_text += fmt::format("l = {}: simulated {} 1/s at {} rad/s; ideal-j root {}; real-shifter root {}\n",
+      check_text += fmt::format("l = {}: simulated {} 1/s at {} rad/s ({}); ideal-j root {}; real-shifter root {}\n",
                                 format_number(l), format_number(estimate.growth_rate, 4),
-                                format_number(estimate.frequency, 5), format_complex(ideal),
-                                format_complex(real));
+                                format_number(estimate.frequency, 5),
+                                estimate.reliable ? "fit reliable: one mode"
+                                                  : "fit unreliable: " + estimate.why_unreliable,
+                                format_complex(ideal), format_complex(real));
     }
     if (o->json) {
       Json r;

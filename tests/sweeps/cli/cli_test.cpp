@@ -130,6 +130,21 @@ TEST(Cli, SimulateWritesATraceCsv) {
   std::remove(path.c_str());
 }
 
+// --check-l says whether its fit measured one mode: near the crossing (add, l = 1.02) the
+// fit is reliable and matches the real-shifter root; with subtract the record is the
+// dither's aliased ripple, and the fit says so.
+TEST(Cli, DesignDidfCheckSaysWhetherItsFitIsReliable) {
+  const auto add = json_of(run({"design", "didf", "--scenario", "didf_ex1", "--injection", "add", "--check-l", "1.02", "--json"}));
+  const auto& near = add["prediction_check"][0];
+  EXPECT_TRUE(near["fit_reliable"].get<bool>());
+  EXPECT_NEAR(near["simulated_growth_rate"].get<double>(), near["real_root"][0].get<double>(),
+              2e-3 * std::abs(near["real_root"][0].get<double>()));
+  const auto subtract = json_of(run({"design", "didf", "--scenario", "didf_ex1", "--check-l", "1.02", "--json"}));
+  EXPECT_FALSE(subtract["prediction_check"][0]["fit_reliable"].get<bool>());
+  EXPECT_NE(run({"design", "didf", "--scenario", "didf_ex1", "--check-l", "1.02"}).out.find("fit unreliable"),
+            std::string::npos);
+}
+
 TEST(Cli, DesignDidfAndScenarios) {
   const auto d = json_of(run({"design", "didf", "--scenario", "didf_ex1", "--json"}));
   EXPECT_NEAR(d["n_d"][0].get<double>(), -2.0, 1e-12);
