@@ -1,8 +1,9 @@
 #pragma once
 // The conventions every report figure follows, in one place:
 //   - colours from the Okabe-Ito palette (distinguishable with the common colour-vision
-//     deficiencies; its yellow is left out, it does not read on white), cycled, and a
-//     dash pattern per cycle, so no two series of one figure share colour and style;
+//     deficiencies; its yellow is left out, it does not read on white) and dash patterns,
+//     cycled together: series differ in both colour and dash (a grayscale print tells
+//     them apart), and no two of the first 56 share colour and dash;
 //   - a legend of at most kMaxLegendEntries entries outside the plot, titles cut to
 //     kMaxLegendTitle characters, the rest summarised in one entry;
 //   - series in natural order: "tau=3.16" before "tau=10", "k=2" before "k=10";
@@ -27,8 +28,9 @@ inline constexpr const char* kSeriesColours[] = {"#0072B2", "#D55E00", "#009E73"
                                                  "#E69F00", "#56B4E9", "#000000"};
 inline constexpr std::size_t kSeriesColourCount = std::size(kSeriesColours);
 
-// Dash patterns: solid, gnuplot's four predefined ones, then three of our own. The colour
-// cycles fastest, so the styles of indices below kSeriesColourCount * kDashCount differ.
+// Dash patterns: solid, gnuplot's four predefined ones, then three of our own. Colour and
+// dash advance together (7 and 8 coprime), so the styles of indices below
+// kSeriesColourCount * kDashCount differ, and consecutive series differ in both.
 inline constexpr std::size_t kDashCount = 8;
 
 // The colour and gnuplot dash type ("1" solid, "2".."5", or a pattern "(a,b,...)") of

@@ -20,9 +20,19 @@ namespace {
 TEST(FigureStyle, EverySeriesOfAFigureHasItsOwnColourAndDash) {
   std::set<std::pair<std::string, std::string>> seen;
   for (std::size_t i = 0; i < kSeriesColourCount * kDashCount; ++i) EXPECT_TRUE(seen.insert({series_colour(i), series_dash(i)}).second) << i;
+  // The first seven differ pairwise in colour and in dash: told apart in grayscale too.
+  std::set<std::string> colours, dashes;
   for (std::size_t i = 0; i < kSeriesColourCount; ++i) {
     EXPECT_NE(series_colour(i), "#F0E442");  // no yellow on white
-    EXPECT_EQ(series_dash(i), "1");          // the first cycle is solid
+    EXPECT_TRUE(colours.insert(series_colour(i)).second) << i;
+    EXPECT_TRUE(dashes.insert(series_dash(i)).second) << i;
+  }
+  for (std::size_t c = 0; c < kSeriesColourCount; ++c) {
+    for (std::size_t d = 0; d < kDashCount; ++d) {
+      const auto i = static_cast<std::size_t>(style_index(c, d));
+      EXPECT_EQ(series_colour(i), series_colour(c));
+      EXPECT_EQ(series_dash(i), series_dash(d));
+    }
   }
 }
 
