@@ -301,8 +301,27 @@ std::vector<GnuplotFigure> polynomial_family_figures(const SweepInfo& sweep,
     for (int k = 0; k <= p.degree(); ++k) coefficients.rows.push_back({static_cast<double>(k), std::log10(std::abs(p.coefficient(k)))});
     cdm.series.push_back(coefficients);
   }
-  freq.extra = {"set yrange [-80:*]"};
-  phase.extra = {"set ytics 90"};
+  // The frequency axis ends a decade beyond where the last curve falls below -60 dB (the
+  // plot shows down to -80 dB): beyond it every curve is off the chart.
+  double w_end = 0.0;
+  bool every_curve_falls = true;
+  for (const Series& m : freq.series) {
+    const auto below = std::find_if(m.rows.begin(), m.rows.end(), [](const auto& r) { return r[1] < -60.0; });
+    if (below == m.rows.end()) {
+      every_curve_falls = false;
+      break;
+    }
+    w_end = std::max(w_end, (*below)[0]);
+  }
+  if (every_curve_falls && w_end > 0.0) {
+    w_end *= 10.0;
+    for (GnuplotFigure* figure : {&freq, &phase}) {
+      for (Series& curve : figure->series) std::erase_if(curve.rows, [&](const auto& r) { return r[0] > w_end; });
+    }
+  }
+  // xfix: the axis ends at the data, not at the next decade's tic.
+  freq.extra = {"set yrange [-80:*]", "set autoscale xfix"};
+  phase.extra = {"set ytics 90", "set autoscale xfix"};
   // A damping-ratio and natural-frequency grid: rays of constant zeta, arcs of constant
   // w_n (equal axes keep them round), drawn behind the poles.
   // The view holds 90 % of the poles: one far design does not squash the others into the

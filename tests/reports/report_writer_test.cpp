@@ -378,6 +378,29 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
   EXPECT_EQ(read(dir_ / "report" / "figures" / "demo-didf-frequency-attenuation_db-vs-w_d.gp").find("set logscale y"),
             std::string::npos);
   EXPECT_NE(html.find("log scale: the values span more than two decades"), std::string::npos);
+  // The Bode plots end a decade beyond where the last curve leaves -60 dB (the chart shows
+  // -80 dB), not a decade beyond the fastest pole: every block of the .dat stops there.
+  {
+    std::istringstream dat(read(dir_ / "report" / "figures" / "cra-theorem2-families-frequency-response-base_butterworth6.dat"));
+    double w_max = 0.0, last_crossing = 0.0, block_crossing = 0.0;
+    int blocks = 0;
+    for (std::string line; std::getline(dat, line);) {
+      if (line.empty() || line[0] == '#') {
+        if (block_crossing > 0.0) last_crossing = std::max(last_crossing, block_crossing), ++blocks;
+        block_crossing = 0.0;
+        continue;
+      }
+      double w = 0.0, db = 0.0;
+      std::istringstream(line) >> w >> db;
+      w_max = std::max(w_max, w);
+      if (db < -60.0 && block_crossing == 0.0) block_crossing = w;
+    }
+    if (block_crossing > 0.0) last_crossing = std::max(last_crossing, block_crossing), ++blocks;
+    EXPECT_GE(blocks, 8);
+    EXPECT_GT(last_crossing, 0.0);
+    EXPECT_LE(w_max, 10.0 * last_crossing * (1.0 + 1e-9));
+    EXPECT_GE(w_max, 9.0 * last_crossing);
+  }
   // Theorem 2's four unrelated bases (poles decades apart) get a pole map each, not one.
   for (const char* base : {"ex1_4th", "butterworth6", "chebyshev7", "arbitrary5"}) {
     EXPECT_TRUE(fs::exists(dir_ / "report" / "figures" / (std::string("cra-theorem2-families-pole-map-base_") + base + ".svg")))
