@@ -85,8 +85,8 @@ std::vector<GnuplotFigure> didf_locus(const storage::Database& db, const SweepIn
   GnuplotFigure f;
   f.name = figure_stem(sweep.name, "root-locus-l");
   f.title = fmt::format("{}: root locus in l (kp = {:.5g}, kq = {:.5g}, {})", sweep.name, kp, kq, s.column_text(3));
-  f.xlabel = "Re s";
-  f.ylabel = "Im s";
+  f.xlabel = "Re s (1/s)";
+  f.ylabel = "Im s (rad/s)";
   Series ideal{"ideal j (complex coefficients)", "points", {}, 7, 0}, real{"real phase shifter", "points", {}, 6, 1};
   for (const auto& p : locus.points) {
     for (const auto& r : p.ideal_roots) ideal.rows.push_back({r.real(), r.imag()});
@@ -248,8 +248,8 @@ std::vector<GnuplotFigure> polynomial_family_figures(const SweepInfo& sweep,
   GnuplotFigure poles, freq, cdm;
   poles.name = figure_stem(sweep.name, "pole-map" + suffix);
   poles.title = fmt::format("{}: closed-loop poles{}", sweep.name, family);
-  poles.xlabel = "Re s";
-  poles.ylabel = "Im s";
+  poles.xlabel = "Re s (1/s)";
+  poles.ylabel = "Im s (rad/s)";
   poles.equal_axes = true;
   poles.extra = {"set xzeroaxis lt -1", "set yzeroaxis lt -1 lw 1.5"};
   freq.name = figure_stem(sweep.name, "frequency-response" + suffix);

@@ -407,6 +407,10 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
         << base;
   }
   EXPECT_FALSE(fs::exists(dir_ / "report" / "figures" / "cra-theorem2-families-pole-map.svg"));
+  // Axes with units: a pole map's real part in 1/s, its imaginary part in rad/s.
+  const std::string pole_script = read(dir_ / "report" / "figures" / "cra-theorem2-families-pole-map-base_butterworth6.gp");
+  EXPECT_NE(pole_script.find("set xlabel 'Re s (1/s)'"), std::string::npos);
+  EXPECT_NE(pole_script.find("set ylabel 'Im s (rad/s)'"), std::string::npos);
   // The pole maps' dotted grid (zeta rays, omega_n arcs) is drawn grey: no dashed stroke in
   // the background's white (gnuplot's SVG terminal strokes an `fs empty` object's border in
   // the background colour unless the object has a fill colour).
