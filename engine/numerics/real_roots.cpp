@@ -242,32 +242,6 @@ std::size_t real_roots_in(std::span<const double> coefficients, double lo, doubl
   const auto level_of = [&](int j) {
     return scratch.subspan(chain_offset(degree, j), static_cast<std::size_t>(degree - j + 1));
   };
-  if (lo >= 0.0) {
-    // Descartes' rule of signs: p has as many positive roots (with multiplicity) as its
-    // coefficients change sign, less an even number. Exact on the stored coefficients,
-    // which are the polynomial the chain would solve: no change leaves no root; one leaves
-    // one simple root, bracketed by [lo, hi] where p changes sign between them. Neither
-    // needs the chain (|T|^2 slope numerators and bandwidth crossings mostly have one).
-    int changes = 0;
-    double previous = 0.0;
-    for (int i = 0; i <= degree; ++i) {
-      const double c = coefficients[static_cast<std::size_t>(i)];
-      if (c == 0.0) continue;
-      if (previous != 0.0 && (c < 0.0) != (previous < 0.0)) ++changes;
-      previous = c;
-    }
-    if (changes == 0) return 0;
-    if (changes == 1 && degree >= 2) {  // (a linear p: its root in closed form below)
-      const std::span<const double> c = coefficients.first(static_cast<std::size_t>(degree) + 1);
-      const double f_lo = evaluate_lowest_first(c, lo), f_hi = evaluate_lowest_first(c, hi);
-      if (f_lo == 0.0 || f_hi == 0.0 || (f_lo < 0.0) == (f_hi < 0.0)) return 0;  // the root is not inside
-      if (options.crossing != 0 && (options.crossing > 0) != (f_hi > 0.0)) return 0;
-      const std::span<double> dc = level_of(1);
-      derivative_lowest_first(c, dc);
-      roots_out[0] = solve_in_bracket(c, dc, lo, hi, f_lo, std::numeric_limits<double>::quiet_NaN(), options.tolerance);
-      return 1;
-    }
-  }
   const int last = degree - 1;  // the linear level
   for (int i = 0; i <= degree; ++i) scratch[static_cast<std::size_t>(i)] = coefficients[static_cast<std::size_t>(i)];
   for (int j = 1; j <= last; ++j) {

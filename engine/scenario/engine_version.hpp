@@ -92,11 +92,9 @@
 //    above the integrator's resolution; where an AFC cancels below it (hdd_servo_runout at
 //    w_d = w0) the residual that read 0 (-inf dB) is now resolved (7e-10, -176 dB): the
 //    exact paths sum the window's integrals over the window instead of differencing two
-//    running totals (none and didf_averaged: last bits). The real-root search answers a
-//    polynomial with at most one sign change in its coefficients by Descartes' rule
-//    without the chain of derivatives, so frequency and loop metrics may move in their
-//    last bit (2e-16 relative on the shipped specs). adaptive_indirect, adaptive_pll and
-//    the non-constant profiles are simulated bit for bit as in version 10.
+//    running totals (none and didf_averaged: last bits). adaptive_indirect, adaptive_pll
+//    and the non-constant profiles give bit-identical rows to version 10, and the
+//    transient family's rows are bit for bit as in version 10.
 
 #include <string_view>
 

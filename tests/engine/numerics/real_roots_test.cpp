@@ -134,9 +134,9 @@ TEST(RealRoots, CrossingDirectionSelectsRisingOrFallingRoots) {
   EXPECT_NEAR(roots[1], 5.0, 1e-11);
 }
 
-// At most one sign change in the coefficients (Descartes: at most one positive root) is
-// answered without the chain of derivatives: none where the coefficients keep their sign,
-// else the one root, bracketed by the interval only where p changes sign across it.
+// A polynomial with no sign change in its coefficients has no positive root; with one it
+// has exactly one (Descartes), found to full precision, inside the interval only where the
+// polynomial changes sign across it.
 TEST(RealRoots, OneOrNoSignChangeGivesTheSinglePositiveRoot) {
   // Negative real roots and a left-half-plane pair: every coefficient positive.
   const Polynomial none = Polynomial::from_roots({-1.0, -2.0, -30.0, std::complex<double>(-0.05, 2.2),
