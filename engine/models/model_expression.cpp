@@ -7,6 +7,7 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <system_error>
 #include <type_traits>
@@ -744,6 +745,9 @@ class ModelExpression::Parser {
 
 class ModelExpression::Evaluator {
  public:
+  // For subexpressions without parameter names only (folding at parsing).
+  explicit Evaluator(const ModelExpression& expression) : e_(expression) {}
+
   Evaluator(const ModelExpression& expression, const Values& value) : e_(expression) {
     names_.reserve(e_.names_.size());
     for (const NameUse& use : e_.names_) {
@@ -775,10 +779,12 @@ class ModelExpression::Evaluator {
     return complex_.back();
   }
 
-  TransferFunction rational(const Span& span) {
+  // `folded`: values of subexpressions inside `span` computed before (in node order).
+  TransferFunction rational(const Span& span, std::span<const FoldedRational> folded = {}) {
     const auto count = static_cast<std::size_t>(span.last - span.first) + 1;
     real_.assign(count, 0.0);
     std::vector<std::optional<Rational>> rational(count);
+    std::size_t next_folded = 0;
     // Each node is the child of one parent only, so its value may be moved out.
     const auto take = [&](int child) -> Rational {
       const auto k = static_cast<std::size_t>(child - span.first);
@@ -786,6 +792,12 @@ class ModelExpression::Evaluator {
       return Rational{Polynomial{real_[k]}, Polynomial{1.0}};
     };
     for (int i = span.first; i <= span.last; ++i) {
+      if (next_folded < folded.size() && folded[next_folded].first == i) {
+        const FoldedRational& f = folded[next_folded++];
+        rational[static_cast<std::size_t>(f.root - span.first)] = Rational{f.num, f.den};
+        i = f.root;
+        continue;
+      }
       const Node& node = e_.nodes_[i];
       const auto k = static_cast<std::size_t>(i - span.first);
       if (!node.has_s) {
@@ -987,7 +999,36 @@ ModelExpression ModelExpression::parse(std::string_view text, std::string_view l
   expression.text_ = std::string(text);
   expression.label_ = std::string(label);
   Parser(expression).parse();
+  if (expression.form_ == Form::kRational) expression.fold_constant_subexpressions();
   return expression;
+}
+
+void ModelExpression::fold_constant_subexpressions() {
+  // Post-order: a node's subtree is [first[i], i], its left child's subtree first.
+  const std::size_t n = nodes_.size();
+  std::vector<int> first(n), parent(n, -1);
+  std::vector<char> has_name(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Node& node = nodes_[i];
+    first[i] = node.left >= 0 ? first[static_cast<std::size_t>(node.left)] : static_cast<int>(i);
+    has_name[i] = node.kind == Node::Kind::kName;
+    for (const int child : {node.left, node.right}) {
+      if (child < 0) continue;
+      has_name[i] = has_name[i] || has_name[static_cast<std::size_t>(child)];
+      parent[static_cast<std::size_t>(child)] = static_cast<int>(i);
+    }
+  }
+  for (int i = rational_.first; i <= rational_.last; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const bool largest = parent[k] < 0 || has_name[static_cast<std::size_t>(parent[k])];
+    if (!nodes_[k].has_s || has_name[k] || !largest || first[k] == i) continue;  // leaves: nothing to save
+    try {
+      TransferFunction value = Evaluator(*this).rational(Span{first[k], i, 0});
+      folded_.push_back(FoldedRational{first[k], i, value.numerator(), value.denominator()});
+    } catch (const InputError&) {
+      // Not folded: evaluation reports it, with the same message, at every point.
+    }
+  }
 }
 
 std::string ModelExpression::message_at(int position, std::string_view reason) const {
@@ -1006,7 +1047,7 @@ void ModelExpression::throw_at(int position, std::string_view reason) const {
 TransferFunction ModelExpression::transfer_function(const Values& value) const {
   switch (form_) {
     case Form::kRational:
-      return Evaluator(*this, value).rational(rational_);
+      return Evaluator(*this, value).rational(rational_, folded_);
     case Form::kZpk: {
       Evaluator evaluator(*this, value);
       const auto roots = [&](const std::vector<Span>& spans, std::string_view what) {

@@ -37,7 +37,8 @@
 //
 // Value type; evaluation is const and keeps no state, so one parsed expression may be
 // evaluated from several threads at once. Evaluation walks the parsed tree (nodes in
-// post-order, a loop without recursion) and never parses again.
+// post-order, a loop without recursion) and never parses again; subexpressions with s but
+// without parameters are evaluated once, at parsing.
 
 #include <functional>
 #include <string>
@@ -129,8 +130,20 @@ class ModelExpression {
     int position = 0;
   };
 
+  // kRational: a largest subexpression with s and without parameter names (nodes [first,
+  // root]), its value computed once at parsing, so that evaluation copies it instead of
+  // redoing its polynomial products: (s+1)*(s+2) in kp/((s+1)*(s+2)) is the same at every
+  // point. The value is what evaluation would compute, bit for bit; a subexpression whose
+  // evaluation fails is not folded, so it fails at evaluation with the same message.
+  struct FoldedRational {
+    int first = 0;
+    int root = 0;
+    Polynomial num, den;
+  };
+
   ModelExpression() = default;
   [[noreturn]] void throw_at(int position, std::string_view reason) const;
+  void fold_constant_subexpressions();
 
   std::string text_;
   std::string label_;
@@ -139,6 +152,7 @@ class ModelExpression {
   std::vector<NameUse> names_;
   std::vector<Node> nodes_;
   Span rational_;                    // kRational: the expression
+  std::vector<FoldedRational> folded_;  // kRational: in node order
   std::vector<Span> zeros_, poles_;  // kZpk
   Span gain_;
   int states_ = 0;                   // kStateSpace: n; matrices row-major

@@ -117,6 +117,26 @@ TEST(ModelExpression, ProductsWithAnExactOneAddNoRounding) {
   expect_bits(h.denominator(), {1.0});
 }
 
+TEST(ModelExpression, SubexpressionsWithoutParametersFoldedAtParsingGiveTheSameBits) {
+  // (s+0.1)^3 and the denominator carry no parameter, so parsing computes them once; with
+  // `one` (= 1) inside, nothing can be folded and every product is redone at evaluation.
+  // Products with an exact 1 are exact, so the two must agree bit for bit.
+  const std::string folded = "kp*(s+0.1)^3/((s+1/3)*(s^2+0.7*s+0.3)^2) - 0.2/(s+0.9)";
+  const std::string unfolded = "kp*(one*s+0.1)^3/((one*s+1/3)*((one*s)^2+0.7*s*one+0.3)^2) - 0.2/(one*s+0.9)";
+  for (const double kp : {1.0, 0.1 + 0.2, 1.0 / 7.0, -3e5}) {
+    const TransferFunction a = tf_of(folded, {{"kp", kp}});
+    const TransferFunction b = tf_of(unfolded, {{"kp", kp}, {"one", 1.0}});
+    expect_bits(a.numerator(), b.numerator().coefficients());
+    expect_bits(a.denominator(), b.denominator().coefficients());
+  }
+  // A subexpression without parameters whose evaluation fails is not folded: parsing
+  // succeeds, and every evaluation fails with the position and reason as before.
+  const ModelExpression bad = ModelExpression::parse("kp/(s-s)", "plant");
+  EXPECT_EQ(error_of("kp/(s-s)", {{"kp", 2.0}}),
+            message("kp/(s-s)", 3, "division by zero: the divisor evaluates to the zero polynomial"));
+  EXPECT_THROW(bad.transfer_function(values_of({{"kp", 1.0}})), InputError);
+}
+
 TEST(ModelExpression, NoCancellationOfCommonFactors) {
   // (s+1)/(s+1) stays degree 1 over degree 1, as MATLAB's tf arithmetic leaves it: a hidden
   // cancelled mode matters in a feedback loop.
