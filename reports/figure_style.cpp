@@ -66,7 +66,24 @@ double point_size(int point_type) {
   return open ? 1.0 : 0.6;
 }
 
-bool apply_factored_style(GnuplotFigure& figure, const std::vector<std::pair<std::string, std::string>>& factors) {
+namespace {
+
+// `figure` without its series, legend and panels: the frame a panel of it starts from.
+GnuplotFigure frame_of(const GnuplotFigure& figure) {
+  GnuplotFigure frame = figure;
+  frame.series.clear();
+  frame.legend.clear();
+  frame.panels.clear();
+  frame.name.clear();
+  frame.caption.clear();
+  frame.extra.clear();  // the figure's own extra commands apply to every panel (render)
+  return frame;
+}
+
+}  // namespace
+
+bool apply_factored_style(GnuplotFigure& figure, const std::vector<std::pair<std::string, std::string>>& factors,
+                          bool allow_panels) {
   std::vector<std::string> firsts, seconds;
   std::size_t factored = 0;
   for (std::size_t i = 0; i < figure.series.size(); ++i) {
@@ -76,7 +93,7 @@ bool apply_factored_style(GnuplotFigure& figure, const std::vector<std::pair<std
     seconds.push_back(factors[factored].second);
     ++factored;
   }
-  if (factored != factors.size()) return false;
+  if (factored != factors.size() || !figure.panels.empty()) return false;
   const auto distinct = [](std::vector<std::string> v) {
     std::sort(v.begin(), v.end(), [](const std::string& a, const std::string& b) { return natural_less(a, b); });
     v.erase(std::unique(v.begin(), v.end()), v.end());
@@ -101,6 +118,14 @@ bool apply_factored_style(GnuplotFigure& figure, const std::vector<std::pair<std
       (colour_values.size() > kSeriesColourCount && !ramp)) {
     return false;
   }
+  std::size_t always = 0;
+  for (const Series& s : figure.series) always += s.always_in_legend;
+  // One plot while it stays readable: at most kMaxCurvesPerPanel curves and legend entries
+  // (a ramp may colour more curves, its legend sampling it); else small multiples, one
+  // panel per first value, each series its own colour and dash there.
+  const std::size_t colour_entries = std::min<std::size_t>(colour_values.size(), ramp ? 2 : colour_values.size());
+  const bool one_plot = !allow_panels || ((factored <= kMaxCurvesPerPanel || ramp) &&
+                                          dash_values.size() + colour_entries + always <= kMaxCurvesPerPanel);
   const std::size_t first_value = colour_values.front().empty() ? 1 : 0;  // "" sorts first
   const auto ramp_at = [&](std::size_t c) {
     if (c < first_value) return std::string("#000000");
@@ -110,7 +135,56 @@ bool apply_factored_style(GnuplotFigure& figure, const std::vector<std::pair<std
   const auto position = [](const std::vector<std::string>& values, const std::string& v) {
     return static_cast<std::size_t>(std::find(values.begin(), values.end(), v) - values.begin());
   };
+  // A ramp's legend samples it: first and last included, as many as the legend has room for.
+  const auto colour_legend = [&](std::size_t room, bool own_dash) {
+    std::vector<LegendEntry> entries;
+    const std::size_t count = colour_values.size() - first_value;
+    const std::size_t samples = ramp ? std::max<std::size_t>(2, std::min(room, count)) : colour_values.size();
+    for (std::size_t sample = 0; sample < samples; ++sample) {
+      const std::size_t c = ramp ? first_value + sample * (count - 1) / (samples - 1) : sample;
+      if (colour_values[c].empty()) continue;
+      entries.push_back({colour_values[c], ramp ? ramp_at(c) : series_colour(c),
+                         own_dash ? series_dash(c) : std::string("1"), 0});
+    }
+    return entries;
+  };
   bool markers = false;
+  for (const Series& s : figure.series) markers |= !s.always_in_legend && s.style != "lines";
+  if (!one_plot) {
+    std::vector<GnuplotFigure> panels(dash_values.size(), frame_of(figure));
+    for (std::size_t d = 0; d < dash_values.size(); ++d) {
+      panels[d].title = dash_values[d];
+      for (Series s : figure.series) {
+        if (!s.always_in_legend) continue;
+        s.colour = "#000000";  // black in every panel, as in the legend
+        s.style_index = 0;
+        panels[d].series.push_back(std::move(s));
+      }
+    }
+    std::size_t k = 0;
+    for (Series s : figure.series) {
+      if (s.always_in_legend) continue;
+      const std::size_t colour = position(colour_values, seconds[k]);
+      s.style_index = static_cast<int>(colour);  // its colour and its dash
+      s.colour = ramp ? ramp_at(colour) : "";
+      s.point_type = series_point_type(colour);
+      panels[position(dash_values, firsts[k])].series.push_back(std::move(s));
+      ++k;
+    }
+    figure.legend = colour_legend(kMaxCurvesPerPanel - always, true);
+    for (LegendEntry& e : figure.legend) {
+      const std::size_t c = position(colour_values, e.title);
+      e.dash = series_dash(c);
+      e.point_type = markers ? series_point_type(c) : 0;
+    }
+    // The failures' marks keep their entry, in the figure's legend.
+    for (const Series& s : figure.series) {
+      if (s.always_in_legend) figure.legend.push_back({s.title, "#000000", "1", s.style == "lines" ? 0 : s.point_type});
+    }
+    figure.series.clear();
+    figure.panels = std::move(panels);
+    return true;
+  }
   std::size_t k = 0;
   for (Series& s : figure.series) {
     if (s.always_in_legend) continue;
@@ -118,7 +192,6 @@ bool apply_factored_style(GnuplotFigure& figure, const std::vector<std::pair<std
     s.style_index = style_index(ramp ? 0 : colour, dash);
     s.colour = ramp ? ramp_at(colour) : "";
     s.point_type = series_point_type(dash);
-    markers |= s.style != "lines";
     ++k;
   }
   figure.legend.clear();
@@ -134,13 +207,55 @@ bool apply_factored_style(GnuplotFigure& figure, const std::vector<std::pair<std
     figure.legend.push_back({dash_values[d], only_unlabelled ? own : "#555555",
                              series_dash(static_cast<std::size_t>(style_index(0, d))), markers ? series_point_type(d) : 0});
   }
-  // A ramp's legend samples it: at most eight values, first and last included.
-  const std::size_t samples = ramp ? std::min<std::size_t>(8, colour_values.size() - first_value) : colour_values.size();
-  for (std::size_t sample = 0; sample < samples; ++sample) {
-    const std::size_t c =
-        ramp ? first_value + sample * (colour_values.size() - 1 - first_value) / (samples - 1) : sample;
-    if (colour_values[c].empty()) continue;
-    figure.legend.push_back({colour_values[c], ramp ? ramp_at(c) : series_colour(c), "1", 0});
+  const std::size_t used = always + dash_values.size();
+  for (LegendEntry& e : colour_legend(used < kMaxCurvesPerPanel ? kMaxCurvesPerPanel - used : 2, false)) {
+    figure.legend.push_back(std::move(e));
+  }
+  return true;
+}
+
+bool apply_ramp_style(GnuplotFigure& figure) {
+  if (!figure.panels.empty() || !figure.legend.empty()) return false;
+  std::vector<Series*> curves;
+  std::string key;
+  for (Series& s : figure.series) {
+    if (s.always_in_legend) continue;
+    if (s.style == "image" || s.style == "cells" || !s.colour.empty()) return false;
+    const std::size_t eq = s.title.find('=');
+    if (eq == std::string::npos || eq == 0) return false;
+    if (key.empty()) key = s.title.substr(0, eq);
+    if (s.title.compare(0, eq, key) != 0 || eq != key.size()) return false;
+    const std::string number = s.title.substr(eq + 1);
+    char* end = nullptr;
+    (void)std::strtod(number.c_str(), &end);
+    if (number.empty() || end != number.c_str() + number.size()) return false;
+    curves.push_back(&s);
+  }
+  std::size_t always = 0;
+  for (const Series& s : figure.series) always += s.always_in_legend;
+  if (curves.size() + always <= kMaxCurvesPerPanel || always + 2 > kMaxCurvesPerPanel) return false;
+  std::vector<std::string> values;
+  for (const Series* s : curves) values.push_back(s->title);
+  std::sort(values.begin(), values.end(), [](const std::string& a, const std::string& b) { return natural_less(a, b); });
+  values.erase(std::unique(values.begin(), values.end()), values.end());
+  if (values.size() < 2) return false;
+  const auto rank = [&](const std::string& v) {
+    return static_cast<std::size_t>(std::find(values.begin(), values.end(), v) - values.begin());
+  };
+  const auto colour_of = [&](std::size_t r) {
+    return ramp_colour(static_cast<double>(r) / static_cast<double>(values.size() - 1));
+  };
+  for (Series* s : curves) {
+    const std::size_t r = rank(s->title);
+    s->colour = colour_of(r);
+    s->style_index = static_cast<int>(r);  // the dash cycles with the value
+    if (s->style != "lines") s->point_type = series_point_type(r);
+  }
+  const std::size_t samples = std::min(values.size(), kMaxCurvesPerPanel - always);
+  for (std::size_t k = 0; k < samples; ++k) {
+    const std::size_t r = k * (values.size() - 1) / (samples - 1);
+    const Series* shown = *std::find_if(curves.begin(), curves.end(), [&](const Series* c) { return c->title == values[r]; });
+    figure.legend.push_back({values[r], colour_of(r), series_dash(r), shown->style == "lines" ? 0 : shown->point_type});
   }
   return true;
 }
@@ -191,6 +306,25 @@ std::string signal_label(std::string_view family, std::string_view signal) {
   if (family == "pendubot") unit = signal == "u" ? "N m" : (signal == "theta1" || signal == "theta2") ? "rad" : "";
   if (family == "disturbance" && signal == "w_hat") unit = "rad/s";
   return unit.empty() ? std::string(signal) : std::string(signal) + " (" + unit + ")";
+}
+
+std::string signal_title(std::string_view family, std::string_view signal) {
+  static constexpr std::pair<std::string_view, std::string_view> kNames[] = {
+      {"y", "Output"},          {"e", "Error"},     {"u", "Control input"},          {"c", "Compensation"},
+      {"d", "Disturbance"},     {"w_hat", "Frequency estimate"}, {"theta1", "Link 1 angle"},
+      {"theta2", "Link 2 angle"}};
+  std::string name;
+  for (const auto& [key, words] : kNames) {
+    if (key == signal) name = std::string(words);
+  }
+  if (family == "pendubot" && signal == "u") name = "Torque";
+  return (name.empty() ? std::string() : name + " ") + std::string(signal) + "(t)";
+}
+
+std::string metric_title(std::string_view label) {
+  std::string title(label.substr(0, label.find(" (")));
+  if (!title.empty() && title[0] >= 'a' && title[0] <= 'z') title[0] = static_cast<char>(title[0] - 'a' + 'A');
+  return title;
 }
 
 std::string legend_title(std::string_view title) {

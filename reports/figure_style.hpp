@@ -4,8 +4,8 @@
 //     deficiencies; its yellow is left out, it does not read on white) and dash patterns,
 //     cycled together: series differ in both colour and dash (a grayscale print tells
 //     them apart), and no two of the first 56 share colour and dash;
-//   - a legend of at most kMaxLegendEntries entries outside the plot, titles cut to
-//     kMaxLegendTitle characters, the rest summarised in one entry;
+//   - at most kMaxCurvesPerPanel curves and legend entries in one plot, titles cut to
+//     kMaxLegendTitle characters: more are small multiples, or a sequential ramp;
 //   - series in natural order: "tau=3.16" before "tau=10", "k=2" before "k=10";
 //   - axis labels with their unit, from the scenario's parameter schema and the signals'
 //     physical units;
@@ -19,7 +19,7 @@
 
 namespace ctrlsweep::reports {
 
-inline constexpr std::size_t kMaxLegendEntries = 10;
+inline constexpr std::size_t kMaxLegendEntries = kMaxCurvesPerPanel;
 inline constexpr std::size_t kMaxLegendTitle = 40;
 
 // Okabe & Ito (2008), without yellow: blue, vermillion, bluish green, reddish purple,
@@ -52,14 +52,28 @@ double point_size(int point_type);
 
 // Styles series that differ in two factors, e.g. the method and a grid value: dash and
 // marker per value of the first, colour per value of the second, and a legend naming
-// each value once (so 4 x 6 series need 10 entries, not 24). `factors[i]` is series i's
+// each value once (so 2 x 3 series need 5 entries, not 6). `factors[i]` is series i's
 // (first, second) value; "" as a second value means none (the method uses none of those
 // parameters) and gets no colour entry. Series marked always_in_legend keep their own
-// entry and need no factors. Returns false and changes nothing when either factor has a
-// single value or more values than there are dashes, or more second values than colours
-// and they are not numbers of one key (then a sequential ramp, ramp_colour, colours them
-// in order and the legend samples it: at most 8 values, first, last and evenly between).
-bool apply_factored_style(GnuplotFigure& figure, const std::vector<std::pair<std::string, std::string>>& factors);
+// entry and need no factors. Where one plot would hold more than kMaxCurvesPerPanel
+// curves or legend entries, the figure becomes small multiples instead: one panel per
+// first value (titled with it), each series there its second value's colour and dash,
+// and one legend of the second values. Returns false and changes nothing when either
+// factor has a single value or the first more values than there are dashes, or more
+// second values than colours and they are not numbers of one key (then a sequential ramp,
+// ramp_colour, colours them in order and the legend samples it, first and last included).
+// `allow_panels` false: one plot whatever the count (for series a caller has already
+// spread over panels of its own).
+bool apply_factored_style(GnuplotFigure& figure, const std::vector<std::pair<std::string, std::string>>& factors,
+                          bool allow_panels = true);
+
+// Series titled KEY=NUMBER, one key, more than kMaxCurvesPerPanel of them (an ordered
+// parameter, k or tau of a family): a sequential ramp in the values' order (ramp_colour,
+// dark to light, so that a grayscale print keeps the order), the dash and marker cycling
+// with the value, and a legend that samples the ramp (first and last value included, at
+// most kMaxCurvesPerPanel entries with the figure's always_in_legend series). Returns false
+// and changes nothing otherwise (render applies it before splitting a crowded figure).
+bool apply_ramp_style(GnuplotFigure& figure);
 
 // a < b with runs of digits (a decimal number, with sign and exponent) compared by value.
 bool natural_less(std::string_view a, std::string_view b);
@@ -75,6 +89,13 @@ std::vector<std::string> keys_used_by(std::string_view scenario, std::string_vie
 
 // A trace signal with its unit: "theta1 (rad)", "u (N m)", "w_hat (rad/s)", "y".
 std::string signal_label(std::string_view family, std::string_view signal);
+
+// A figure title in words for a trace signal: "Output y(t)", "Control input u(t)",
+// "Link angle theta1(t)"; the signal alone when it has no name here.
+std::string signal_title(std::string_view family, std::string_view signal);
+// A metric's label as the start of a title: its first letter capitalised, its unit left
+// out ("attenuation (dB)" -> "Attenuation").
+std::string metric_title(std::string_view label);
 
 // A legend title no longer than kMaxLegendTitle characters.
 std::string legend_title(std::string_view title);

@@ -54,61 +54,62 @@ std::string number(double x) {
   return fmt::format("{:.10g}", x);
 }
 
+// Where a figure goes: the screen (SVG, 12 pt text on an 860 px canvas) or print
+// (PDF, 8 pt text, one journal column of 8.5 cm, or two for small multiples).
+enum class Medium { kScreen, kPrint };
+
 // A figure's own legend entries as keyentries of the plot command being written.
 void write_legend_entries(std::ostream& g, const std::vector<LegendEntry>& legend) {
   for (const LegendEntry& e : legend) {
     g << ", \\\n     keyentry with " << (e.point_type ? "linespoints" : "lines") << " lc rgb '" << e.colour << "' dt "
       << e.dash;
     if (e.point_type) g << " pt " << e.point_type << " ps " << point_size(e.point_type);
-    g << " lw 1.5 title " << gnuplot_string(legend_title(e.title));
+    g << " lw 1.5 title " << gnuplot_enhanced_string(legend_title(e.title));
   }
 }
 
+bool is_curve(const Series& s) { return s.style != "image" && s.style != "cells"; }
+
 // One plot command with its settings: title, labels, key, scales, the extra commands,
 // then each series (data blocks from `first_block` on) in its colour and dash
-// (figure_style.hpp); beyond the legend's capacity the rest are drawn untitled and
-// summarised in one entry, or the figure's own legend is listed instead.
-void write_plot(std::ostream& g, const GnuplotFigure& f, const std::string& data, std::size_t first_block) {
-  g << "set title " << gnuplot_string(f.title) << " noenhanced\n";
-  g << "set xlabel " << gnuplot_string(f.xlabel) << " noenhanced\nset ylabel " << gnuplot_string(f.ylabel) << " noenhanced\n";
-  // Beside the plot, unless the titles are long enough to take more than half the width
-  // there (gnuplot reserves ~8.4 px a character at 12 pt): then below, as for equal axes.
+// (figure_style.hpp), or the figure's own legend listed instead of the series' titles.
+// `panel`: a panel under its figure's legend (f.legend is the figure's, listed there).
+void write_plot(std::ostream& g, const GnuplotFigure& f, const std::string& data, std::size_t first_block, Medium medium,
+                bool panel) {
+  g << "set title " << gnuplot_enhanced_string(f.title) << "\n";
+  g << "set xlabel " << gnuplot_enhanced_string(f.xlabel) << "\nset ylabel " << gnuplot_enhanced_string(f.ylabel) << "\n";
+  // Beside the plot on the screen, unless the titles are long enough to take more than
+  // half the width there (gnuplot reserves ~8.4 px a character at 12 pt): then below, as
+  // for equal axes and always in print (a column has no width to spare).
   std::size_t longest = 0;
   for (const Series& s : f.series) {
     if (f.legend.empty() || s.always_in_legend) longest = std::max(longest, legend_title(s.title).size());
   }
   for (const LegendEntry& e : f.legend) longest = std::max(longest, legend_title(e.title).size());
   constexpr std::size_t kMaxTitleBeside = 28;
-  g << (f.equal_axes ? "set key below horizontal Left reverse noenhanced samplen 3 maxcols 3\n"
-        : longest > kMaxTitleBeside ? "set key below horizontal Left reverse noenhanced samplen 3 maxcols 2\n"
-                                    : "set key outside right top vertical Left reverse noenhanced samplen 3\n");
+  const bool below = f.equal_axes || longest > kMaxTitleBeside || medium == Medium::kPrint;
+  g << (below ? fmt::format("set key below horizontal Left reverse samplen 3 maxcols {}\n",
+                            f.equal_axes || longest <= 12 ? 3 : 2)
+              : std::string("set key outside right top vertical Left reverse samplen 3\n"));
   if (f.log_x) g << "set logscale x\n";
   if (f.log_y) g << "set logscale y\n";
   if (f.equal_axes) g << "set size ratio -1\n";
   for (const auto& e : f.extra) g << e << "\n";
   bool image = false;
-  for (const auto& s : f.series) image |= s.style == "image" || s.style == "cells";
+  for (const auto& s : f.series) image |= !is_curve(s);
   // A perceptual palette (viridis' control points), its label clear of the tick labels.
   if (image) {
-    g << "set cblabel " << gnuplot_string(f.zlabel) << " noenhanced offset char 1.5,0\n"
+    g << "set cblabel " << gnuplot_enhanced_string(f.zlabel) << " offset char 1.5,0\n"
       << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n";
   }
-  std::size_t titled = 0, always = 0;
-  for (const auto& s : f.series) {
-    titled += s.style != "image" && s.style != "cells";
-    always += s.style != "image" && s.style != "cells" && s.always_in_legend;
-  }
   const bool own_legend = !f.legend.empty();
-  const bool capped = !own_legend && titled > kMaxLegendEntries;
-  const std::size_t room = kMaxLegendEntries - 1 > always ? kMaxLegendEntries - 1 - always : 0;
-  std::size_t listed = 0;
   g << "plot ";
   std::size_t line = 0;
   for (std::size_t s = 0; s < f.series.size(); ++s) {
     const Series& series = f.series[s];
     g << (s ? ", \\\n     " : "") << data << " index " << first_block + s;
     if (series.style == "image") {
-      g << " using 1:2:3 with image title " << gnuplot_string(series.title);
+      g << " using 1:2:3 with image title " << gnuplot_enhanced_string(series.title);
       continue;
     }
     if (series.style == "cells") {  // x y z x_lo x_hi y_lo y_hi: one filled box per grid point
@@ -120,20 +121,131 @@ void write_plot(std::ostream& g, const GnuplotFigure& f, const std::string& data
       << "' dt " << series_dash(k);
     if (series.style != "lines") g << " pt " << series.point_type << " ps " << point_size(series.point_type);
     g << " lw 1.5 ";
-    if ((own_legend || capped) && !series.always_in_legend && (own_legend || listed >= room)) {
+    if ((own_legend && !series.always_in_legend) || panel) {
       g << "notitle";
     } else {
-      g << "title " << gnuplot_string(legend_title(series.title));
-      listed += !series.always_in_legend;
+      g << "title " << gnuplot_enhanced_string(legend_title(series.title));
     }
     ++line;
   }
-  write_legend_entries(g, f.legend);
-  if (capped) {
-    g << ", \\\n     keyentry with lines lc rgb 'white' title "
-      << gnuplot_string(fmt::format("+ {} more series (in the .dat)", titled - always - listed));
-  }
+  if (!panel) write_legend_entries(g, f.legend);
   g << "\n";
+}
+
+// More than kMaxCurvesPerPanel curves in one plot, not coloured by a ramp: small
+// multiples of consecutive series, at most that many each (balanced), each series keeping
+// the colour and dash of its place in the whole, the failures' marks in every panel.
+GnuplotFigure with_small_multiples(const GnuplotFigure& f) {
+  std::vector<const Series*> curves, always;
+  bool ramp = false;
+  for (const Series& s : f.series) {
+    if (!is_curve(s)) return f;
+    (s.always_in_legend ? always : curves).push_back(&s);
+    ramp |= !s.colour.empty();
+  }
+  if (!f.panels.empty() || ramp || curves.size() + always.size() <= kMaxCurvesPerPanel) return f;
+  const std::size_t room = kMaxCurvesPerPanel - std::min(always.size(), kMaxCurvesPerPanel - 1);
+  const std::size_t count = (curves.size() + room - 1) / room;
+  GnuplotFigure out = f;
+  out.series.clear();
+  out.panel_columns = 1;
+  std::size_t next = 0, line = 0;
+  for (std::size_t p = 0; p < count; ++p) {
+    GnuplotFigure panel = f;
+    panel.series.clear();
+    panel.legend.clear();
+    panel.extra.clear();  // the figure's, applied to every panel
+    const std::size_t size = (curves.size() - next + (count - p) - 1) / (count - p);
+    for (std::size_t i = 0; i < size; ++i, ++next) {
+      Series s = *curves[next];
+      if (s.style_index < 0) s.style_index = static_cast<int>(line);
+      ++line;
+      panel.series.push_back(std::move(s));
+    }
+    panel.title = fmt::format("{} to {}", legend_title(panel.series.front().title), legend_title(panel.series.back().title));
+    for (const Series* s : always) panel.series.push_back(*s);
+    out.panels.push_back(std::move(panel));
+  }
+  // The series' own style indices for the failures too, so they keep their look.
+  return out;
+}
+
+// The commands that draw the figure on `medium`'s terminal into `output`.
+void write_figure(std::ostream& g, const GnuplotFigure& f, const std::string& data, const std::string& output,
+                  Medium medium) {
+  std::vector<const GnuplotFigure*> plots;
+  if (f.panels.empty()) {
+    plots.push_back(&f);
+  } else {
+    for (const GnuplotFigure& panel : f.panels) plots.push_back(&panel);
+  }
+  // Small multiples: `panel_columns` panels a row under the title and the figure's legend
+  // (three entries a row, a band of its own). Lengths in the terminal's units: px on the
+  // screen (12 pt text), pt in print (8 pt text; 8.5 cm is 241 pt).
+  const std::size_t columns = std::max<std::size_t>(1, std::min(f.panel_columns, plots.size()));
+  const std::size_t rows = (plots.size() + columns - 1) / columns;
+  const auto legend_rows = static_cast<double>(f.panels.empty() ? 0 : (f.legend.size() + 2) / 3);
+  struct Layout {
+    double width, panel, top, legend_row, bottom, spacing, title, legend_top;
+  };
+  const Layout layout = medium == Medium::kScreen ? Layout{860, 300, 75, 20, 50, 95, 65, 30}
+                                                  : Layout{columns == 1 ? 241.0 : 482.0, 135, 50, 13, 33, 63, 43, 20};
+  const double height = layout.top + layout.panel * static_cast<double>(rows) + layout.legend_row * legend_rows;
+  std::vector<GnuplotFigure> panels = f.panels;
+  if (!panels.empty()) {
+    // Without a figure legend each panel keys its own series (inside, in a box: the
+    // panels have no room beside them).
+    for (GnuplotFigure& p : panels) {
+      p.extra.insert(p.extra.begin(), f.extra.begin(), f.extra.end());
+      p.extra.push_back(f.legend.empty() ? "set key inside top right vertical Left reverse samplen 3 opaque font ',9'"
+                                         : "unset key");
+      // Under the figure's legend the panel's curves are named there, not here.
+      if (!f.legend.empty()) p.legend = f.legend;
+    }
+    plots.clear();
+    for (const GnuplotFigure& p : panels) plots.push_back(&p);
+  }
+  g << "reset\nset encoding utf8\n";
+  if (medium == Medium::kScreen) {
+    g << "set terminal svg size "
+      << (f.panels.empty() ? (f.equal_axes ? "680,640" : "860,480") : fmt::format("860,{:.0f}", height))
+      << " dynamic enhanced font 'Helvetica,12' background rgb 'white'\n";
+  } else {
+    g << "set terminal pdfcairo enhanced color font 'Helvetica,8' linewidth 0.6 size "
+      << (f.panels.empty() ? (f.equal_axes ? "8.5cm,9cm" : "8.5cm,7cm")
+                           : fmt::format("{:.2f}cm,{:.2f}cm", layout.width / 72.0 * 2.54, height / 72.0 * 2.54))
+      << "\n";
+  }
+  g << "set output " << gnuplot_string(output) << "\n";
+  g << "set grid lc rgb '#dddddd'\n";
+  if (!f.panels.empty()) {
+    // Margins in screen fractions: room for the tick and axis labels, and at the top for
+    // the title and the legend; spacing for each panel's title and x label.
+    g << fmt::format("set multiplot layout {},{} title {} margins {:.4f},0.97,{:.4f},{:.4f} spacing {:.4f},{:.4f}\n", rows,
+                     columns, gnuplot_enhanced_string(f.title), 70.0 / layout.width * (medium == Medium::kScreen ? 1.2 : 0.55),
+                     layout.bottom / height, 1.0 - (layout.title + layout.legend_row * legend_rows) / height,
+                     0.1, layout.spacing / height);
+  }
+  std::size_t first_block = 0;
+  for (const GnuplotFigure* plot : plots) {
+    if (!f.panels.empty()) {  // what one panel set must not carry into the next
+      g << "unset label\nunset arrow\nunset object\nunset logscale\nset autoscale\n";
+    }
+    write_plot(g, *plot, data, first_block, medium, !f.panels.empty() && !f.legend.empty());
+    first_block += plot->series.size();
+  }
+  if (!f.panels.empty() && !f.legend.empty()) {
+    // The legend as a plot of its own over the band below the title: no axes, only keys.
+    g << fmt::format("set origin 0,{:.4f}\nset size 1,{:.4f}\n", 1.0 - (layout.legend_top + layout.legend_row * legend_rows) / height,
+                     layout.legend_row * legend_rows / height)
+      << "unset border\nunset tics\nunset grid\nunset title\nunset xlabel\nunset ylabel\nunset label\nunset arrow\n"
+         "unset object\nunset logscale\nunset xzeroaxis\nunset yzeroaxis\nset margins 0,0,0,0\nset xrange [0:1]\nset yrange [0:1]\n"
+         "set key inside center center horizontal maxcols 3 Left reverse samplen 3\nplot NaN notitle";
+    write_legend_entries(g, f.legend);
+    g << "\n";
+  }
+  if (!f.panels.empty()) g << "unset multiplot\n";
+  g << "set output\n";
 }
 
 }  // namespace
@@ -171,9 +283,11 @@ std::string find_gnuplot() {
   return "";
 }
 
-RenderedFigure render(const GnuplotFigure& f, const std::string& directory, const std::string& gnuplot) {
+RenderedFigure render(const GnuplotFigure& figure, const std::string& directory, const std::string& gnuplot) {
   namespace fs = std::filesystem;
-  RenderedFigure out{f.name, "", "", f.caption, f.title};
+  GnuplotFigure ramped = figure;
+  const GnuplotFigure f = apply_ramp_style(ramped) ? ramped : with_small_multiples(figure);
+  RenderedFigure out{f.name, "", "", "", f.caption, f.title};
   const fs::path dat = fs::path(directory) / (f.name + ".dat");
   const fs::path gp = fs::path(directory) / (f.name + ".gp");
   // A figure of small multiples plots its panels in turn; every panel's series are
@@ -183,17 +297,6 @@ RenderedFigure render(const GnuplotFigure& f, const std::string& directory, cons
     plots.push_back(&f);
   } else {
     for (const GnuplotFigure& panel : f.panels) plots.push_back(&panel);
-  }
-  // Small multiples: two panels a row, 300 px each, under the title and the figure's
-  // legend (three entries a row, a band of its own).
-  const std::size_t columns = std::min<std::size_t>(2, plots.size()), rows = (plots.size() + columns - 1) / columns;
-  const std::size_t legend_rows = f.panels.empty() ? 0 : (f.legend.size() + 2) / 3;
-  const double height = 75.0 + 300.0 * static_cast<double>(rows) + 20.0 * static_cast<double>(legend_rows);
-  std::vector<GnuplotFigure> panels = f.panels;
-  if (!panels.empty()) {
-    for (GnuplotFigure& p : panels) p.extra.push_back("unset key");
-    plots.clear();
-    for (const GnuplotFigure& p : panels) plots.push_back(&p);
   }
   {
     OutputFile file(dat);
@@ -218,40 +321,12 @@ RenderedFigure render(const GnuplotFigure& f, const std::string& directory, cons
   {
     OutputFile file(gp);
     std::ostream& g = file.stream();
-    g << "# " << printable_text(f.title) << "\n# Data: " << dat.filename().string() << " (one block per series, in plot order)\n";
-    // Wide enough that the plot keeps most of the width beside an outside legend; an
-    // equal-axes figure (s-plane, Nyquist) is square with its legend below.
-    g << "set terminal svg size "
-      << (f.panels.empty() ? (f.equal_axes ? "680,640" : "860,480") : fmt::format("860,{:.0f}", height))
-      << " dynamic enhanced font 'Helvetica,12' background rgb 'white'\n";
-    g << "set output " << gnuplot_string(f.name + ".svg") << "\n";
-    g << "set grid lc rgb '#dddddd'\n";
-    if (!f.panels.empty()) {
-      // Margins in screen fractions: room for the tick and axis labels, and at the top for
-      // the title and the legend; spacing for each panel's title and x label.
-      g << fmt::format("set multiplot layout {},{} title {} noenhanced margins 0.08,0.97,{:.4f},{:.4f} spacing 0.1,{:.4f}\n",
-                       rows, columns, gnuplot_string(f.title), 50.0 / height,
-                       1.0 - (65.0 + 20.0 * static_cast<double>(legend_rows)) / height, 95.0 / height);
-    }
-    std::size_t first_block = 0;
-    for (const GnuplotFigure* plot : plots) {
-      if (!f.panels.empty()) {  // what one panel set must not carry into the next
-        g << "unset label\nunset arrow\nunset object\nunset logscale\nset autoscale\n";
-      }
-      write_plot(g, *plot, gnuplot_string(dat.filename().string()), first_block);
-      first_block += plot->series.size();
-    }
-    if (!f.panels.empty() && !f.legend.empty()) {
-      // The legend as a plot of its own over the band below the title: no axes, only keys.
-      g << fmt::format("set origin 0,{:.4f}\nset size 1,{:.4f}\n", 1.0 - (30.0 + 20.0 * static_cast<double>(legend_rows)) / height,
-                       20.0 * static_cast<double>(legend_rows) / height)
-        << "unset border\nunset tics\nunset grid\nunset title\nunset xlabel\nunset ylabel\nunset label\nunset arrow\n"
-           "unset object\nunset logscale\nset margins 0,0,0,0\nset xrange [0:1]\nset yrange [0:1]\n"
-           "set key inside center center horizontal maxcols 3 Left reverse noenhanced samplen 3\nplot NaN notitle";
-      write_legend_entries(g, f.legend);
-      g << "\n";
-    }
-    if (!f.panels.empty()) g << "unset multiplot\n";
+    g << "# " << printable_text(f.title) << "\n# Data: " << dat.filename().string()
+      << " (one block per series, in plot order)\n# Draws " << f.name << ".svg (screen) and " << f.name
+      << ".pdf (print).\n";
+    const std::string data = gnuplot_string(dat.filename().string());
+    write_figure(g, f, data, f.name + ".svg", Medium::kScreen);
+    write_figure(g, f, data, f.name + ".pdf", Medium::kPrint);
     file.commit();
   }
   if (gnuplot.empty()) {
@@ -261,12 +336,14 @@ RenderedFigure render(const GnuplotFigure& f, const std::string& directory, cons
   }
   const int status = run_gnuplot(gnuplot, directory, gp.filename().string(), f.name + ".log");
   const fs::path svg = fs::path(directory) / (f.name + ".svg");
-  if (status != 0 || !fs::exists(svg) || fs::file_size(svg) == 0) {
+  const fs::path pdf = fs::path(directory) / (f.name + ".pdf");
+  if (status != 0 || !fs::exists(svg) || fs::file_size(svg) == 0 || !fs::exists(pdf) || fs::file_size(pdf) == 0) {
     out.reason = fmt::format("gnuplot failed on {} (see {}.log)", gp.filename().string(), f.name);
     return out;
   }
   fs::remove(fs::path(directory) / (f.name + ".log"));
   out.svg = svg.filename().string();
+  out.pdf = pdf.filename().string();
   return out;
 }
 

@@ -2,7 +2,10 @@
 // GnuplotFigure: one figure of a report as data plus a gnuplot script. render() writes
 // NAME.dat (one gnuplot data block per series), NAME.gp (the script, which reads the
 // .dat beside it, so a user can restyle and re-run it with `gnuplot NAME.gp`) and, by
-// running gnuplot, NAME.svg. When gnuplot is absent or fails, the .dat and .gp are still
+// running gnuplot, NAME.svg for the screen and NAME.pdf for print (pdfcairo, 8 pt text:
+// 8.5 cm wide, one journal column, or 17 cm, two, for small multiples). Titles, labels
+// and keys are enhanced text (gnuplot_enhanced_string: Greek letters and subscripts,
+// everything else literal). When gnuplot is absent or fails, the .dat and .gp are still
 // written and the result says why the SVG is missing. A figure of panels (small
 // multiples) is one SVG of several plots, its series in one .dat. Every text is encoded for gnuplot
 // (text_encoding.hpp), gnuplot runs without a shell, and a failed write throws
@@ -50,15 +53,24 @@ struct GnuplotFigure {
   // always_in_legend) and these entries are listed instead (apply_factored_style).
   std::vector<LegendEntry> legend;
   std::string caption;   // what the figure shows, for the report text
-  // Small multiples: when not empty, the figure is a grid of these panels (two a row,
-  // each with its own title, labels, extra commands and series, none with a key) under
-  // `title`, with `legend` in a band above them; `series` is not drawn.
+  // Small multiples: when not empty, the figure is a grid of these panels
+  // (`panel_columns` a row, each with its own title, labels, extra commands and series)
+  // under `title`, with `legend` in a band above them (then no panel has a key; without
+  // a legend each panel keys its own series); `series` is not drawn, `extra` applies to
+  // every panel before the panel's own.
   std::vector<GnuplotFigure> panels;
+  std::size_t panel_columns = 2;
 };
+
+// At most this many curves in one plot: a figure with more line series, unless a
+// sequential ramp colours them (Series::colour), is drawn as small multiples of at most
+// this many each (render does it), never as a legend that leaves some out.
+inline constexpr std::size_t kMaxCurvesPerPanel = 8;
 
 struct RenderedFigure {
   std::string name;
   std::string svg;      // file name of the SVG (empty when not rendered)
+  std::string pdf;      // file name of the PDF for print (empty when not rendered)
   std::string reason;   // why not rendered
   std::string caption;
   std::string title;

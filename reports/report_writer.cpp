@@ -38,10 +38,31 @@ std::string read_file(const fs::path& path) {
 }
 
 // The SVG element itself, without the XML prolog and doctype, for inlining.
-std::string inline_svg(const fs::path& path) {
+// The SVG element of a figure file for inlining in the page, every id it defines
+// (gnuplot writes the same ones, gnuplot_canvas, gpPt0, ..., in every file) and every
+// reference to one (href='#id', url(#id)) given `prefix`, so that the ids of the page's
+// figures are unique.
+std::string inline_svg(const fs::path& path, const std::string& prefix) {
   const std::string svg = read_file(path);
   const auto start = svg.find("<svg");
-  return start == std::string::npos ? std::string() : svg.substr(start);
+  if (start == std::string::npos) return std::string();
+  std::string out;
+  out.reserve(svg.size() + 1024);
+  static constexpr std::string_view kMarks[] = {" id=\"", " id='", "href=\"#", "href='#", "url(#"};
+  for (std::size_t i = start; i < svg.size();) {
+    bool marked = false;
+    for (const std::string_view mark : kMarks) {
+      if (svg.compare(i, mark.size(), mark) == 0) {
+        out.append(mark);
+        out += prefix;
+        i += mark.size();
+        marked = true;
+        break;
+      }
+    }
+    if (!marked) out += svg[i++];
+  }
+  return out;
 }
 
 // Every row of the sweep's family view, as CSV.
@@ -205,24 +226,38 @@ ReportSummary write_report(const ReportOptions& options) {
   md << "\n## Sweeps\n\n| sweep | scenario | status | stored | ok | failed | total |\n| --- | --- | --- | --- | --- | --- | --- |\n";
   html << "<h2>Sweeps</h2>\n<table><tr><th>sweep</th><th>scenario</th><th>status</th><th>ok</th><th>failed</th>"
           "<th>total</th></tr>\n";
+  // Each sweep's section id: "sweep." and its name's file stem (a figure's id, its file
+  // stem, has no '.'), numbered where two names give one stem: every id of the page is
+  // unique (the inline figures' own ids are prefixed, inline_svg).
+  std::vector<std::string> section_ids;
+  {
+    std::set<std::string> used;
+    for (const auto& s : sections) {
+      std::string id = "sweep." + file_stem(s.info.name);
+      for (int n = 2; !used.insert(id).second; ++n) id = "sweep." + file_stem(s.info.name) + "." + std::to_string(n);
+      section_ids.push_back(id);
+    }
+  }
+  const auto section_id = [&](const SweepSection& s) { return section_ids[static_cast<std::size_t>(&s - sections.data())]; };
   for (const auto& s : sections) {
     const SweepInfo& i = s.info;
     md << "| " << markdown_text(i.name) << " | " << markdown_text(i.scenario) << " | " << markdown_text(i.status)
        << (i.partial() ? " (partial)" : "") << " | "
        << i.ok + i.failed << " | " << i.ok << " | " << i.failed << " | " << i.total << " |\n";
-    html << "<tr><td><a href=\"#" << html_text(i.name) << "\">" << html_text(i.name) << "</a></td><td>"
+    html << "<tr><td><a href=\"#" << html_text(section_id(s)) << "\">" << html_text(i.name) << "</a></td><td>"
          << html_text(i.scenario) << "</td><td" << (i.partial() ? " class=\"partial\"" : "") << ">"
          << html_text(i.status) << (i.partial() ? " (partial)" : "") << "</td><td>" << i.ok << "</td><td>"
          << i.failed << "</td><td>" << i.total << "</td></tr>\n";
   }
   html << "</table>\n";
+  std::size_t figure_number = 0;
   for (const auto& s : sections) {
     const SweepInfo& i = s.info;
     const std::string reference = paper_reference(i.name);
     md << "\n## " << markdown_text(i.name) << "\n\n" << markdown_text(i.description) << "\n\n";
     if (!reference.empty()) md << "*Paper:* " << markdown_text(reference) << "\n\n";
     md << markdown_text(progress_line(i)) << ". Data: [" << markdown_text(s.csv) << "](" << s.csv << ").\n";
-    html << "<h2 id=\"" << html_text(i.name) << "\">" << html_text(i.name) << "</h2>\n<p>"
+    html << "<h2 id=\"" << html_text(section_id(s)) << "\">" << html_text(i.name) << "</h2>\n<p>"
          << html_text(i.description) << "</p>\n";
     if (!reference.empty()) html << "<p><em>Paper:</em> " << html_text(reference) << "</p>\n";
     html << "<p" << (i.partial() ? " class=\"partial\"" : "") << ">"
@@ -247,10 +282,15 @@ ReportSummary write_report(const ReportOptions& options) {
         continue;
       }
       md << "\n![" << markdown_text(f.title) << "](figures/" << f.svg << ")\n\n" << markdown_text(f.caption)
-         << " (data: figures/" << markdown_text(f.name) << ".dat, script: figures/" << markdown_text(f.name) << ".gp)\n";
-      html << "<figure id=\"" << html_text(f.name) << "\">" << inline_svg(dir / "figures" / f.svg) << "<figcaption>"
-           << html_text(f.caption)
-           << " Data: <code>figures/" << html_text(f.name) << ".dat</code>, script: <code>figures/"
+         << " Sweep " << markdown_text(i.name) << "."
+         << " (for print: figures/" << markdown_text(f.pdf) << "; data: figures/" << markdown_text(f.name)
+         << ".dat, script: figures/" << markdown_text(f.name) << ".gp)\n";
+      ++figure_number;
+      html << "<figure id=\"" << html_text(f.name) << "\">"
+           << inline_svg(dir / "figures" / f.svg, fmt::format("fig{}-", figure_number)) << "<figcaption>"
+           << html_text(f.caption) << " Sweep <code>" << html_text(i.name) << "</code>."
+           << " For print: <a href=\"figures/" << html_text(f.pdf) << "\">figures/" << html_text(f.pdf)
+           << "</a>. Data: <code>figures/" << html_text(f.name) << ".dat</code>, script: <code>figures/"
            << html_text(f.name) << ".gp</code>.</figcaption></figure>\n";
     }
   }
@@ -278,7 +318,7 @@ ReportSummary write_report(const ReportOptions& options) {
     written.push_back(s.csv);
     for (const RenderedFigure& f : s.figures) {
       // The SVG and gnuplot's log too when rendering failed: what gnuplot left is the report's.
-      for (const char* extension : {".dat", ".gp", ".svg", ".log"}) {
+      for (const char* extension : {".dat", ".gp", ".svg", ".pdf", ".log"}) {
         if (std::string(extension) == ".dat" || std::string(extension) == ".gp" ||
             fs::exists(dir / "figures" / (f.name + extension))) {
           written.push_back("figures/" + f.name + extension);

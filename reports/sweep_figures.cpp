@@ -10,6 +10,7 @@
 #include <fmt/ranges.h>
 
 #include "reports/figure_style.hpp"
+#include "reports/text_encoding.hpp"
 #include "storage/schema.hpp"
 
 namespace ctrlsweep::reports {
@@ -36,7 +37,7 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
                              const std::pair<std::string, std::string>& label, const std::string& axis) {
   GnuplotFigure f;
   f.name = figure_stem(sweep.name, label.first + "-vs-" + axis);
-  f.title = fmt::format("{}: {} vs {}", sweep.name, label.second, axis);
+  f.title = fmt::format("{} against {}", metric_title(label.second), axis);
   f.xlabel = axis_label(sweep.scenario, axis);
   f.ylabel = label.second;
   // Series: the method and every other axis, unless that makes too many.
@@ -195,7 +196,7 @@ GnuplotFigure heat_map(const SweepInfo& sweep, const std::vector<PointRow>& poin
                        const std::string& y_axis) {
   GnuplotFigure f;
   f.name = figure_stem(sweep.name, label.first + "-map-" + method);
-  f.title = fmt::format("{}: {} over ({}, {}), {}", sweep.name, label.second, x_axis, y_axis, method);
+  f.title = fmt::format("{} over ({}, {}): {}", metric_title(label.second), x_axis, y_axis, method);
   f.xlabel = axis_label(sweep.scenario, x_axis);
   f.ylabel = axis_label(sweep.scenario, y_axis);
   f.zlabel = label.second;
@@ -402,7 +403,7 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
       const std::vector<std::string> excluded = panel ? facet_keys : std::vector<std::string>{};
       GnuplotFigure f;
       f.name = figure_stem(sweep.name, "trace-" + signal + (groups.size() > 1 ? "-" + group : ""));
-      f.title = fmt::format("{}: {}(t){}", sweep.name, signal, group.empty() ? "" : " (" + group + ")");
+      f.title = signal_title(sweep.family, signal) + (group.empty() ? "" : " (" + group + ")");
       f.xlabel = "t (s)";
       f.ylabel = signal_label(sweep.family, signal);
       std::stable_sort(members.begin(), members.end(),
@@ -443,16 +444,40 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
         }
         factors.emplace_back(several_methods ? c->method : grid_label(c->grid, {dash_key}), grid_label(c->grid, rest));
       }
-      // A panel is styled with the others of its figure, below.
+      // A panel is styled with the others of its figure, below; a figure of its own when
+      // it is complete (styling may make it small multiples).
       if (panel) {
         panel_factors[facet_parent[group]].insert(panel_factors[facet_parent[group]].end(), factors.begin(), factors.end());
-      } else {
-        (void)apply_factored_style(f, factors);
       }
       // The range of the settled behaviour: a start-up spike of one sample does not set
       // the scale, and the time axis ends once every curve has settled.
       const TraceRange range = trace_range(all_values);
       f.extra.push_back(fmt::format("set yrange [{:.10g}:{:.10g}]", range.low, range.high));
+      // A step response's final value and its 2 % settling band, where the curves share
+      // one final value (a unit DC gain: every transient design).
+      std::vector<std::string> band;
+      if (sweep.family == "transient" && signal == "y" && !shown_rows.empty()) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (const auto& rows : shown_rows) {
+          if (!rows.empty()) lo = std::min(lo, rows.back()[1]), hi = std::max(hi, rows.back()[1]);
+        }
+        const double final_value = 0.5 * (lo + hi);
+        if (std::isfinite(final_value) && final_value != 0.0 && hi - lo <= 1e-3 * std::abs(final_value)) {
+          for (const double level : {0.98, 1.02}) {
+            band.push_back(fmt::format("set arrow from graph 0, first {0:.10g} to graph 1, first {0:.10g} nohead back "
+                                       "lc rgb '#888888' dt 3",
+                                       level * final_value));
+          }
+          band.push_back(fmt::format("set arrow from graph 0, first {0:.10g} to graph 1, first {0:.10g} nohead back "
+                                     "lc rgb '#555555' dt 2",
+                                     final_value));
+          band.push_back(fmt::format("set label {} at graph 0.98, first {:.10g} right offset 0,-0.9 font ',9' tc rgb "
+                                     "'#555555'",
+                                     gnuplot_enhanced_string(fmt::format("final value {:.4g}, band ±2 %", final_value)),
+                                     0.98 * final_value));
+        }
+      }
+      f.extra.insert(f.extra.end(), band.begin(), band.end());
       double t_end = 0.0;
       for (const auto& rows : shown_rows) {
         if (!rows.empty()) t_end = std::max(t_end, rows.back()[0]);
@@ -470,9 +495,10 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
       if (pulsatance_family && signal == "y") {
         GnuplotFigure normalised = f;
         normalised.name = figure_stem(sweep.name, "trace-" + signal + "-normalised-time" + (groups.size() > 1 ? "-" + group : ""));
-        normalised.title = fmt::format("{}: y against k t{}", sweep.name, group.empty() ? "" : " (" + group + ")");
+        normalised.title = "Output y against k t" + (group.empty() ? "" : " (" + group + ")");
         normalised.xlabel = "k t (s)";
-        normalised.extra = {f.extra.front()};  // the same vertical range, its own time range
+        normalised.extra = {f.extra.front()};  // the same vertical range and band, its own time range
+        normalised.extra.insert(normalised.extra.end(), band.begin(), band.end());
         double kt_settled = 0.0;
         std::vector<std::vector<std::vector<double>>> scaled_rows;
         for (std::size_t k = 0; k < shown; ++k) {
@@ -487,6 +513,8 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
             "The same responses against k t: Theorem 1 (pulsatance scaling a'_i = k^(n-i) a_i) predicts y'(t) = "
             "y(k t), so the curves should lie on one another ({} of {} point(s)).",
             shown, n);
+        (void)apply_factored_style(f, factors);
+        (void)apply_factored_style(normalised, factors);
         figures.push_back(std::move(f));
         figures.push_back(std::move(normalised));
       } else if (panel) {
@@ -497,6 +525,7 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
         r.t_end = std::max(r.t_end, t_end > 0.0 && settled < 0.8 * t_end ? 1.25 * settled : t_end);
         panels[facet_parent[group]].push_back(std::move(f));
       } else {
+        (void)apply_factored_style(f, factors);
         figures.push_back(std::move(f));
       }
     }
@@ -509,8 +538,8 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
                        [](const GnuplotFigure& a, const GnuplotFigure& b) { return natural_less(a.title, b.title); });
       std::stable_sort(values.begin(), values.end(), [](const std::string& a, const std::string& b) { return natural_less(a, b); });
       f.name = figure_stem(sweep.name, "trace-" + signal + (text_groups > 1 ? "-" + parent : ""));
-      f.title = fmt::format("{}: {}(t){}, one panel per {}", sweep.name, signal, parent.empty() ? "" : " (" + parent + ")",
-                            fmt::join(facet_keys, ", "));
+      f.title = fmt::format("{}{}, one panel per {}", signal_title(sweep.family, signal),
+                            parent.empty() ? "" : " (" + parent + ")", fmt::join(facet_keys, ", "));
       f.xlabel = "t (s)";
       f.ylabel = signal_label(sweep.family, signal);
       f.caption = fmt::format(
@@ -532,7 +561,7 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
         all.series.insert(all.series.end(), p.series.begin(), p.series.end());
       }
       const auto& factors = panel_factors[parent];
-      if (!apply_factored_style(all, factors)) {
+      if (!apply_factored_style(all, factors, false)) {
         std::set<std::string> listed;
         for (std::size_t i = 0; i < all.series.size(); ++i) {
           const std::size_t m = sweep.method_index(factors[i].first);

@@ -1,6 +1,7 @@
 #include "reports/text_encoding.hpp"
 
 #include <cstdint>
+#include <utility>
 
 namespace ctrlsweep::reports {
 namespace {
@@ -58,6 +59,83 @@ std::string gnuplot_string(std::string_view text) {
 
 namespace {
 
+// The Greek letter a name stands for, or "" when it is not one.
+std::string_view greek_letter(std::string_view name) {
+  static constexpr std::pair<std::string_view, std::string_view> kGreek[] = {
+      {"alpha", "\u03B1"},  {"beta", "\u03B2"},  {"gamma", "\u03B3"}, {"delta", "\u03B4"},   {"epsilon", "\u03B5"},
+      {"zeta", "\u03B6"},   {"eta", "\u03B7"},   {"theta", "\u03B8"}, {"kappa", "\u03BA"},   {"lambda", "\u03BB"},
+      {"mu", "\u03BC"},     {"nu", "\u03BD"},    {"xi", "\u03BE"},    {"rho", "\u03C1"},     {"sigma", "\u03C3"},
+      {"tau", "\u03C4"},    {"phi", "\u03C6"},   {"chi", "\u03C7"},   {"psi", "\u03C8"},     {"omega", "\u03C9"},
+      {"w", "\u03C9"},      {"Delta", "\u0394"}, {"Gamma", "\u0393"}, {"Omega", "\u03A9"},   {"Phi", "\u03A6"}};
+  for (const auto& [word, letter] : kGreek) {
+    if (word == name) return letter;
+  }
+  return {};
+}
+
+// One character of literal text in enhanced-text markup (inside a single-quoted string,
+// where one backslash escapes the next character).
+void append_enhanced_literal(std::string& out, char c) {
+  switch (c) {
+    case '^': case '_': case '@': case '&': case '~': case '{': case '}': case '\\': out += '\\'; break;
+    default: break;
+  }
+  out += c;
+}
+
+bool is_alpha(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); }
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+bool is_word(char c) { return is_alpha(c) || is_digit(c) || c == '_'; }
+
+// An identifier (letters, digits, underscores, starting with a letter) as markup.
+std::string enhanced_identifier(std::string_view word) {
+  std::string out;
+  const auto literal = [&](std::string_view text) {
+    for (const char c : text) append_enhanced_literal(out, c);
+  };
+  const auto subscript = [&](std::string_view index) {
+    out += "_{";
+    literal(index);
+    out += '}';
+  };
+  if (word == "jw") return "j\u03C9";
+  if (word == "wn" || word == "wc") {
+    out = "\u03C9";
+    subscript(word.substr(1));
+    return out;
+  }
+  // The name before the first '_', and before trailing digits of a Greek name (theta1).
+  const std::size_t underscore = word.find('_');
+  std::string_view base = word.substr(0, underscore);
+  std::string_view digits;
+  std::size_t cut = base.size();
+  while (cut > 0 && is_digit(base[cut - 1])) --cut;
+  if (cut < base.size() && !greek_letter(base.substr(0, cut)).empty()) {
+    digits = base.substr(cut);
+    base = base.substr(0, cut);
+  }
+  const std::string_view greek = greek_letter(base);
+  const std::string_view index = underscore == std::string_view::npos ? std::string_view() : word.substr(underscore + 1);
+  const bool typeset = !greek.empty() || (base.size() == 1 && !index.empty());
+  if (!typeset || (!digits.empty() && !index.empty())) {
+    literal(word);
+    return out;
+  }
+  if (greek.empty()) {
+    literal(base);
+  } else {
+    out += greek;
+  }
+  if (index == "hat") {
+    out += "\u0302";  // combining circumflex: omega-hat
+  } else if (!digits.empty()) {
+    subscript(digits);
+  } else if (!index.empty()) {
+    subscript(index);
+  }
+  return out;
+}
+
 // The entity of an HTML-special character (quotes included when `quotes`), or nullptr.
 const char* html_entity(char c, bool quotes) {
   switch (c) {
@@ -71,6 +149,30 @@ const char* html_entity(char c, bool quotes) {
 }
 
 }  // namespace
+
+std::string gnuplot_enhanced_string(std::string_view text) {
+  const std::string printable = printable_text(text);
+  const std::string_view t = printable;
+  std::string markup;
+  for (std::size_t i = 0; i < t.size();) {
+    // An identifier starts at a letter that does not continue a word or a number (2e3).
+    if (is_alpha(t[i]) && (i == 0 || (!is_word(t[i - 1]) && t[i - 1] != '.'))) {
+      std::size_t end = i;
+      while (end < t.size() && is_word(t[end])) ++end;
+      markup += enhanced_identifier(t.substr(i, end - i));
+      i = end;
+      continue;
+    }
+    append_enhanced_literal(markup, t[i]);
+    ++i;
+  }
+  std::string out = "'";
+  for (const char c : markup) {
+    if (c == '\'') out += '\'';
+    out += c;
+  }
+  return out + "'";
+}
 
 std::string html_text(std::string_view text) {
   std::string out;

@@ -17,6 +17,16 @@ std::string printable_text(std::string_view text);
 // doubled, printable_text() applied (a line break would end the command).
 std::string gnuplot_string(std::string_view text);
 
+// A gnuplot string constant for an enhanced-text label, title or key entry: every
+// character that enhanced text would interpret (^ _ @ & ~ { } and the backslash) is
+// escaped, so a text from a results file prints as written, and only the notation of
+// control papers is typeset: Greek names (zeta, tau, theta1, w, w_d, wn, omega, ...) as
+// Greek letters with their index as a subscript (theta1 -> theta with subscript 1,
+// w_d -> omega with subscript d, a_i -> a with subscript i: a single letter or a Greek
+// name before '_'), jw as j omega, a `_hat` suffix as a circumflex. Longer words keep
+// their underscores (overshoot_pct). Quoting and printable_text() as gnuplot_string().
+std::string gnuplot_enhanced_string(std::string_view text);
+
 // Text for HTML element content and double- or single-quoted attribute values.
 std::string html_text(std::string_view text);
 

@@ -104,37 +104,40 @@ std::string script_of(const GnuplotFigure& f) {
   return gp.str();
 }
 
-TEST(FigureStyle, ACrowdedLegendIsCappedAndSummarised) {
+TEST(FigureStyle, ACrowdedFigureBecomesSmallMultiplesOfAtMostEightCurves) {
   GnuplotFigure f;
   f.name = "crowded";
   f.title = "24 series";
   for (int i = 0; i < 24; ++i) f.series.push_back(Series{"series " + std::to_string(i), "lines", {{0.0, 1.0 * i}}, 7, -1});
   const std::string script = script_of(f);
-  const std::regex titled(R"(lw 1\.5 title ')"), untitled(R"(lw 1\.5 notitle)");
-  const auto count = [&](const std::regex& r) {
-    return std::distance(std::sregex_iterator(script.begin(), script.end(), r), std::sregex_iterator());
+  // Drawn twice (screen, print): three panels of eight, each keying its own series.
+  const auto count = [&](const std::string& needle) {
+    long n = 0;
+    for (auto at = script.find(needle); at != std::string::npos; at = script.find(needle, at + 1)) ++n;
+    return n;
   };
-  EXPECT_EQ(count(titled), static_cast<long>(kMaxLegendEntries - 1));
-  EXPECT_EQ(count(untitled), static_cast<long>(24 - (kMaxLegendEntries - 1)));
-  EXPECT_NE(script.find("keyentry with lines lc rgb 'white' title '+ 15 more series"), std::string::npos) << script;
-  // Every series its own colour and dash.
+  EXPECT_EQ(count("set multiplot layout 3,1"), 2) << script;
+  EXPECT_EQ(count("lw 1.5 title '"), 2 * 24);
+  EXPECT_EQ(count("more series"), 0);
+  EXPECT_EQ(count("title 'series 0 to series 7'"), 2) << script;
+  // Every series its own colour and dash, in every panel and across them.
+  const std::string screen = script.substr(0, script.find("set terminal pdfcairo"));
   const std::regex style(R"(lc rgb '(#[0-9A-F]{6})' dt ([^ ]+))");
   std::set<std::string> styles;
-  for (auto m = std::sregex_iterator(script.begin(), script.end(), style); m != std::sregex_iterator(); ++m) {
-    if ((*m)[1] == "#FFFFFF") continue;
+  for (auto m = std::sregex_iterator(screen.begin(), screen.end(), style); m != std::sregex_iterator(); ++m) {
     EXPECT_TRUE(styles.insert((*m)[1].str() + (*m)[2].str()).second) << (*m)[0];
   }
   EXPECT_EQ(styles.size(), 24u);
 }
 
-// 4 methods x 6 grid values: dash and marker per method, colour per value, and a legend
-// of 4 + 6 entries (plus the failures' own) instead of 24.
+// 2 methods x 3 grid values: dash and marker per method, colour per value, and a legend
+// of 2 + 3 entries (plus the failures' own) instead of 6.
 TEST(FigureStyle, TwoFactorsAreTwoStylesAndTheLegendNamesEachValueOnce) {
   GnuplotFigure f;
   f.name = "factored";
   std::vector<std::pair<std::string, std::string>> factors;
-  for (int m = 0; m < 4; ++m) {
-    for (int v = 0; v < 6; ++v) {
+  for (int m = 0; m < 2; ++m) {
+    for (int v = 0; v < 3; ++v) {
       f.series.push_back(Series{"s", "linespoints", {{0.0, 1.0 * v}}, 7, -1});
       factors.emplace_back("method " + std::to_string(m), "tau=" + std::to_string(v * 10));
     }
@@ -143,41 +146,86 @@ TEST(FigureStyle, TwoFactorsAreTwoStylesAndTheLegendNamesEachValueOnce) {
   failed.always_in_legend = true;
   f.series.push_back(failed);
   ASSERT_TRUE(apply_factored_style(f, factors));
-  ASSERT_EQ(f.legend.size(), 10u);
+  ASSERT_TRUE(f.panels.empty());
+  ASSERT_EQ(f.legend.size(), 5u);
   EXPECT_EQ(f.legend[0].title, "method 0");
-  EXPECT_EQ(f.legend[4].title, "tau=0");
-  EXPECT_EQ(f.legend[5].title, "tau=10");  // natural order
-  EXPECT_EQ(f.legend[9].title, "tau=50");
+  EXPECT_EQ(f.legend[2].title, "tau=0");
+  EXPECT_EQ(f.legend[3].title, "tau=10");  // natural order
   std::set<std::pair<std::string, std::string>> styles;
   std::set<int> markers;
-  for (std::size_t i = 0; i < 24; ++i) {
+  for (std::size_t i = 0; i < 6; ++i) {
     const auto index = static_cast<std::size_t>(f.series[i].style_index);
     EXPECT_TRUE(styles.insert({series_colour(index), series_dash(index)}).second) << i;
     // A series' colour is its value's legend colour, its dash its method's.
-    EXPECT_EQ(series_colour(index), f.legend[4 + i % 6].colour) << i;
-    EXPECT_EQ(series_dash(index), f.legend[i / 6].dash) << i;
-    EXPECT_EQ(f.series[i].point_type, f.legend[i / 6].point_type) << i;
+    EXPECT_EQ(series_colour(index), f.legend[2 + i % 3].colour) << i;
+    EXPECT_EQ(series_dash(index), f.legend[i / 3].dash) << i;
+    EXPECT_EQ(f.series[i].point_type, f.legend[i / 3].point_type) << i;
     markers.insert(f.series[i].point_type);
   }
-  EXPECT_EQ(markers.size(), 4u);
+  EXPECT_EQ(markers.size(), 2u);
   const std::string script = script_of(f);
   const auto count = [&](const std::string& needle) {
     long n = 0;
     for (auto at = script.find(needle); at != std::string::npos; at = script.find(needle, at + 1)) ++n;
     return n;
   };
-  EXPECT_EQ(count("lw 1.5 notitle"), 24);
-  EXPECT_EQ(count("keyentry with"), 10);
+  EXPECT_EQ(count("lw 1.5 notitle"), 2 * 6);
+  EXPECT_EQ(count("keyentry with"), 2 * 5);
   EXPECT_NE(script.find("title 'diverged: 2 point(s)'"), std::string::npos) << script;
-  EXPECT_EQ(script.find("more series"), std::string::npos);  // nothing capped
   // One factor with a single value, or more values than colours: not factored.
   GnuplotFigure one = f;
-  std::vector<std::pair<std::string, std::string>> single(24, {"method 0", "tau=1"});
-  for (std::size_t i = 0; i < 24; ++i) single[i].second = "tau=" + std::to_string(i);
+  std::vector<std::pair<std::string, std::string>> single(6, {"method 0", "tau=1"});
+  for (std::size_t i = 0; i < 6; ++i) single[i].second = "tau=" + std::to_string(i);
   one.legend.clear();
   EXPECT_FALSE(apply_factored_style(one, single));
   EXPECT_TRUE(one.legend.empty());
   EXPECT_FALSE(apply_factored_style(one, {}));  // factors do not match the series
+}
+
+// 4 methods x 6 values, 24 curves: one panel per method, the values' colours and dashes
+// the same in every panel, one legend of the six values.
+TEST(FigureStyle, TwoFactorsWithMoreThanEightCurvesAreOnePanelPerFirstValue) {
+  GnuplotFigure f;
+  f.name = "factored-panels";
+  f.extra = {"set yrange [0:10]"};
+  std::vector<std::pair<std::string, std::string>> factors;
+  for (int m = 0; m < 4; ++m) {
+    for (int v = 0; v < 6; ++v) {
+      f.series.push_back(Series{"s", "lines", {{0.0, 1.0 * v}}, 7, -1});
+      factors.emplace_back("method " + std::to_string(m), "tau=" + std::to_string(v * 10));
+    }
+  }
+  Series failed{"diverged: 2 point(s)", "points", {{0.0, 9.0}}, 2, -1};
+  failed.always_in_legend = true;
+  f.series.push_back(failed);
+  ASSERT_TRUE(apply_factored_style(f, factors));
+  ASSERT_EQ(f.panels.size(), 4u);
+  EXPECT_TRUE(f.series.empty());
+  ASSERT_EQ(f.legend.size(), 6u + 1u);  // the six values, then the failures' own entry
+  EXPECT_EQ(f.legend.back().title, "diverged: 2 point(s)");
+  for (std::size_t p = 0; p < 4; ++p) {
+    const GnuplotFigure& panel = f.panels[p];
+    EXPECT_EQ(panel.title, "method " + std::to_string(p));
+    ASSERT_EQ(panel.series.size(), 7u);  // the failures' marks in each
+    std::set<std::pair<std::string, std::string>> styles;
+    for (const Series& s : panel.series) {
+      if (s.always_in_legend) continue;
+      const auto index = static_cast<std::size_t>(s.style_index);
+      EXPECT_TRUE(styles.insert({series_colour(index), series_dash(index)}).second);
+    }
+    for (std::size_t v = 0; v < 6; ++v) {
+      const auto index = static_cast<std::size_t>(panel.series[v + 1].style_index);
+      EXPECT_EQ(series_colour(index), f.legend[v].colour);
+      EXPECT_EQ(series_dash(index), f.legend[v].dash);
+    }
+  }
+  // The figure's extra commands reach every panel.
+  const std::string script = script_of(f);
+  long ranges = 0;
+  for (auto at = script.find("set yrange [0:10]"); at != std::string::npos; at = script.find("set yrange [0:10]", at + 1)) {
+    ++ranges;
+  }
+  EXPECT_EQ(ranges, 2 * 4);
 }
 
 // More values of one numeric key than colours: a sequential ramp in their order, every
@@ -203,7 +251,7 @@ TEST(FigureStyle, ManyValuesOfANumericAxisAreARamp) {
   EXPECT_EQ(f.series[0].colour, ramp_colour(0.0));   // n=3: the dark end
   EXPECT_EQ(f.series[11].colour, ramp_colour(1.0));  // n=14: the light end
   EXPECT_EQ(f.series[12].colour, f.series[0].colour);  // the same n, the same colour for the other design
-  ASSERT_EQ(f.legend.size(), 2u + 8u);
+  ASSERT_EQ(f.legend.size(), 2u + 6u);  // at most eight entries: the ramp sampled at six values
   EXPECT_EQ(f.legend[0].title, "cdm");  // natural order
   EXPECT_EQ(f.legend[2].title, "n=3");
   EXPECT_EQ(f.legend.back().title, "n=14");

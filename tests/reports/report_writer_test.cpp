@@ -426,16 +426,18 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
     }
     EXPECT_GE(dashed, 2u) << base;  // the rays and at least one arc
   }
-  // 6 orders x 4 tau: dash per tau, colour per order, a legend of 4 + 6 entries.
+  // 6 orders x 4 tau, 24 curves: one panel per tau, colour and dash per order, one legend
+  // of the 6 orders (each figure is drawn twice: for the screen and for print).
   const std::string family = read(dir_ / "report" / "figures" / "tau-order-trace-y.gp");
   const auto count = [](const std::string& text, const std::string& needle) {
     long n = 0;
     for (auto at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
     return n;
   };
-  EXPECT_EQ(count(family, "keyentry with"), 10) << family;
-  EXPECT_EQ(count(family, "lw 1.5 notitle"), 24) << family;
-  EXPECT_NE(family.find("title 'tau=2.15443'"), std::string::npos) << family;
+  EXPECT_EQ(count(family, "keyentry with"), 2 * 6) << family;
+  EXPECT_EQ(count(family, "lw 1.5 notitle"), 2 * 24) << family;
+  EXPECT_EQ(count(family, "set multiplot layout 2,2"), 2) << family;
+  EXPECT_NE(family.find("set title '\xcf\x84=2.15443'"), std::string::npos) << family;  // tau, typeset
   EXPECT_NE(family.find("title 'order=8'"), std::string::npos) << family;
   // A method's curves name only what it reads: `none` has no kp, and its two runs (at
   // both kp) are one curve; the methods are told apart by dash, the coefficients by colour.
@@ -444,27 +446,26 @@ TEST_F(ReportTest, WritesHtmlMarkdownCsvAndFigureSources) {
   EXPECT_EQ(count(injection_dat, "# method=none, kp"), 0);
   EXPECT_EQ(count(injection_dat, "# method="), 5);
   const std::string injection_gp = read(dir_ / "report" / "figures" / "didf-ex1-time-responses-trace-e-injection_subtract.gp");
-  EXPECT_NE(injection_gp.find("title 'didf_averaged'"), std::string::npos) << injection_gp;
+  EXPECT_NE(injection_gp.find("title 'didf\\_averaged'"), std::string::npos) << injection_gp;
   EXPECT_NE(injection_gp.find("title 'kp=-100, kq=-3'"), std::string::npos) << injection_gp;
   // Three designs x eight orders: small multiples, one panel per order on shared axes,
   // one legend naming each design once, every curve in the one .dat.
   const std::string multiples = read(dir_ / "report" / "figures" / "cra-vs-cdm-orders-trace-y.gp");
-  EXPECT_NE(multiples.find("set multiplot layout 4,2 title 'cra-vs-cdm-orders: y(t), one panel per order'"),
-            std::string::npos)
+  EXPECT_NE(multiples.find("set multiplot layout 4,2 title 'Output y(t), one panel per order'"), std::string::npos)
       << multiples;
-  EXPECT_EQ(count(multiples, "\nplot "), 9);  // eight panels and the legend's band
-  EXPECT_EQ(count(multiples, "set title 'order=10'"), 1);
-  EXPECT_EQ(count(multiples, "keyentry with lines"), 3);
-  EXPECT_EQ(count(multiples, "set yrange ["), 9);  // the panels' shared range, and the legend band's [0:1]
+  EXPECT_EQ(count(multiples, "\nplot "), 2 * 9);  // eight panels and the legend's band, twice
+  EXPECT_EQ(count(multiples, "set title 'order=10'"), 2);
+  EXPECT_EQ(count(multiples, "keyentry with lines"), 2 * 3);
+  EXPECT_EQ(count(multiples, "set yrange ["), 2 * 9);  // the panels' shared range, and the legend band's [0:1]
   const std::string multiples_dat = read(dir_ / "report" / "figures" / "cra-vs-cdm-orders-trace-y.dat");
   EXPECT_EQ(count(multiples_dat, "# design="), 24);
   // In each panel a method's dash and a rho's colour, the same in every panel: the legend
   // names both methods and both rho values (afc_fixed reads no rho: its own colour).
   const std::string facet = read(dir_ / "report" / "figures" / "facet-trace-e.gp");
-  for (const char* entry : {"title 'afc_fixed'", "title 'didf'", "title 'rho=20'", "title 'rho=40'"}) {
-    EXPECT_NE(facet.find(entry), std::string::npos) << entry << "\n" << facet;
+  for (const char* entry : {"title 'afc\\_fixed'", "title 'didf'", "title '\xcf\x81=20'", "title '\xcf\x81=40'"}) {
+    EXPECT_NE(facet.find(entry), std::string::npos) << entry << "\n" << facet;  // rho, typeset
   }
-  EXPECT_EQ(count(facet, "keyentry with lines"), 4) << facet;
+  EXPECT_EQ(count(facet, "keyentry with lines"), 2 * 4) << facet;
   // Twelve runs that differ in text axes only: all twelve drawn, each named.
   const std::string groups = read(dir_ / "report" / "figures" / "text-groups-trace-e.dat");
   EXPECT_EQ(count(groups, "# injection="), 12) << groups.substr(0, 300);
@@ -496,7 +497,12 @@ TEST_F(ReportTest, EveryPlotKeepsHalfTheWidthAndNoTwoSeriesLookAlike) {
     const double width = std::stod(m[1]);
     const double columns = std::regex_search(gp, m, layout) ? std::stod(m[1]) : 1.0;
     int borders = 0;
+    // Equal axes in a panel are as wide as the panel's height allows: the rule is for a
+    // legend beside the plot.
+    const bool equal_axes_panels =
+        gp.find("set multiplot") != std::string::npos && gp.find("set size ratio -1") != std::string::npos;
     for (auto b = std::sregex_iterator(svg.begin(), svg.end(), border); b != std::sregex_iterator(); ++b, ++borders) {
+      if (equal_axes_panels) continue;
       EXPECT_GE(std::stod((*b)[4]) - std::stod((*b)[1]), 0.5 * width / columns) << entry.path();
     }
     EXPECT_GT(borders, 0) << entry.path();
@@ -713,8 +719,8 @@ TEST_F(ReportTest, LoadsInHeadlessChromiumWithEveryFigureDrawn) {
       {"pole-map", "demo-cra-cdm-orders-pole-map"},
       {"nyquist", "didf-ex2-l-study-nyquist"},
       {"root-locus", "didf-ex2-l-study-root-locus-l"},
-      {"bode-magnitude", "cra-theorem2-families-frequency-response-base_butterworth6"},
-      {"bode-phase", "cra-theorem2-families-frequency-response-phase-base_butterworth6"},
+      {"bode", "cra-theorem2-families-frequency-response-base_butterworth6"},
+      {"coefficient-diagram", "pendubot-table1-coefficient-diagram"},
       {"step-family", "tau-order-trace-y"},
       {"small-multiples", "cra-vs-cdm-orders-trace-y"},
       {"heat-map", "tau-order-overshoot_pct-map-cra"},
@@ -726,6 +732,7 @@ TEST_F(ReportTest, LoadsInHeadlessChromiumWithEveryFigureDrawn) {
     const fs::path png = shots / (kind + ".png");
     const std::string size = kind == "pole-map" || kind == "nyquist" || kind == "root-locus" ? "700,660"
                              : kind == "small-multiples"                                     ? "880,1330"
+                             : kind == "bode" || kind == "coefficient-diagram"               ? "880,720"
                                                                                              : "880,500";
     ASSERT_EQ(std::system(("chromium " + flags + " --window-size=" + size + " --screenshot=" + png.string() + " 'file://" +
                            fs::absolute(svg).string() + "' > /dev/null 2>&1")

@@ -23,6 +23,21 @@ TEST(TextEncoding, GnuplotStringsAreSingleQuotedOnOneLine) {
   EXPECT_EQ(gnuplot_string("`id` @macro \\n"), "'`id` @macro \\n'");
 }
 
+TEST(TextEncoding, EnhancedTextTypesetsControlNotationAndEscapesEverythingElse) {
+  // Greek names and their indices (UTF-8: omega U+03C9, zeta U+03B6, theta U+03B8).
+  EXPECT_EQ(gnuplot_enhanced_string("w_d (rad/s)"), "'\xcf\x89_{d} (rad/s)'");
+  EXPECT_EQ(gnuplot_enhanced_string("theta1 (rad)"), "'\xce\xb8_{1} (rad)'");
+  EXPECT_EQ(gnuplot_enhanced_string("zeta=0.2, wn"), "'\xce\xb6=0.2, \xcf\x89_{n}'");
+  EXPECT_EQ(gnuplot_enhanced_string("|G(jw)| (dB)"), "'|G(j\xcf\x89)| (dB)'");
+  EXPECT_EQ(gnuplot_enhanced_string("log10 a_i"), "'log10 a_{i}'");
+  EXPECT_EQ(gnuplot_enhanced_string("w_hat"), "'\xcf\x89\xcc\x82'");
+  // Words keep their underscores, numbers their exponent; nothing else is markup.
+  EXPECT_EQ(gnuplot_enhanced_string("overshoot_pct 1e-3"), "'overshoot\\_pct 1e-3'");
+  EXPECT_EQ(gnuplot_enhanced_string("a^b @c &d ~e {f} \\g"), "'a\\^b \\@c \\&d \\~e \\{f\\} \\\\g'");
+  // A text from a results file cannot end the string or the line.
+  EXPECT_EQ(gnuplot_enhanced_string("it's\n`id`"), "'it''s `id`'");
+}
+
 TEST(TextEncoding, HtmlAndMarkdownTextCannotOpenAnElementOrATableCell) {
   EXPECT_EQ(html_text("<script>'&\"</script>"), "&lt;script&gt;&#39;&amp;&quot;&lt;/script&gt;");
   EXPECT_EQ(markdown_text("<b>x</b> | *y* [z](u)\nnext"), "&lt;b&gt;x&lt;/b&gt; \\| \\*y\\* \\[z\\]\\(u\\) next");
