@@ -13,6 +13,7 @@ add_library(ctrlsweep_reports
   paper_references.cpp
   findings.cpp
   report_writer.cpp
+  figure_check.cpp
 )
 target_include_directories(ctrlsweep_reports PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ctrlsweep_reports PUBLIC ctrlsweep_storage nlohmann_json::nlohmann_json PRIVATE ctrlsweep_fmt)

@@ -35,10 +35,16 @@ std::vector<double> logspace(double lo, double hi, int n) {
 }
 
 // Rays of constant damping ratio and arcs of constant natural frequency (equal axes keep
-// them round), drawn behind the data, over the view [-1.2, 0.2] x [-0.7, 0.7] reach, and
-// that view's ranges.
-std::vector<std::string> s_plane_grid(double reach) {
+// them round), drawn behind the data, over the view [-1.2, 0.2] x [-0.7, 0.7] reach widened
+// to hold `holds` (the points that must be inside it), and that view's ranges.
+std::vector<std::string> s_plane_grid(double reach, const std::vector<Complex>& holds = {}) {
   std::vector<std::string> extra;
+  double x_lo = -1.2 * reach, x_hi = 0.2 * reach, y_half = 0.7 * reach;
+  for (const Complex& p : holds) {
+    x_lo = std::min(x_lo, p.real() - 0.05 * reach);
+    x_hi = std::max(x_hi, p.real() + 0.05 * reach);
+    y_half = std::max(y_half, std::abs(p.imag()) + 0.05 * reach);
+  }
   for (const double zeta : {0.2, 0.4, 0.6, 0.8}) {
     // To the edge of the view: arrows are not clipped.
     const double s_zeta = std::sqrt(1.0 - zeta * zeta), length = reach * std::min(1.2 / zeta, 0.7 / s_zeta);
@@ -58,8 +64,8 @@ std::vector<std::string> s_plane_grid(double reach) {
         "set object circle at 0,0 size {:.10g} arc [90:270] fc rgb '#bbbbbb' fs empty border lc rgb '#bbbbbb' dt 3 back",
         wn));
   }
-  extra.push_back(fmt::format("set xrange [{:.10g}:{:.10g}]", -1.2 * reach, 0.2 * reach));
-  extra.push_back(fmt::format("set yrange [{:.10g}:{:.10g}]", -0.7 * reach, 0.7 * reach));
+  extra.push_back(fmt::format("set xrange [{:.10g}:{:.10g}]", x_lo, x_hi));
+  extra.push_back(fmt::format("set yrange [{:.10g}:{:.10g}]", -y_half, y_half));
   return extra;
 }
 
@@ -237,6 +243,7 @@ std::vector<GnuplotFigure> didf_locus(const storage::Database& db, const SweepIn
   n.extra.push_back(fmt::format("set xrange [{:.10g}:{:.10g}]", cx - extent, cx + extent));
   n.extra.push_back(fmt::format("set yrange [{:.10g}:{:.10g}]", cy - extent, cy + extent));
   n.extra.push_back("set object circle at -1,0 size char 0.4 fs solid fc rgb '#000000' front");
+  n.clipped = "the view holds -1/N(l), G_n(j w0) and -1; the rest of G_n's curve runs off it";
   // Labelled in l at five points (the ends and three between, evenly in log l), above
   // the locus, and inside the frame: right-aligned in its right quarter.
   Complex placed(INFINITY, INFINITY);
@@ -284,7 +291,7 @@ std::vector<GnuplotFigure> didf_locus(const storage::Database& db, const SweepIn
   }
   n.caption = fmt::format(
       "The describing-function oscillation condition is G_n(jw) = -1/N(l); the design puts -1/N at G_n(j w0) = "
-      "{:.4g} {:+.4g}j. {}.",
+      "{:.4g} {:+.4g}j. {}. The view holds -1/N(l), G_n(j w0) and -1 (the dot); the rest of G_n's curve runs off it.",
       at_w0.real(), at_w0.imag(), meeting);
   figures.push_back(n);
   return figures;
@@ -389,6 +396,8 @@ std::vector<GnuplotFigure> polynomial_family_figures(const SweepInfo& sweep,
     for (const auto& r : rs) magnitudes.push_back(std::abs(r));
   }
   std::sort(magnitudes.begin(), magnitudes.end());
+  std::vector<Complex> every_pole;
+  for (const auto& rs : roots) every_pole.insert(every_pole.end(), rs.begin(), rs.end());
   const double reach_all = 1.05 * magnitudes.back();
   const double reach =
       1.05 * magnitudes[static_cast<std::size_t>(0.9 * static_cast<double>(magnitudes.size() - 1))];
@@ -401,14 +410,15 @@ std::vector<GnuplotFigure> polynomial_family_figures(const SweepInfo& sweep,
     whole.legend.clear();
     dominant.title = fmt::format("dominant poles, |s| < {:.3g} rad/s", 1.2 * reach);
     dominant.legend.clear();
-    for (const std::string& e : s_plane_grid(reach_all)) whole.extra.push_back(e);
+    for (const std::string& e : s_plane_grid(reach_all, every_pole)) whole.extra.push_back(e);
     for (const std::string& e : s_plane_grid(reach)) dominant.extra.push_back(e);
+    dominant.clipped = "a zoom on the dominant poles; the panel beside it shows every pole";
     poles.panels = {whole, dominant};
     poles.series.clear();
     poles.legend = legend;
     poles.extra.clear();
   } else if (reach_all > 0.0) {
-    for (const std::string& e : s_plane_grid(reach_all)) poles.extra.push_back(e);
+    for (const std::string& e : s_plane_grid(reach_all, every_pole)) poles.extra.push_back(e);
   }
   poles.caption = "Roots of the stored closed-loop polynomials (" + shown + "), equal axes, with rays of constant "
                   "damping ratio zeta and arcs of constant natural frequency w_n" +
@@ -465,6 +475,7 @@ std::vector<GnuplotFigure> polynomial_family_figures(const SweepInfo& sweep,
   // xfix: the axis ends at the data, not at the next decade's tic; the magnitude panel
   // shares the phase panel's frequency axis and leaves its tic labels to it.
   magnitude.extra = {"set yrange [-80:*]", "set autoscale xfix", "set format x ''"};
+  magnitude.clipped = "the magnitude axis ends at -80 dB";
   phase.extra = {"set ytics 90", "set autoscale xfix"};
   GnuplotFigure bode;
   bode.name = figure_stem(sweep.name, "frequency-response" + suffix);
@@ -472,8 +483,8 @@ std::vector<GnuplotFigure> polynomial_family_figures(const SweepInfo& sweep,
   bode.panels = {magnitude, phase};
   bode.panel_columns = 1;
   bode.legend = legend;
-  bode.caption = "Magnitude and unwrapped phase of G = a_0/P(jw) (" + shown + ") on one frequency axis; a monotone "
-                 "magnitude has no resonant peak, and an n-th order all-pole G ends at -90 n degrees.";
+  bode.caption = "Magnitude (down to -80 dB) and unwrapped phase of G = a_0/P(jw) (" + shown + ") on one frequency "
+                 "axis; a monotone magnitude has no resonant peak, and an n-th order all-pole G ends at -90 n degrees.";
 
   // Coefficient diagram in Manabe's convention: the coefficients a_i on a log axis against
   // i decreasing to the right, and below them the stability indices

@@ -103,6 +103,7 @@ void write_plot(std::ostream& g, const GnuplotFigure& f, const std::string& data
       << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n";
   }
   const bool own_legend = !f.legend.empty();
+  if (!f.clipped.empty()) g << "# clipped: " << printable_text(f.clipped) << "\n";
   g << "plot ";
   std::size_t line = 0;
   for (std::size_t s = 0; s < f.series.size(); ++s) {
@@ -197,6 +198,7 @@ void write_figure(std::ostream& g, const GnuplotFigure& f, const std::string& da
     // panels have no room beside them).
     for (GnuplotFigure& p : panels) {
       p.extra.insert(p.extra.begin(), f.extra.begin(), f.extra.end());
+      if (p.clipped.empty()) p.clipped = f.clipped;
       p.extra.push_back(f.legend.empty() ? "set key inside top right vertical Left reverse samplen 3 opaque font ',9'"
                                          : "unset key");
       // Under the figure's legend the panel's curves are named there, not here.

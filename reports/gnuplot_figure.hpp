@@ -53,6 +53,10 @@ struct GnuplotFigure {
   // always_in_legend) and these entries are listed instead (apply_factored_style).
   std::vector<LegendEntry> legend;
   std::string caption;   // what the figure shows, for the report text
+  // Where the plot's ranges cut data on purpose (a settled-behaviour view, a zoom), why:
+  // written into the script before the plot ("# clipped: ..."; figure_check.hpp), and the
+  // caption should say so too. Empty: every point lies inside the ranges.
+  std::string clipped;
   // Small multiples: when not empty, the figure is a grid of these panels
   // (`panel_columns` a row, each with its own title, labels, extra commands and series)
   // under `title`, with `legend` in a band above them (then no panel has a key; without

@@ -484,6 +484,10 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
       }
       const double settled = settled_time(shown_rows);
       if (t_end > 0.0 && settled < 0.8 * t_end) f.extra.push_back(fmt::format("set xrange [0:{:.10g}]", 1.25 * settled));
+      if (range.clipped) f.clipped = "the vertical range shows the settled behaviour";
+      if (t_end > 0.0 && settled < 0.8 * t_end) {
+        f.clipped += (f.clipped.empty() ? "" : "; ") + std::string("the time axis ends once every curve has settled");
+      }
       f.caption = fmt::format("Stored time series of {}{} ({} of {} point(s)); the largest |{}| is {:.4g} at t = {:.4g} s ({}){}{}.",
                               signal, group.empty() ? "" : " for " + group, shown, n, signal, peak, peak_t, peak_of,
                               range.clipped ? "; the vertical range shows the settled behaviour and clips that peak" : "",
