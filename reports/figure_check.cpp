@@ -32,17 +32,11 @@ std::string read_text(const fs::path& path) {
 }
 
 // The text a single-quoted gnuplot string of enhanced text shows, in the notation it was
-// written from: escapes dropped, x_{i} as x_i, Greek letters by name (omega as w), so
+// written from: escapes dropped, x_{i} as x_i, Greek letters by name, so
 // that a label compares with the key it names (both passed through here).
 std::string shown_text(std::string_view quoted) {
   std::string s(quoted);
   if (s.size() >= 2 && s.front() == '\'' && s.back() == '\'') s = s.substr(1, s.size() - 2);
-  static const std::pair<std::string_view, std::string_view> kGreek[] = {
-      {"\u03B1", "alpha"}, {"\u03B2", "beta"},  {"\u03B3", "gamma"}, {"\u03B4", "delta"}, {"\u03B5", "epsilon"},
-      {"\u03B6", "zeta"},  {"\u03B7", "eta"},   {"\u03B8", "theta"}, {"\u03BA", "kappa"}, {"\u03BB", "lambda"},
-      {"\u03BC", "mu"},    {"\u03BD", "nu"},    {"\u03BE", "xi"},    {"\u03C1", "rho"},   {"\u03C3", "sigma"},
-      {"\u03C4", "tau"},   {"\u03C6", "phi"},   {"\u03C7", "chi"},   {"\u03C8", "psi"},   {"\u03C9", "w"},
-      {"\u0394", "Delta"}, {"\u0393", "Gamma"}, {"\u03A9", "Omega"}, {"\u03A6", "Phi"},   {"\u0302", "_hat"}};
   std::string out;
   for (std::size_t i = 0; i < s.size();) {
     if (s[i] == '\'' && i + 1 < s.size() && s[i + 1] == '\'') {
@@ -58,13 +52,19 @@ std::string shown_text(std::string_view quoted) {
       ++i;
     } else {
       bool greek = false;
-      for (const auto& [letter, name] : kGreek) {
-        if (s.compare(i, letter.size(), letter) == 0) {
-          out += name;
-          i += letter.size();
+      for (const GreekName& g : greek_names()) {
+        if (s.compare(i, g.letter.size(), g.letter) == 0) {
+          out += g.name;
+          i += g.letter.size();
           greek = true;
           break;
         }
+      }
+      constexpr std::string_view kCircumflex = "\u0302";  // omega-hat
+      if (!greek && s.compare(i, kCircumflex.size(), kCircumflex) == 0) {
+        out += "_hat";
+        i += kCircumflex.size();
+        greek = true;
       }
       if (!greek) out += s[i++];
     }

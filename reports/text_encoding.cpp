@@ -59,16 +59,17 @@ std::string gnuplot_string(std::string_view text) {
 
 namespace {
 
+constexpr GreekName kGreek[] = {
+    {"alpha", "\u03B1"}, {"beta", "\u03B2"},  {"gamma", "\u03B3"}, {"delta", "\u03B4"}, {"epsilon", "\u03B5"},
+    {"zeta", "\u03B6"},  {"eta", "\u03B7"},   {"theta", "\u03B8"}, {"kappa", "\u03BA"}, {"lambda", "\u03BB"},
+    {"mu", "\u03BC"},    {"nu", "\u03BD"},    {"xi", "\u03BE"},    {"rho", "\u03C1"},   {"sigma", "\u03C3"},
+    {"tau", "\u03C4"},   {"phi", "\u03C6"},   {"chi", "\u03C7"},   {"psi", "\u03C8"},   {"omega", "\u03C9"},
+    {"w", "\u03C9"},     {"Delta", "\u0394"}, {"Gamma", "\u0393"}, {"Omega", "\u03A9"}, {"Phi", "\u03A6"}};
+
 // The Greek letter a name stands for, or "" when it is not one.
 std::string_view greek_letter(std::string_view name) {
-  static constexpr std::pair<std::string_view, std::string_view> kGreek[] = {
-      {"alpha", "\u03B1"},  {"beta", "\u03B2"},  {"gamma", "\u03B3"}, {"delta", "\u03B4"},   {"epsilon", "\u03B5"},
-      {"zeta", "\u03B6"},   {"eta", "\u03B7"},   {"theta", "\u03B8"}, {"kappa", "\u03BA"},   {"lambda", "\u03BB"},
-      {"mu", "\u03BC"},     {"nu", "\u03BD"},    {"xi", "\u03BE"},    {"rho", "\u03C1"},     {"sigma", "\u03C3"},
-      {"tau", "\u03C4"},    {"phi", "\u03C6"},   {"chi", "\u03C7"},   {"psi", "\u03C8"},     {"omega", "\u03C9"},
-      {"w", "\u03C9"},      {"Delta", "\u0394"}, {"Gamma", "\u0393"}, {"Omega", "\u03A9"},   {"Phi", "\u03A6"}};
-  for (const auto& [word, letter] : kGreek) {
-    if (word == name) return letter;
+  for (const GreekName& g : kGreek) {
+    if (g.name == name) return g.letter;
   }
   return {};
 }
@@ -149,6 +150,8 @@ const char* html_entity(char c, bool quotes) {
 }
 
 }  // namespace
+
+std::span<const GreekName> greek_names() { return kGreek; }
 
 std::string gnuplot_enhanced_string(std::string_view text) {
   const std::string printable = printable_text(text);

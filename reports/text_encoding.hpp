@@ -3,6 +3,7 @@
 // method text, captions) for each place a report puts it. A results file may come from
 // anyone; none of these functions lets its text end a string, a line or an element.
 
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -26,6 +27,13 @@ std::string gnuplot_string(std::string_view text);
 // name before '_'), jw as j omega, a `_hat` suffix as a circumflex. Longer words keep
 // their underscores (overshoot_pct). Quoting and printable_text() as gnuplot_string().
 std::string gnuplot_enhanced_string(std::string_view text);
+
+// The names gnuplot_enhanced_string typesets as Greek letters, with their UTF-8 letter
+// ({"zeta", "ζ"}, ...; "w" and "omega" are both omega).
+struct GreekName {
+  std::string_view name, letter;
+};
+std::span<const GreekName> greek_names();
 
 // Text for HTML element content and double- or single-quoted attribute values.
 std::string html_text(std::string_view text);
