@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -352,34 +353,52 @@ Finding ex2_nominal(const Database& db) {
   const std::string claim =
       "DIDF Example 2's printed gain: with the printed kc = 50 the nominal loop of Example 2 is unstable (stable only for kc below about "
       "11), so the scenario defaults to kc = 5.";
-  Statement s = db.prepare("SELECT kc, status, message FROM v_disturbance WHERE scenario = 'didf_ex2' AND method = 'none' "
-                           "GROUP BY kc ORDER BY kc");
+  // Per stored gain: its status, and from a stable loop's gain margin the exact limit
+  // (L scales with kc, so the loop stays stable up to kc 10^(GM/20)).
+  Statement s = db.prepare("SELECT kc, status, message, gain_margin_db FROM v_disturbance WHERE scenario = 'didf_ex2' AND "
+                           "method = 'none' GROUP BY kc ORDER BY kc");
+  struct Gain {
+    double kc;
+    std::string status;
+  };
+  std::vector<Gain> gains;
   std::vector<std::string> parts;
-  bool printed_unstable = false, default_stable = false;
+  std::optional<double> limit;
   while (s.step()) {
     const double kc = value(s, 0);
     const std::string status = s.column_text(1);
+    gains.push_back({kc, status});
     parts.push_back(status == "unstable_nominal" ? fmt::format("kc = {:.4g}: unstable_nominal ({})", kc, s.column_text(2))
                                                  : fmt::format("kc = {:.4g}: {}", kc, status));
-    if (kc == 50.0) printed_unstable = status == "unstable_nominal";
-    if (kc == 5.0) default_stable = status == "ok";
+    const double margin = value(s, 3);
+    if (status == "ok" && std::isfinite(margin) && !limit) limit = kc * std::pow(10.0, margin / 20.0);
   }
-  bool have_printed = false, have_default = false;
-  {
-    Statement gains = db.prepare("SELECT DISTINCT kc FROM v_disturbance WHERE scenario = 'didf_ex2' AND method = 'none'");
-    while (gains.step()) {
-      have_printed = have_printed || value(gains, 0) == 50.0;
-      have_default = have_default || value(gains, 0) == 5.0;
-    }
-  }
-  if (!have_printed || !have_default) {
+  const auto stored = [&](double kc) {
+    return std::find_if(gains.begin(), gains.end(), [&](const Gain& g) { return g.kc == kc; });
+  };
+  if (stored(50.0) == gains.end() || stored(5.0) == gains.end()) {
     return not_tested(claim,
-                      fmt::format("method none on Example 2 at {}", !have_printed && !have_default ? "kc = 50 and kc = 5"
-                                                                    : !have_printed               ? "the printed kc = 50"
-                                                                                                  : "the default kc = 5"),
+                      fmt::format("method none on Example 2 at {}",
+                                  stored(50.0) == gains.end() && stored(5.0) == gains.end() ? "kc = 50 and kc = 5"
+                                  : stored(50.0) == gains.end()                           ? "the printed kc = 50"
+                                                                                          : "the default kc = 5"),
                       "didf_ex2_printed_gain.toml");
   }
-  return {claim, printed_unstable && default_stable ? "holds" : "fails", fmt::format("{}.", fmt::join(parts, "; "))};
+  // "About 11": the limit rounds to 11; every stored gain on its side of it.
+  const bool printed_unstable = stored(50.0)->status == "unstable_nominal", default_stable = stored(5.0)->status == "ok";
+  const bool about_eleven = limit && std::lround(*limit) == 11;
+  std::vector<std::string> against;
+  for (const Gain& g : gains) {
+    if (limit && (g.kc < *limit) != (g.status == "ok")) against.push_back(fmt::format("kc = {:.4g} is {}", g.kc, g.status));
+  }
+  const bool holds = printed_unstable && default_stable && about_eleven && against.empty();
+  std::string evidence = fmt::format("{}. ", fmt::join(parts, "; "));
+  evidence += limit ? fmt::format("The stored gain margin puts the stability limit at kc = {:.4g} ({}){}.", *limit,
+                                  about_eleven ? "about 11" : "not about 11",
+                                  against.empty() ? "; every stored gain is on its side of it"
+                                                  : ", but " + fmt::format("{}", fmt::join(against, ", ")))
+                    : std::string("No stable stored gain has a gain margin: the limit is not known.");
+  return {claim, holds ? "holds" : "fails", evidence};
 }
 
 }  // namespace

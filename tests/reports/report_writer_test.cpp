@@ -226,6 +226,39 @@ methods = ["none"]
   EXPECT_EQ(finding(all, "Pendubot").verdict, "not tested");
 }
 
+// Example 2's printed gain can fail: the printed kc = 50 stored as stable, a stored
+// gain on the wrong side of the limit, or a gain margin that puts the limit far from 11.
+TEST_F(ReportTest, PrintedGainFailsOnFalseData) {
+  {
+    const storage::Database db = storage::open_results_database_readonly(db_);
+    const std::vector<Finding> all = compute_findings(db);  // finding() refers into it
+    const Finding& f = finding(all, "DIDF Example 2's printed gain");
+    EXPECT_EQ(f.verdict, "holds") << f.evidence;
+    EXPECT_NE(f.evidence.find("limit at kc = 10.7"), std::string::npos) << f.evidence;  // 5 x 10^(6.638/20)
+  }
+  const char* const falsifications[] = {
+      "UPDATE results_disturbance SET status = 'ok' WHERE kc = 50 AND point_method = 'none'",
+      "UPDATE results_disturbance SET status = 'ok' WHERE kc = 12 AND point_method = 'none'",
+      "UPDATE results_disturbance SET gain_margin_db = gain_margin_db + 6 WHERE point_method = 'none' AND kc < 11",
+  };
+  for (const char* falsify : falsifications) {
+    const std::string copy = (dir_ / "printed_gain_false.db").string();
+    {
+      storage::Database source = storage::open_results_database(db_);
+      source.execute("PRAGMA wal_checkpoint(TRUNCATE)");
+    }
+    fs::copy_file(db_, copy, fs::copy_options::overwrite_existing);
+    {
+      storage::Database db = storage::open_results_database(copy);
+      db.execute(falsify);
+    }
+    const storage::Database db = storage::open_results_database_readonly(copy);
+    const std::vector<Finding> all = compute_findings(db);
+    const Finding& f = finding(all, "DIDF Example 2's printed gain");
+    EXPECT_EQ(f.verdict, "fails") << falsify << ": " << f.evidence;
+  }
+}
+
 // Theorem 1's finding can fail: the same points with one overshoot moved by 0.01
 // percentage points, or one settling time by 0.1 %, read "fails"; as stored they hold.
 TEST_F(ReportTest, TheoremOneFailsOnFalseData) {
