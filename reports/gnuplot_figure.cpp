@@ -70,26 +70,51 @@ void write_legend_entries(std::ostream& g, const std::vector<LegendEntry>& legen
 
 bool is_curve(const Series& s) { return s.style != "image" && s.style != "cells"; }
 
+// The key of a plot: how many entries, the longest title, and the columns it is laid out
+// in below the plot (three short titles a row, else one a row: in a column's width
+// longer ones do not fit two abreast).
+struct KeyShape {
+  std::size_t entries = 0, longest = 0, columns = 1;
+  std::size_t rows() const { return (entries + columns - 1) / columns; }
+};
+KeyShape key_shape(const GnuplotFigure& f) {
+  KeyShape k;
+  for (const Series& s : f.series) {
+    if (!is_curve(s) || (!f.legend.empty() && !s.always_in_legend)) continue;
+    ++k.entries;
+    k.longest = std::max(k.longest, legend_title(s.title).size());
+  }
+  for (const LegendEntry& e : f.legend) ++k.entries, k.longest = std::max(k.longest, legend_title(e.title).size());
+  k.columns = f.equal_axes || k.longest <= 12 ? 3 : 2;
+  return k;
+}
+
+// A title for `medium`: in print a long one is broken before its last parenthesis (a
+// column holds about 45 characters of 8 pt text).
+std::string title_text(const std::string& title, Medium medium) {
+  const std::size_t paren = title.rfind(" (");
+  if (medium == Medium::kScreen || title.size() <= 45 || paren == std::string::npos || paren == 0) {
+    return gnuplot_enhanced_string(title);
+  }
+  return gnuplot_enhanced_string(title.substr(0, paren)) + ".\"\\n\"." + gnuplot_enhanced_string(title.substr(paren + 1));
+}
+
 // One plot command with its settings: title, labels, key, scales, the extra commands,
 // then each series (data blocks from `first_block` on) in its colour and dash
 // (figure_style.hpp), or the figure's own legend listed instead of the series' titles.
 // `panel`: a panel under its figure's legend (f.legend is the figure's, listed there).
 void write_plot(std::ostream& g, const GnuplotFigure& f, const std::string& data, std::size_t first_block, Medium medium,
                 bool panel) {
-  g << "set title " << gnuplot_enhanced_string(f.title) << "\n";
+  g << "set title " << title_text(f.title, medium) << "\n";
   g << "set xlabel " << gnuplot_enhanced_string(f.xlabel) << "\nset ylabel " << gnuplot_enhanced_string(f.ylabel) << "\n";
   // Beside the plot on the screen, unless the titles are long enough to take more than
   // half the width there (gnuplot reserves ~8.4 px a character at 12 pt): then below, as
   // for equal axes and always in print (a column has no width to spare).
-  std::size_t longest = 0;
-  for (const Series& s : f.series) {
-    if (f.legend.empty() || s.always_in_legend) longest = std::max(longest, legend_title(s.title).size());
-  }
-  for (const LegendEntry& e : f.legend) longest = std::max(longest, legend_title(e.title).size());
+  const KeyShape key = key_shape(f);
   constexpr std::size_t kMaxTitleBeside = 28;
-  const bool below = f.equal_axes || longest > kMaxTitleBeside || medium == Medium::kPrint;
-  g << (below ? fmt::format("set key below horizontal Left reverse samplen 3 maxcols {}\n",
-                            f.equal_axes || longest <= 12 ? 3 : 2)
+  const bool below = f.equal_axes || key.longest > kMaxTitleBeside || medium == Medium::kPrint;
+  const std::size_t columns = medium == Medium::kPrint && key.longest > 10 ? 1 : key.columns;
+  g << (below ? fmt::format("set key below horizontal Left reverse samplen 3 maxcols {}\n", columns)
               : std::string("set key outside right top vertical Left reverse samplen 3\n"));
   if (f.log_x) g << "set logscale x\n";
   if (f.log_y) g << "set logscale y\n";
@@ -189,8 +214,11 @@ void write_figure(std::ostream& g, const GnuplotFigure& f, const std::string& da
   struct Layout {
     double width, panel, top, legend_row, bottom, spacing, title, legend_top;
   };
-  const Layout layout = medium == Medium::kScreen ? Layout{860, 300, 75, 20, 50, 95, 65, 30}
-                                                  : Layout{columns == 1 ? 241.0 : 482.0, 135, 50, 13, 33, 63, 43, 20};
+  // In print a long title takes two lines (title_text): 10 pt more at the top.
+  const double broken = medium == Medium::kPrint && title_text(f.title, medium).find("\\n") != std::string::npos ? 10.0 : 0.0;
+  const Layout layout = medium == Medium::kScreen
+                            ? Layout{860, 300, 75, 20, 50, 95, 65, 30}
+                            : Layout{columns == 1 ? 241.0 : 482.0, 135, 52 + broken, 14, 40, 63, 43 + broken, 20 + broken};
   const double height = layout.top + layout.panel * static_cast<double>(rows) + layout.legend_row * legend_rows;
   std::vector<GnuplotFigure> panels = f.panels;
   if (!panels.empty()) {
@@ -213,8 +241,13 @@ void write_figure(std::ostream& g, const GnuplotFigure& f, const std::string& da
       << (f.panels.empty() ? (f.equal_axes ? "680,640" : "860,480") : fmt::format("860,{:.0f}", height))
       << " dynamic enhanced font 'Helvetica,12' background rgb 'white'\n";
   } else {
+    // A single plot: 6 cm for the plot and its labels (8.5 cm square with equal axes), and
+    // the key's rows below it (one entry a row where the titles are long: write_plot).
+    KeyShape key = key_shape(f);
+    if (key.longest > 10) key.columns = 1;
+    const double single = (f.equal_axes ? 8.5 : 6.0) + 0.42 * static_cast<double>(key.rows());
     g << "set terminal pdfcairo enhanced color font 'Helvetica,8' linewidth 0.6 size "
-      << (f.panels.empty() ? (f.equal_axes ? "8.5cm,9cm" : "8.5cm,7cm")
+      << (f.panels.empty() ? fmt::format("8.5cm,{:.2f}cm", single)
                            : fmt::format("{:.2f}cm,{:.2f}cm", layout.width / 72.0 * 2.54, height / 72.0 * 2.54))
       << "\n";
   }
@@ -224,14 +257,15 @@ void write_figure(std::ostream& g, const GnuplotFigure& f, const std::string& da
     // Margins in screen fractions: room for the tick and axis labels, and at the top for
     // the title and the legend; spacing for each panel's title and x label.
     g << fmt::format("set multiplot layout {},{} title {} margins {:.4f},0.97,{:.4f},{:.4f} spacing {:.4f},{:.4f}\n", rows,
-                     columns, gnuplot_enhanced_string(f.title), 70.0 / layout.width * (medium == Medium::kScreen ? 1.2 : 0.55),
+                     columns, title_text(f.title, medium), 70.0 / layout.width * (medium == Medium::kScreen ? 1.2 : 0.55),
                      layout.bottom / height, 1.0 - (layout.title + layout.legend_row * legend_rows) / height,
                      0.1, layout.spacing / height);
   }
   std::size_t first_block = 0;
   for (const GnuplotFigure* plot : plots) {
     if (!f.panels.empty()) {  // what one panel set must not carry into the next
-      g << "unset label\nunset arrow\nunset object\nunset logscale\nset autoscale\n";
+      g << "unset label\nunset arrow\nunset object\nunset logscale\nset autoscale\nset format x\nset format y\n"
+           "set xtics autofreq\nset ytics autofreq\n";
     }
     write_plot(g, *plot, data, first_block, medium, !f.panels.empty() && !f.legend.empty());
     first_block += plot->series.size();
