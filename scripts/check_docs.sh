@@ -53,6 +53,26 @@ check "on didf_ex2 it predicts instability from l = 0.894 where the real loop st
 check "nominal loop unstable (poles 2.466 ± 11.21j): \`simulate\` reports \`unstable_nominal\` with the poles and exits 2" \
       "unstable_nominal: .*poles 2\.466-11\.21j 2\.466\+11\.21j.*exit=2" "$ctrlsweep" simulate didf_ex2 --set kc=50
 
+# The PLL's capture range on didf_ex1 (w_d from 40 to 200 rad/s, every 20) and its loss of
+# lock on didf_ex2 with the Bodson gains.
+pll_range() {
+  local w out worst=-1000 best=0 off=0
+  for w in 40 60 80 100 120 140 160 180 200; do
+    out="$("$ctrlsweep" simulate didf_ex1 --set method=adaptive_pll --set w_d=$w --set horizon=3 --json)" || return 1
+    read -r a f < <(awk -F': ' '/"attenuation_db"/ {a = $2} /"freq_error"/ {f = $2} END {gsub(",", "", a); gsub(",", "", f); print a, f}' <<<"$out")
+    worst=$(awk -v x="$a" -v y="$worst" 'BEGIN {print (x < y ? y : x)}')
+    best=$(awk -v x="$a" -v y="$best" 'BEGIN {print (x > y ? y : x)}')
+    off=$(awk -v f="$f" -v w="$w" -v o="$off" 'BEGIN {r = (f < 0 ? -f : f) / w * 100; print (r > o ? r : o)}')
+  done
+  awk -v worst="$worst" -v best="$best" -v off="$off" 'BEGIN {printf "cancels by %.0f-%.0f dB, estimate within %.2f %%\n", -worst, -best, off}'
+}
+check "locks for every w_d from 40 to 200 rad/s, i.e. 0.4–2 w0 (over a 3 s horizon its final estimate within 0.3 % of w_d, and it cancels by 48–98 dB" \
+      "cancels by 48-98 dB, estimate within 0\.([0-2][0-9]|30) %" pll_range
+bodson=(--set method=adaptive_pll --set g1=5 --set g2=-23 --set a=1 --set b=55 --json)
+check "it loses lock already at w_d = 2.6 and 3.4 rad/s (±8 % of π): its estimate runs off to 7.5 and 10.1 rad/s and nothing is cancelled, where at 2.9 rad/s it locks" \
+      "2\.6: 7\.[45][0-9]* 0\.0[0-9]* 3\.4: 10\.1[0-9]* 0\.0[0-9]* 2\.9: 2\.8[0-9]* -[1-9][0-9]" \
+      bash -c "for w in 2.6 3.4 2.9; do echo -n \"\$w: \"; \"$ctrlsweep\" simulate didf_ex2 --set w_d=\$w ${bodson[*]} | awk -F': ' '/\"w_hat_final\"/ {h = \$2} /\"attenuation_db\"/ {a = \$2} END {gsub(\",\", \"\", h); gsub(\",\", \"\", a); printf \"%s %s \", h, a}'; done"
+
 # How responses are computed: the adaptive grid on the Butterworth-6 ratio scaling at k = 3.
 check "the Butterworth-6 ratio k-scaling at k = 3 has poles from 0.32 to 752 rad/s: 111 samples" \
       "\"step_path\": \"modal\".*\"step_samples\": 111|\"step_samples\": 111.*\"step_path\": \"modal\"" \
