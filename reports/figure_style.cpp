@@ -28,13 +28,15 @@ bool number_at(std::string_view text, std::size_t i, double& value, std::size_t&
 std::string series_colour(std::size_t index) { return kSeriesColours[index % kSeriesColourCount]; }
 
 std::string series_dash(std::size_t index) {
-  static constexpr const char* kDashes[kDashCount] = {"1", "2", "3", "4", "5", "(16,6)", "(2,6)", "(12,4,2,4,2,4)"};
+  static constexpr const char* kDashes[kDashCount] = {"1",     "2",     "3",
+                                                      "4",     "5",     "(16,6)",
+                                                      "(2,6)", "(12,4,2,4,2,4)", "(8,4,8,4,2,4)"};
   return kDashes[index % kDashCount];
 }
 
 int style_index(std::size_t colour, std::size_t dash) {
-  // Colour and dash cycle together; 7 and 8 are coprime, so the index with colour c and
-  // dash d is unique below 56 (the Chinese remainder theorem): search it.
+  // Colour and dash cycle together; 8 and 9 are coprime, so the index with colour c and
+  // dash d is unique below 72 (the Chinese remainder theorem): search it.
   for (std::size_t i = 0; i < kSeriesColourCount * kDashCount; ++i) {
     if (i % kSeriesColourCount == colour % kSeriesColourCount && i % kDashCount == dash % kDashCount) {
       return static_cast<int>(i);

@@ -3,7 +3,7 @@
 //   - colours from the Okabe-Ito palette (distinguishable with the common colour-vision
 //     deficiencies; its yellow is left out, it does not read on white) and dash patterns,
 //     cycled together: series differ in both colour and dash (a grayscale print tells
-//     them apart), and no two of the first 56 share colour and dash;
+//     them apart), and no two of the first 72 share colour and dash;
 //   - at most kMaxCurvesPerPanel curves and legend entries in one plot, titles cut to
 //     kMaxLegendTitle characters: more are small multiples, or a sequential ramp;
 //   - series in natural order: "tau=3.16" before "tau=10", "k=2" before "k=10";
@@ -23,15 +23,16 @@ inline constexpr std::size_t kMaxLegendEntries = kMaxCurvesPerPanel;
 inline constexpr std::size_t kMaxLegendTitle = 40;
 
 // Okabe & Ito (2008), without yellow: blue, vermillion, bluish green, reddish purple,
-// orange, sky blue, black.
+// orange, sky blue, black; then Tol's wine in yellow's place, so that the eight curves a
+// plot may hold never repeat a colour.
 inline constexpr const char* kSeriesColours[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
-                                                 "#E69F00", "#56B4E9", "#000000"};
+                                                 "#E69F00", "#56B4E9", "#000000", "#882255"};
 inline constexpr std::size_t kSeriesColourCount = std::size(kSeriesColours);
 
-// Dash patterns: solid, gnuplot's four predefined ones, then three of our own. Colour and
-// dash advance together (7 and 8 coprime), so the styles of indices below
+// Dash patterns: solid, gnuplot's four predefined ones, then four of our own. Colour and
+// dash advance together (8 and 9 coprime), so the styles of indices below
 // kSeriesColourCount * kDashCount differ, and consecutive series differ in both.
-inline constexpr std::size_t kDashCount = 8;
+inline constexpr std::size_t kDashCount = 9;
 
 // The colour and gnuplot dash type ("1" solid, "2".."5", or a pattern "(a,b,...)") of
 // series `index`.

@@ -126,7 +126,7 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
     const int colour = group_index++;
     Series mean{g + ": mean", "linespoints", {}, 7, colour},
         low{g + ": min", "lines", {}, 7, colour + static_cast<int>(kSeriesColourCount)},
-        high{g + ": max", "lines", {}, 7, colour + static_cast<int>(kSeriesColourCount)};
+        high{g + ": max", "lines", {}, 7, colour + 2 * static_cast<int>(kSeriesColourCount)};  // its own dash
     for (std::size_t i = 0; i < s.rows.size();) {
       std::size_t j = i;
       double sum = 0.0, lo = INFINITY, hi = -INFINITY;
@@ -168,6 +168,8 @@ GnuplotFigure metric_vs_axis(const SweepInfo& sweep, const std::vector<PointRow>
     for (const auto& v : a["values"]) axis_values.push_back(v.get<double>());
   }
   f.log_x = log_spaced(axis_values) || (lo > 0 && hi / lo > 50);
+  // The axis ends where the grid does (a twelfth of a decade beyond), not at the next decade.
+  if (f.log_x && lo > 0.0 && hi > lo) f.extra.push_back(fmt::format("set xrange [{:.10g}:{:.10g}]", lo / 1.2, hi * 1.2));
   // What this run shows: the extremes of the metric, where they occur.
   const PointRow* best = nullptr;
   const PointRow* worst = nullptr;
@@ -454,9 +456,10 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
       const TraceRange range = trace_range(all_values);
       f.extra.push_back(fmt::format("set yrange [{:.10g}:{:.10g}]", range.low, range.high));
       // A step response's final value and its 2 % settling band, where the curves share
-      // one final value (a unit DC gain: every transient design).
+      // one final value (a unit DC gain: every transient design, the Pendubot's theta1).
       std::vector<std::string> band;
-      if (sweep.family == "transient" && signal == "y" && !shown_rows.empty()) {
+      const bool step_response = (sweep.family == "transient" && signal == "y") || (sweep.family == "pendubot" && signal == "theta1");
+      if (step_response && !shown_rows.empty()) {
         double lo = INFINITY, hi = -INFINITY;
         for (const auto& rows : shown_rows) {
           if (!rows.empty()) lo = std::min(lo, rows.back()[1]), hi = std::max(hi, rows.back()[1]);

@@ -20,7 +20,8 @@ namespace {
 TEST(FigureStyle, EverySeriesOfAFigureHasItsOwnColourAndDash) {
   std::set<std::pair<std::string, std::string>> seen;
   for (std::size_t i = 0; i < kSeriesColourCount * kDashCount; ++i) EXPECT_TRUE(seen.insert({series_colour(i), series_dash(i)}).second) << i;
-  // The first seven differ pairwise in colour and in dash: told apart in grayscale too.
+  // The first eight (a plot's most) differ pairwise in colour and in dash: told apart in
+  // grayscale too.
   std::set<std::string> colours, dashes;
   for (std::size_t i = 0; i < kSeriesColourCount; ++i) {
     EXPECT_NE(series_colour(i), "#F0E442");  // no yellow on white
