@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The README's numbers that a command reproduces, reproduced: each check names the
-# README's words (they must still be there, with line breaks read as spaces), runs the
+# The README's numbers that a command reproduces (and docs/spec-format.md's table of the
+# shipped specs), reproduced: each check names the document's words (they must still be there, with line breaks read as spaces), runs the
 # command and matches its output (an extended regular expression). A number that drifts
 # in the program or in the text fails here, naming both. The suite runs this script
 # (ctest label `docs`), so CI does.
@@ -11,7 +11,10 @@ ctrlsweep="${1:-./build/release/ctrlsweep}"
 [[ -x "$ctrlsweep" ]] || { echo "check_docs: no ctrlsweep at $ctrlsweep (build it first)" >&2; exit 2; }
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-readme="$(tr -s ' \n' '  ' < README.md)"
+# The text the checks read (README.md unless a check says otherwise), line breaks as spaces.
+doc=README.md
+text_of() { tr -s ' \n' '  ' < "$1"; }
+readme="$(text_of README.md)"
 failures=0 checks=0
 
 # check WORDS PATTERN COMMAND...: the README says WORDS, and COMMAND's output (stdout and
@@ -21,7 +24,7 @@ check() {
   shift 2
   checks=$((checks + 1))
   if [[ "$readme" != *"$words"* ]]; then
-    echo "FAIL: README.md no longer says: $words"
+    echo "FAIL: $doc no longer says: $words"
     failures=$((failures + 1))
     return
   fi
@@ -30,7 +33,7 @@ check() {
   if grep -qE -- "$pattern" <<<"$(tr '\n' ' ' <<<"$out")"; then
     echo "ok: $words"
   else
-    echo "FAIL: README.md says \"$words\", but \`${*#"$ctrlsweep" }\` printed:"
+    echo "FAIL: $doc says \"$words\", but \`${*#"$ctrlsweep" }\` printed:"
     sed 's/^/    /' <<<"$out" | tail -n 8
     failures=$((failures + 1))
   fi
@@ -78,6 +81,24 @@ check "the Butterworth-6 ratio k-scaling at k = 3 has poles from 0.32 to 752 rad
       "\"step_path\": \"modal\".*\"step_samples\": 111|\"step_samples\": 111.*\"step_path\": \"modal\"" \
       bash -c "\"$ctrlsweep\" analyze step --json --den \"\$(\"$ctrlsweep\" design scale --poly 1,3.8637,7.4641,9.1416,7.4641,3.8637,1 --k 3 --mode ratio --json | tr -d ' \n' | sed -E 's/.*\"scaled\":\{\"polynomial\":\[([^]]*)\].*/\1/')\" | tr -d '\n'"
 
+# The table of shipped specs: each row's point count, as `run --check` counts it.
+while IFS='|' read -r _ spec _ points _; do
+  spec="$(tr -d ' `' <<<"$spec")" points="$(tr -d ' ,' <<<"$points")"
+  check "| \`$spec\` |" ", $points points: OK.*exit=0" "$ctrlsweep" run "sweeps/specs/$spec" --check --no-estimate
+done < <(grep -E '^\| `[a-z0-9_]+\.toml` \| .* \| [0-9,]+ \|$' README.md)
+
+# docs/spec-format.md's table of every shipped spec: sweep name, scenario, methods, points.
+doc=docs/spec-format.md readme="$(text_of docs/spec-format.md)"
+while IFS='|' read -r _ spec name scenario methods points _; do
+  spec="$(tr -d ' `' <<<"$spec")" name="$(tr -d ' `' <<<"$name")" scenario="$(tr -d ' ' <<<"$scenario")"
+  methods="$(tr -d ' ' <<<"$methods")" points="$(tr -d ' ,' <<<"$points")"
+  plural=s
+  [[ "$methods" == 1 ]] && plural=
+  check "| \`$spec\` | \`$name\` |" "sweep $name \($scenario\), $methods method$plural, $points points: OK.*exit=0" \
+        "$ctrlsweep" run "sweeps/specs/$spec" --check --no-estimate
+done < <(grep -E '^\| `[a-z0-9_]+\.toml` \| `[a-z0-9-]+` \|' docs/spec-format.md)
+doc=README.md readme="$(text_of README.md)"
+
 # The demo (the specs scripts/run_demo.sh runs) and its results file's schema version.
 specs="$(sed -n 's/^for spec in \(.*\) \\$/\1/p; s/^ *\([a-z0-9_ ]*\); do$/\1/p' scripts/run_demo.sh)"
 for spec in $specs; do
@@ -88,5 +109,5 @@ check "The demo runs nine sweeps from \`sweeps/specs/\` into \`out/demo.db\` (40
 check "Tables (schema version 7)" "user_version.*[^0-9]7[^0-9]" \
       bash -c "\"$ctrlsweep\" query --db \"$work/demo.db\" 'PRAGMA user_version' | tr '\n' ' '"
 
-echo "check_docs: $((checks - failures)) of $checks README claims hold"
+echo "check_docs: $((checks - failures)) of $checks claims of README.md and docs/spec-format.md hold"
 [[ $failures -eq 0 ]]
