@@ -19,6 +19,7 @@
 #include "engine/numerics/polynomial.hpp"
 #include "engine/scenario/number_list.hpp"
 #include "reports/figure_style.hpp"
+#include "reports/report_data.hpp"
 #include "reports/text_encoding.hpp"
 #include "storage/schema.hpp"
 
@@ -108,7 +109,7 @@ std::vector<GnuplotFigure> didf_locus(const storage::Database& db, const SweepIn
   // (the file's texts are untrusted: a text that does not evaluate gives no figure).
   std::optional<disturbance::FeedbackLoop> evaluated;
   try {
-    const nlohmann::json parameters = nlohmann::json::parse(s.column_text(7));
+    const nlohmann::json parameters = parse_stored_json(s.column_text(7), "the DIDF l study's parameters");
     const auto value = [&](std::string_view name) {
       const auto it = parameters.find(std::string(name));
       if (it == parameters.end() || !it->is_number()) throw InputError(fmt::format("no value for '{}'", name));
@@ -554,7 +555,11 @@ std::vector<GnuplotFigure> polynomial_figures(const storage::Database& db, const
   std::vector<std::pair<std::string, std::string>> all;
   std::set<std::string> seen;
   while (s.step()) {
-    if (!filter.empty() && !filter.keeps(nlohmann::json::parse(s.column_text(3)))) continue;
+    if (!filter.empty() && !filter.keeps(parse_stored_json(s.column_text(3), fmt::format("{}: sweep '{}': a point's "
+                                                                                         "parameters",
+                                                                                         db.path(), sweep.name)))) {
+      continue;
+    }
     if (!seen.insert(s.column_text(1)).second) continue;
     all.emplace_back(s.column_text(0), s.column_text(1));
     by_base[s.column_text(2)].push_back(all.back());

@@ -6,7 +6,6 @@
 #include <fstream>
 #include <map>
 #include <optional>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -157,20 +156,57 @@ struct Clause {
   std::string title;
 };
 
+// The single-quoted gnuplot string that starts at text[at] ('' inside it is a quote),
+// with its quotes; "" when text[at] is no quote.
+std::string quoted_at(const std::string& text, std::size_t at) {
+  if (at >= text.size() || text[at] != '\'') return "";
+  std::size_t end = at + 1;
+  while (end < text.size()) {
+    if (text[end] == '\'' && end + 1 < text.size() && text[end + 1] == '\'') {
+      end += 2;
+    } else if (text[end] == '\'') {
+      break;
+    } else {
+      ++end;
+    }
+  }
+  return text.substr(at, end + 1 - at);
+}
+
+// Where the word `word` (followed by a space) starts as a word of `text`, or npos.
+std::size_t word_at(const std::string& text, const std::string& word) {
+  for (std::size_t at = text.find(word + " "); at != std::string::npos; at = text.find(word + " ", at + 1)) {
+    if (at == 0 || text[at - 1] == ' ') return at;
+  }
+  return std::string::npos;
+}
+
+// The token after the word `word` ("index 3" -> "3"), or "".
+std::string token_after(const std::string& text, const std::string& word) {
+  const std::size_t at = word_at(text, word);
+  if (at == std::string::npos) return "";
+  const std::size_t start = at + word.size() + 1;
+  // A dash pattern "(16,6)" is one token, commas and all.
+  const std::size_t end = start < text.size() && text[start] == '(' ? text.find(')', start) + 1
+                                                                    : text.find_first_of(" ,\\", start);
+  return text.substr(start, end == std::string::npos || end == 0 ? std::string::npos : end - start);
+}
+
 Clause parse_clause(const std::string& text) {
   Clause c;
-  static const std::regex kIndex(R"(\bindex (\d+))"), kWith(R"(\bwith (\w+))"), kColour(R"(lc rgb '([^']*)')"),
-      kDash(R"(\bdt (\([^)]*\)|\S+))"), kMarker(R"(\bpt (\d+))"), kTitle(R"(\btitle ('(?:[^']|'')*'))");
-  std::smatch m;
   c.keyentry = text.find("keyentry") != std::string::npos;
-  if (std::regex_search(text, m, kIndex)) c.block = std::stoi(m[1]);
-  if (std::regex_search(text, m, kWith)) c.style = m[1];
-  if (std::regex_search(text, m, kColour)) c.colour = m[1];
-  if (std::regex_search(text, m, kDash)) c.dash = m[1];
-  if (std::regex_search(text, m, kMarker)) c.marker = m[1];
-  if (std::regex_search(text, m, kTitle)) {
-    c.titled = true;
-    c.title = shown_text(m[1].str());
+  if (const std::string index = token_after(text, "index"); !index.empty()) c.block = std::atoi(index.c_str());
+  c.style = token_after(text, "with");
+  c.dash = token_after(text, "dt");
+  c.marker = token_after(text, "pt");
+  if (const std::size_t at = word_at(text, "lc rgb"); at != std::string::npos) {
+    const std::string colour = quoted_at(text, at + 7);
+    if (colour.size() >= 2) c.colour = colour.substr(1, colour.size() - 2);
+  }
+  if (const std::size_t at = word_at(text, "title"); at != std::string::npos) {
+    const std::string title = quoted_at(text, at + 6);
+    c.titled = !title.empty();
+    c.title = shown_text(title);
   }
   std::transform(c.colour.begin(), c.colour.end(), c.colour.begin(), [](unsigned char ch) { return std::toupper(ch); });
   return c;
@@ -202,25 +238,35 @@ bool near_white(std::string colour) {
   return 0.2126 * linear(r) + 0.7152 * linear(g) + 0.0722 * linear(b) > 0.9;
 }
 
+// The value of attribute `name` in a tag's attribute text (quoted either way), or "".
+std::string attribute(const std::string& attributes, const std::string& name) {
+  for (std::size_t at = attributes.find(name + "="); at != std::string::npos; at = attributes.find(name + "=", at + 1)) {
+    if (at > 0 && attributes[at - 1] != ' ') continue;  // stroke= inside stroke-width= is no match
+    const std::size_t open = at + name.size() + 1;
+    if (open >= attributes.size() || (attributes[open] != '"' && attributes[open] != '\'')) continue;
+    const std::size_t close = attributes.find(attributes[open], open + 1);
+    if (close == std::string::npos) return "";
+    return attributes.substr(open + 1, close - open - 1);
+  }
+  return "";
+}
+
 // Groups of the SVG that stroke in white and draw something: gnuplot writes a style as
 // <g color=... stroke=...> around the paths it applies to.
 std::vector<std::string> white_strokes(const std::string& svg) {
   std::vector<std::string> found;
-  static const std::regex kGroup(R"(<g ([^>]*)>)"), kAttribute(R"re(\b(color|stroke)=["']([^"']*)["'])re");
   const std::size_t defs_end = svg.find("</defs>");
-  for (auto g = std::sregex_iterator(svg.begin(), svg.end(), kGroup); g != std::sregex_iterator(); ++g) {
-    const auto at = static_cast<std::size_t>(g->position());
+  for (std::size_t at = svg.find("<g "); at != std::string::npos; at = svg.find("<g ", at + 1)) {
+    const std::size_t close = svg.find('>', at);
+    if (close == std::string::npos) break;
     if (defs_end != std::string::npos && at < defs_end) continue;
-    const std::string attributes = (*g)[1];
-    std::string colour, stroke;
-    for (auto a = std::sregex_iterator(attributes.begin(), attributes.end(), kAttribute); a != std::sregex_iterator(); ++a) {
-      ((*a)[1] == "color" ? colour : stroke) = (*a)[2];
-    }
+    const std::string attributes = svg.substr(at + 3, close - at - 3);
+    const std::string colour = attribute(attributes, "color"), stroke = attribute(attributes, "stroke");
     const std::string effective = stroke == "currentColor" ? colour : stroke;
     if (effective.empty() || stroke == "none" || !near_white(effective)) continue;
     // Anything drawn before this group closes (gnuplot's style groups do not nest).
-    const std::size_t end = svg.find("</g>", at);
-    const std::string body = svg.substr(at + static_cast<std::size_t>(g->length()), end - at - static_cast<std::size_t>(g->length()));
+    const std::size_t end = svg.find("</g>", close);
+    const std::string body = svg.substr(close + 1, end == std::string::npos ? std::string::npos : end - close - 1);
     if (body.find("<path") != std::string::npos || body.find("<use") != std::string::npos ||
         body.find("<line") != std::string::npos || body.find("<polyline") != std::string::npos ||
         body.find("<circle") != std::string::npos) {
@@ -273,9 +319,10 @@ std::vector<FigureProblem> check_figure(const fs::path& gp_path) {
     if (line == "set logscale x") log_x = true;
     if (line == "set logscale y") log_y = true;
     if (line == "unset logscale") log_x = log_y = false;
-    static const std::regex kLabel(R"(^set ([xy])label ('(?:[^']|'')*'))");
-    std::smatch m;
-    if (std::regex_search(line, m, kLabel)) (m[1] == "x" ? xlabel : ylabel) = shown_text(m[2].str());
+    for (const char axis : {'x', 'y'}) {
+      const std::string command = std::string("set ") + axis + "label ";
+      if (line.rfind(command, 0) == 0) (axis == 'x' ? xlabel : ylabel) = shown_text(quoted_at(line, command.size()));
+    }
     if (line.rfind("plot ", 0) != 0) continue;
     ++plot_number;
     std::vector<Clause> clauses;

@@ -30,6 +30,61 @@ std::vector<std::string> SweepInfo::axes(bool numeric) const {
   return keys;
 }
 
+nlohmann::json parse_stored_json(std::string_view text, const std::string& what, bool object) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (const char c : text) {
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+      continue;
+    }
+    if (c == '"') in_string = true;
+    if (c == '[' || c == '{') {
+      if (++depth > kMaxStoredJsonDepth) {
+        throw InputError(fmt::format("{}: JSON nested more than {} levels deep; refusing to read it", what, kMaxStoredJsonDepth));
+      }
+    }
+    if (c == ']' || c == '}') --depth;
+  }
+  nlohmann::json value = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (value.is_discarded()) throw InputError(fmt::format("{}: not valid JSON", what));
+  if (object && !value.is_object()) throw InputError(fmt::format("{}: not a JSON object", what));
+  return value;
+}
+
+namespace {
+
+// The grid description's shape (load_sweeps), or a message saying what is wrong.
+std::string grid_problem(const nlohmann::json& grid) {
+  if (!grid.contains("axes") || !grid["axes"].is_array()) return "has no \"axes\" array";
+  for (std::size_t i = 0; i < grid["axes"].size(); ++i) {
+    const nlohmann::json& axis = grid["axes"][i];
+    if (!axis.is_object()) return fmt::format("axes[{}] is not an object", i);
+    if (!axis.contains("key") || !axis["key"].is_string()) return fmt::format("axes[{}] has no \"key\" string", i);
+    if (!axis.contains("values") || !axis["values"].is_array()) {
+      return fmt::format("axes[{}] (key {:?}) has no \"values\" array", i, axis["key"].get<std::string>().substr(0, 40));
+    }
+    for (const nlohmann::json& v : axis["values"]) {
+      if (!v.is_number() && !v.is_string() && !v.is_boolean()) {
+        return fmt::format("axes[{}] (key {:?}) has a value that is not a number, a string or a boolean", i,
+                           axis["key"].get<std::string>().substr(0, 40));
+      }
+    }
+  }
+  if (!grid.contains("methods") || !grid["methods"].is_array()) return "has no \"methods\" array";
+  for (const nlohmann::json& m : grid["methods"]) {
+    if (!m.is_string()) return "has a method that is not a string";
+  }
+  if (!grid.contains("method_parameter") || !grid["method_parameter"].is_string()) {
+    return "has no \"method_parameter\" string";
+  }
+  return "";
+}
+
+}  // namespace
+
 std::vector<SweepInfo> load_sweeps(const storage::Database& db) {
   std::vector<SweepInfo> all;
   for (const storage::SweepProgress& p : storage::sweep_progress(db)) {
@@ -54,9 +109,10 @@ std::vector<SweepInfo> load_sweeps(const storage::Database& db) {
     s.bind(1, p.id);
     if (s.step()) {
       info.description = s.column_text(0);
-      info.grid = nlohmann::json::parse(s.column_text(1), nullptr, /*allow_exceptions=*/false);
-      if (!info.grid.is_object() || !info.grid.contains("axes") || !info.grid["axes"].is_array()) {
-        throw InputError(fmt::format("{}: sweep '{}' has no valid grid description", db.path(), p.name));
+      const std::string what = fmt::format("{}: sweep '{}': its grid description", db.path(), p.name);
+      info.grid = parse_stored_json(s.column_text(1), what);
+      if (const std::string problem = grid_problem(info.grid); !problem.empty()) {
+        throw InputError(fmt::format("{} {}", what, problem));
       }
     }
     all.push_back(std::move(info));
@@ -78,7 +134,8 @@ std::vector<PointRow> load_points(const storage::Database& db, const SweepInfo& 
     row.index = s.column_int(0);
     row.method = s.column_text(1);
     row.status = s.column_text(2);
-    row.grid = nlohmann::json::parse(s.column_text(3));
+    row.grid = parse_stored_json(s.column_text(3), fmt::format("{}: sweep '{}', point {}: its parameters", db.path(),
+                                                                 sweep.name, row.index));
     for (std::size_t m = 0; m < metrics.size(); ++m) {
       const int c = static_cast<int>(4 + m);
       row.metrics.push_back(s.is_null(c) ? NAN : s.column_double(c));

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -34,7 +35,18 @@ struct PointRow {
   std::vector<double> metrics;  // NaN for NULL
 };
 
+// Every sweep of the file. The grid description is validated (a results file may come
+// from anyone): an object with "axes" (objects with a "key" string and a "values" array of
+// numbers, strings or booleans), "methods" (strings) and "method_parameter" (a string);
+// anything else throws InputError naming the file, the sweep and what is wrong, so that
+// every later read of those keys is safe.
 std::vector<SweepInfo> load_sweeps(const storage::Database& db);
+
+// JSON text from a results file, parsed with its nesting bounded first (the parser
+// recurses: 200,000 levels would overflow the stack), at most kMaxStoredJsonDepth levels.
+// Throws InputError "WHAT: ..." when it is deeper, not JSON, or (`object`) not an object.
+inline constexpr int kMaxStoredJsonDepth = 32;
+nlohmann::json parse_stored_json(std::string_view text, const std::string& what, bool object = true);
 
 // Every stored point of the sweep with the given view columns as metrics.
 std::vector<PointRow> load_points(const storage::Database& db, const SweepInfo& sweep,

@@ -72,14 +72,17 @@ void write_csv(const storage::Database& db, const SweepInfo& sweep, const fs::pa
   std::ostream& out = file.stream();
   storage::Statement s = db.prepare(fmt::format("SELECT * FROM {} WHERE sweep = ? ORDER BY point_index", sweep.view));
   s.bind(1, sweep.name);
-  for (int c = 0; c < s.columns(); ++c) out << (c ? "," : "") << csv_field(s.column_name(c));
+  for (int c = 0; c < s.columns(); ++c) out << (c ? "," : "") << csv_text_field(s.column_name(c));
   out << "\n";
   for (std::int64_t row = 0; s.step(); ++row) {
     if (row % 4096 == 0 && stop_requested && stop_requested()) throw ReportInterrupted();
     for (int c = 0; c < s.columns(); ++c) {
       if (c) out << ',';
       if (s.is_null(c)) continue;
-      out << (s.column_type(c) == 2 ? fmt::format("{:.17g}", s.column_double(c)) : csv_field(s.column_text(c)));
+      // SQLite's types: 1 integer, 2 real, 3 text, 4 blob. Only text can hold a formula.
+      out << (s.column_type(c) == 2   ? fmt::format("{:.17g}", s.column_double(c))
+              : s.column_type(c) == 1 ? s.column_text(c)
+                                      : csv_text_field(s.column_text(c)));
     }
     out << "\n";
   }

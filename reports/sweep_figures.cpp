@@ -332,7 +332,8 @@ std::vector<GnuplotFigure> trace_figures(const storage::Database& db, const Swee
     const bool first_sample = !curves.contains(point);
     Curve& curve = curves[point];
     if (first_sample) {
-      curve.grid = nlohmann::json::parse(s.column_text(4));
+      curve.grid = parse_stored_json(s.column_text(4), fmt::format("{}: sweep '{}', point {}: its parameters",
+                                                                   db.path(), sweep.name, point));
       curve.hidden = !filter.keeps(curve.grid);
       if (curve.grid.contains(method_key) && curve.grid[method_key].is_string()) curve.method = curve.grid[method_key];
       curve.label = label_of(curve, {});

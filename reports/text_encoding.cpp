@@ -1,6 +1,8 @@
 #include "reports/text_encoding.hpp"
 
 #include <cstdint>
+
+#include <fmt/format.h>
 #include <utility>
 
 namespace ctrlsweep::reports {
@@ -28,9 +30,11 @@ std::size_t utf8_sequence_length(std::string_view text, std::size_t i) {
   return length;
 }
 
-}  // namespace
-
-std::string printable_text(std::string_view text) {
+// `text` as valid UTF-8 (an invalid byte U+FFFD), each control character (C0 and DEL:
+// its byte; C1, U+0080-U+009F: its code point) given to `control`, which appends what
+// stands for it and returns false to keep it as it is.
+template <typename Control>
+std::string map_controls(std::string_view text, Control control) {
   std::string out;
   out.reserve(text.size());
   for (std::size_t i = 0; i < text.size();) {
@@ -41,11 +45,37 @@ std::string printable_text(std::string_view text) {
       continue;
     }
     const auto c = static_cast<std::uint8_t>(text[i]);
-    if (length == 1 && (c < 0x20 || c == 0x7F)) out += ' ';
-    else out.append(text.substr(i, length));
+    const bool c0 = length == 1 && (c < 0x20 || c == 0x7F);
+    const bool c1 = length == 2 && c == 0xC2 && static_cast<std::uint8_t>(text[i + 1]) <= 0x9F;
+    if (!((c0 || c1) && control(out, c0 ? c : static_cast<std::uint8_t>(text[i + 1]), c1))) out.append(text.substr(i, length));
     i += length;
   }
   return out;
+}
+
+}  // namespace
+
+std::string printable_text(std::string_view text) {
+  return map_controls(text, [](std::string& out, std::uint8_t, bool c1) {
+    if (c1) return false;  // kept: a terminal in UTF-8 mode shows it as a glyph, or nothing
+    out += ' ';
+    return true;
+  });
+}
+
+std::string terminal_text(std::string_view text, bool keep_line_breaks) {
+  return map_controls(text, [keep_line_breaks](std::string& out, std::uint8_t code, bool c1) {
+    if (!c1 && keep_line_breaks && (code == '\t' || code == '\n' || code == '\r')) return false;
+    out += c1 ? fmt::format("\\u{:04X}", code) : fmt::format("\\x{:02X}", code);
+    return true;
+  });
+}
+
+std::string spreadsheet_text(std::string_view text) {
+  if (!text.empty() && std::string_view("=+-@\t\r").find(text.front()) != std::string_view::npos) {
+    return "'" + std::string(text);
+  }
+  return std::string(text);
 }
 
 std::string gnuplot_string(std::string_view text) {

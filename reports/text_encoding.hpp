@@ -13,6 +13,18 @@ namespace ctrlsweep::reports {
 // U+FFFD: safe for a comment line, a data-file header or a terminal.
 std::string printable_text(std::string_view text);
 
+// Text for a terminal: valid UTF-8 (invalid bytes U+FFFD) with every control character
+// (C0, DEL and the C1 range U+0080-U+009F, which some terminals obey as escape
+// sequences) written visibly as \xHH or \u00HH, so that no text from a file can move the
+// cursor, clear the screen or set the window title. `keep_line_breaks`: tab, line feed
+// and carriage return pass (a CSV field may hold them, quoted).
+std::string terminal_text(std::string_view text, bool keep_line_breaks = false);
+
+// A text cell for a spreadsheet: one that starts with =, +, -, @, tab or carriage return
+// (a formula to Excel, LibreOffice and Google Sheets) gets a leading apostrophe, which
+// they show as text. Numbers are not text cells: pass only text.
+std::string spreadsheet_text(std::string_view text);
+
 // A gnuplot string constant: single-quoted (gnuplot performs no backquote command
 // substitution, macro expansion or backslash processing inside single quotes), quotes
 // doubled, printable_text() applied (a line break would end the command).

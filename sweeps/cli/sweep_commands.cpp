@@ -382,7 +382,8 @@ void build_status_command(CLI::App& status, const CommandContext& context) {
                         {"host", p.host}, {"created_at", p.created_at}, {"updated_at", p.updated_at},
                         {"finished_at", p.finished_at.empty() ? Json(nullptr) : Json(p.finished_at)}});
       }
-      out << list.dump(2) << "\n";
+      // Text that is not valid UTF-8 (a host name in a crafted file) is written with U+FFFD.
+      out << list.dump(2, ' ', false, Json::error_handler_t::replace) << "\n";
       return;
     }
     if (all.empty()) {
@@ -433,19 +434,22 @@ class TableSink final : public storage::RowSink {
 class CsvSink final : public storage::RowSink {
  public:
   explicit CsvSink(std::ostream& out) : out_(out) {}
-  void begin(const std::vector<std::string>& columns) override { write(columns); }
+  void begin(const std::vector<std::string>& columns) override {
+    for (std::size_t i = 0; i < columns.size(); ++i) out_ << (i ? "," : "") << reports::csv_text_field(columns[i]);
+    out_ << "\n";
+  }
   void row(const std::vector<storage::QueryCell>& cells) override {
-    std::vector<std::string> texts;
-    for (const auto& c : cells) texts.push_back(cell_text(c, false));
-    write(texts);
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      // Text (from the file) made safe to print and to open in a spreadsheet; numbers as they are.
+      out_ << (i ? "," : "")
+           << (std::holds_alternative<std::string>(cells[i]) ? reports::csv_text_field(std::get<std::string>(cells[i]))
+                                                              : reports::csv_field(cell_text(cells[i], false)));
+    }
+    out_ << "\n";
   }
   void end() override {}
 
  private:
-  void write(const std::vector<std::string>& fields) {
-    for (std::size_t i = 0; i < fields.size(); ++i) out_ << (i ? "," : "") << reports::csv_field(fields[i]);
-    out_ << "\n";
-  }
   std::ostream& out_;
 };
 

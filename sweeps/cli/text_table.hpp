@@ -1,5 +1,7 @@
 #pragma once
-// TextTable: a plain aligned text table for the CLI's human-readable output.
+// TextTable: a plain aligned text table for the CLI's human-readable output. Every cell
+// is rendered with its control characters shown visibly (reports::terminal_text): cells
+// often hold text from a results file.
 
 #include <string>
 #include <vector>

@@ -612,6 +612,47 @@ TEST_F(ReportTest, WithoutGnuplotTablesRemainAndMissingFiguresAreExplained) {
   EXPECT_THROW(write_report(report_options(db_, "no-such-sweep", (dir_ / "x").string(), "none")), InputError);
 }
 
+// A results file from anyone: a grid description or a point's parameters nested 200,000
+// levels deep (the recursive parser overflowed the stack), an axis without values (read
+// out of bounds), axes that are numbers, a missing method_parameter, parameters that are
+// not an object: each an InputError naming the file, the sweep and what is wrong.
+TEST_F(ReportTest, MalformedGridsAndParametersAreInputErrorsNamingTheFileAndTheSweep) {
+  const fs::path crafted = dir_ / "malformed.db";
+  run_sweep(load_sweep_spec(spec_path("cra_theorem1_family")), crafted.string(), RunOptions{});
+  const std::pair<const char*, const char*> cases[] = {
+      {"UPDATE sweeps SET grid = printf('%.*c', 200000, '[')", "its grid description: JSON nested more than 32 levels"},
+      {"UPDATE sweeps SET grid = json_remove(grid, '$.axes[0].values')", "axes[0] (key \"k\") has no \"values\" array"},
+      {"UPDATE sweeps SET grid = json_set(grid, '$.axes', json('[1,2,3]'))", "axes[0] is not an object"},
+      {"UPDATE sweeps SET grid = json_set(grid, '$.axes[0].values', json('[[1]]'))", "a value that is not a number"},
+      {"UPDATE sweeps SET grid = json_remove(grid, '$.method_parameter')", "has no \"method_parameter\" string"},
+      {"UPDATE sweeps SET grid = json_set(grid, '$.methods', json('[7]'))", "a method that is not a string"},
+      {"UPDATE sweeps SET grid = 'not json'", "its grid description: not valid JSON"},
+      {"UPDATE results_transient SET params = printf('%.*c', 200000, '{') WHERE row_id = (SELECT min(row_id) FROM "
+       "results_transient)",
+       "its parameters: JSON nested more than 32 levels"},
+      {"UPDATE results_transient SET params = '[1, 2]' WHERE row_id = (SELECT min(row_id) FROM results_transient)",
+       "its parameters: not a JSON object"},
+  };
+  for (const auto& [edit, message] : cases) {
+    const fs::path copy = dir_ / "malformed-copy.db";
+    fs::copy_file(crafted, copy, fs::copy_options::overwrite_existing);
+    {
+      storage::Database db(copy.string(), storage::Database::Mode::kReadWrite);
+      db.execute(edit);
+    }
+    try {
+      (void)write_report(report_options(copy.string(), "", (dir_ / "malformed").string(), "none"));
+      ADD_FAILURE() << "no error for: " << edit;
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(copy.string()), std::string::npos) << what;
+      EXPECT_NE(what.find("cra-theorem1-family"), std::string::npos) << what;
+      EXPECT_NE(what.find(message), std::string::npos) << edit << "\n" << what;
+    }
+    fs::remove_all(dir_ / "malformed");
+  }
+}
+
 // A results file from anyone: a crafted sweep name is refused (it would have become a
 // gnuplot command line and a path outside --out), a long valid one gets file names that
 // exist, and a write that fails is an error naming the file, not exit 0.

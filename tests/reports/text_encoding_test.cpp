@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "reports/csv_field.hpp"
+
 namespace ctrlsweep::reports {
 namespace {
 
@@ -36,6 +38,26 @@ TEST(TextEncoding, EnhancedTextTypesetsControlNotationAndEscapesEverythingElse) 
   EXPECT_EQ(gnuplot_enhanced_string("a^b @c &d ~e {f} \\g"), "'a\\^b \\@c \\&d \\~e \\{f\\} \\\\g'");
   // A text from a results file cannot end the string or the line.
   EXPECT_EQ(gnuplot_enhanced_string("it's\n`id`"), "'it''s `id`'");
+}
+
+TEST(TextEncoding, TerminalTextShowsEveryControlCharacterVisibly) {
+  // A window title (OSC 2 ... BEL), a cleared screen (CSI 2J), an 8-bit CSI (U+009B).
+  EXPECT_EQ(terminal_text("x\x1b]2;pwned\x07\x1b[2Jy"), "x\\x1B]2;pwned\\x07\\x1B[2Jy");
+  EXPECT_EQ(terminal_text("a\xc2\x9b" "31m\x7f"), "a\\u009B31m\\x7F");
+  EXPECT_EQ(terminal_text("t\tn\nr\r"), "t\\x09n\\x0Ar\\x0D");
+  EXPECT_EQ(terminal_text("t\tn\nr\r", true), "t\tn\nr\r");
+  EXPECT_EQ(terminal_text("\xce\xb8 ok \xff"), "\xce\xb8 ok \xef\xbf\xbd");  // theta kept; a stray byte U+FFFD
+  EXPECT_EQ(terminal_text("\xc2\xa0"), "\xc2\xa0");  // U+00A0 is no control character
+}
+
+TEST(TextEncoding, SpreadsheetTextDefusesFormulas) {
+  for (const char* formula : {"=1+1", "+1", "-2+3", "@SUM(A1)", "\tx", "\rx"}) {
+    EXPECT_EQ(spreadsheet_text(formula), std::string("'") + formula) << formula;
+  }
+  EXPECT_EQ(spreadsheet_text("didf"), "didf");
+  EXPECT_EQ(spreadsheet_text(""), "");
+  EXPECT_EQ(csv_text_field("=HYPERLINK(\"http://x\")"), "\"'=HYPERLINK(\"\"http://x\"\")\"");
+  EXPECT_EQ(csv_text_field("a\x1b[2Jb"), "a\\x1B[2Jb");
 }
 
 TEST(TextEncoding, HtmlAndMarkdownTextCannotOpenAnElementOrATableCell) {

@@ -283,6 +283,48 @@ TEST_F(SweepCommands, QueryRefusesWritesAndFormatsResults) {
   EXPECT_EQ(shell(ctrlsweep("query --db " + path("none.db") + " \"SELECT 1\"")).code, 2);
 }
 
+// A results file from anyone: text in it (a sweep's name with a window-title and a
+// clear-screen sequence, a host that is not UTF-8, a description that is a formula) is
+// shown by `status` and `query` with every control character visible, as valid JSON, and
+// as CSV a spreadsheet opens as text.
+TEST_F(SweepCommands, StatusAndQueryPrintNoControlCharactersOrFormulasFromTheFile) {
+  const std::string spec = write("spec.toml", R"([sweep]
+name = "plain"
+scenario = "transient"
+methods = ["cra"]
+[grid]
+order = [3, 4]
+)");
+  const std::string db = path("r.db");
+  ASSERT_EQ(shell(ctrlsweep("run " + spec + " --db " + db + " --quiet")).code, 0);
+  ASSERT_EQ(shell("sqlite3 " + db + " \"UPDATE sweeps SET name = 'evil' || char(27) || ']2;pwned' || char(7) || "
+                  "char(27) || '[2J' || char(155), host = CAST(x'ff41' AS TEXT), description = '=1+1'\"")
+                .code,
+            0);
+  const auto raw_controls = [](const std::string& text) {
+    return text.find('\x1b') != std::string::npos || text.find('\x07') != std::string::npos ||
+           text.find("\xc2\x9b") != std::string::npos;
+  };
+  const Output status = shell(ctrlsweep("status --db " + db));
+  EXPECT_EQ(status.code, 0) << status.text;
+  EXPECT_FALSE(raw_controls(status.text)) << status.text;
+  EXPECT_NE(status.text.find("evil\\x1B]2;pwned\\x07\\x1B[2J\\u009B"), std::string::npos) << status.text;
+  const Output json = shell(ctrlsweep("status --db " + db + " --json"));
+  ASSERT_EQ(json.code, 0) << json.text;
+  const nlohmann::json parsed = nlohmann::json::parse(json.text);
+  EXPECT_EQ(parsed[0]["host"], "\xef\xbf\xbd" "A");
+  EXPECT_EQ(parsed[0]["sweep"], "evil\x1b]2;pwned\x07\x1b[2J\xc2\x9b");  // JSON escapes them itself
+  for (const char* format : {"table", "csv"}) {
+    const Output q = shell(ctrlsweep(std::string("query --db ") + db + " --format " + format +
+                                     " \"SELECT name, host, description, 1.5 AS x, -2 AS n FROM sweeps\""));
+    EXPECT_EQ(q.code, 0) << q.text;
+    EXPECT_FALSE(raw_controls(q.text)) << format << ": " << q.text;
+    if (std::string(format) == "csv") {
+      EXPECT_NE(q.text.find(",'=1+1,1.5,-2\n"), std::string::npos) << q.text;  // the text defused, the numbers not
+    }
+  }
+}
+
 TEST_F(SweepCommands, ReadmeQueriesRunInTheSqliteShellAndPython) {
   // A database with every family, then each ```sql block of the README.
   const std::string db = path("readme.db");
