@@ -370,6 +370,12 @@ RenderedFigure render(const GnuplotFigure& figure, const std::string& directory,
                  "files are written";
     return out;
   }
+  // gnuplot opens its outputs (and the log) by name, following a link: whatever stands at
+  // those names is removed first, so that nothing is written outside the folder.
+  for (const char* extension : {".svg", ".pdf", ".log"}) {
+    std::error_code ec;
+    fs::remove(fs::path(directory) / (f.name + extension), ec);
+  }
   const int status = run_gnuplot(gnuplot, directory, gp.filename().string(), f.name + ".log");
   const fs::path svg = fs::path(directory) / (f.name + ".svg");
   const fs::path pdf = fs::path(directory) / (f.name + ".pdf");

@@ -146,6 +146,15 @@ ReportSummary write_report(const ReportOptions& options) {
   fs::create_directories(dir / "figures", ec);
   fs::create_directories(dir / "csv", ec);
   if (ec) throw InputError(fmt::format("--out: cannot create '{}': {}", options.directory, ec.message()));
+  // A report writes inside its folder only: a csv/ or figures/ that is a link (to anywhere)
+  // is refused, not written through.
+  for (const char* sub : {"figures", "csv"}) {
+    if (!fs::is_directory(fs::symlink_status(dir / sub, ec))) {
+      throw InputError(fmt::format("--out {}: {} is a symbolic link or not a folder; a report writes only inside its "
+                                   "folder (remove it and run again)",
+                                   options.directory, (dir / sub).string()));
+    }
+  }
   const std::string gnuplot = options.gnuplot == "none" ? "" : options.gnuplot.empty() ? find_gnuplot() : options.gnuplot;
 
   ReportSummary summary;

@@ -653,6 +653,31 @@ TEST_F(ReportTest, MalformedGridsAndParametersAreInputErrorsNamingTheFileAndTheS
   }
 }
 
+// A report writes only inside its folder: a csv/ that links elsewhere is refused, and a
+// figure file that is a link is replaced, its target untouched.
+TEST_F(ReportTest, LinksInsideTheReportFolderAreNotWrittenThrough) {
+  const fs::path outside = dir_ / "outside";
+  fs::create_directories(outside);
+  const fs::path out = dir_ / "linked";
+  fs::create_directories(out);
+  fs::create_directory_symlink(outside, out / "csv");
+  EXPECT_THROW(write_report(report_options(db_, "cra-theorem1-family", out.string(), "")), InputError);
+  EXPECT_TRUE(fs::is_empty(outside));
+  fs::remove(out / "csv");
+  // A first report, then its SVG and log names made links to files outside.
+  (void)write_report(report_options(db_, "cra-theorem1-family", out.string(), ""));
+  const fs::path target = outside / "victim.txt";
+  { std::ofstream(target) << "untouched"; }
+  for (const char* name : {"cra-theorem1-family-pole-map.svg", "cra-theorem1-family-pole-map.pdf",
+                           "cra-theorem1-family-pole-map.log"}) {
+    fs::remove(out / "figures" / name);
+    fs::create_symlink(target, out / "figures" / name);
+  }
+  (void)write_report(report_options(db_, "cra-theorem1-family", out.string(), ""));
+  EXPECT_EQ(read(target), "untouched");
+  EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(out / "figures" / "cra-theorem1-family-pole-map.svg")));
+}
+
 // A results file from anyone: a crafted sweep name is refused (it would have become a
 // gnuplot command line and a path outside --out), a long valid one gets file names that
 // exist, and a write that fails is an error naming the file, not exit 0.
