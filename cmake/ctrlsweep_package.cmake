@@ -19,10 +19,15 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/sweeps/specs/ DESTINATION ${CMAKE_INSTAL
   FILES_MATCHING PATTERN "*.toml")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/sweeps/cluster/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ctrlsweep/cluster
   USE_SOURCE_PERMISSIONS)
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
-install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The tour (README.md) beside docs/ as in the source tree, so that docs' links to
+# ../README.md hold installed; the licence as Debian's copyright file too.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
+install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/CITATION.cff
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME copyright)
 
 set(CPACK_PACKAGE_NAME ctrlsweep)
+set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_PACKAGE_VENDOR "ctrlsweep developers")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
   "Parameter-sweep benchmarking of control designs (DIDF vs adaptive cancellation, CRA vs CDM)")

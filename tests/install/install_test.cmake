@@ -34,7 +34,17 @@ include(GNUInstallDirs)  # the same relative folders as the build's
 expect_file("${prefix}/${CMAKE_INSTALL_BINDIR}/ctrlsweep")
 expect_file("${prefix}/${CMAKE_INSTALL_DATADIR}/ctrlsweep/specs/demo_didf_frequency.toml")
 expect_file("${prefix}/${CMAKE_INSTALL_DATADIR}/doc/ctrlsweep/README.md")
-expect_file("${prefix}/${CMAKE_INSTALL_DATADIR}/doc/ctrlsweep/metrics.md")
+expect_file("${prefix}/${CMAKE_INSTALL_DATADIR}/doc/ctrlsweep/docs/README.md")
+expect_file("${prefix}/${CMAKE_INSTALL_DATADIR}/doc/ctrlsweep/docs/metrics.md")
+expect_file("${prefix}/${CMAKE_INSTALL_DATADIR}/doc/ctrlsweep/copyright")
+expect_file("${prefix}/${CMAKE_INSTALL_DATADIR}/doc/ctrlsweep/LICENSE")
+expect_file("${prefix}/${CMAKE_INSTALL_DATADIR}/doc/ctrlsweep/CITATION.cff")
+# The tour and the docs' index are two files (they once overwrote each other).
+file(READ "${prefix}/${CMAKE_INSTALL_DATADIR}/doc/ctrlsweep/README.md" installed_tour)
+file(READ "${SOURCE_DIR}/README.md" source_tour)
+if(NOT installed_tour STREQUAL source_tour)
+  message(FATAL_ERROR "install_test: the installed README.md is not the top-level README")
+endif()
 expect_file("${prefix}/${CMAKE_INSTALL_INCLUDEDIR}/ctrlsweep/engine/transient/transient_analysis.hpp")
 expect_file("${prefix}/${CMAKE_INSTALL_INCLUDEDIR}/ctrlsweep/engine/README.md")  # the map of the rooms
 expect_file("${prefix}/${CMAKE_INSTALL_LIBDIR}/cmake/ctrlsweep/ctrlsweepConfig.cmake")
@@ -74,7 +84,8 @@ if(NOT count EQUAL 1)
 endif()
 run_checked("dpkg-deb -c" dpkg-deb -c ${debs})
 foreach(path IN ITEMS "./usr/bin/ctrlsweep" "./usr/share/ctrlsweep/specs/demo_didf_frequency.toml"
-                      "./usr/share/doc/ctrlsweep/README.md" "./usr/include/ctrlsweep/engine/design/cra.hpp"
+                      "./usr/share/doc/ctrlsweep/README.md" "./usr/share/doc/ctrlsweep/copyright"
+                      "./usr/share/doc/ctrlsweep/docs/README.md" "./usr/include/ctrlsweep/engine/design/cra.hpp"
                       "./usr/share/bash-completion/completions/ctrlsweep"
                       "cmake/ctrlsweep/ctrlsweepConfig.cmake")
   string(FIND "${last_output}" "${path}" at)
