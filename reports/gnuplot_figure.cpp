@@ -15,6 +15,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/common/input_error.hpp"
 #include "reports/figure_style.hpp"
 #include "reports/output_file.hpp"
 #include "reports/text_encoding.hpp"
@@ -302,7 +303,15 @@ std::string file_stem(std::string_view text) {
 
 std::string figure_stem(const std::string& sweep, const std::string& what) { return file_stem(sweep + "-" + what); }
 
-std::string find_gnuplot() {
+namespace {
+
+bool is_executable_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec) && access(path.c_str(), X_OK) == 0;
+}
+
+// `name` in the folders of PATH, or "".
+std::string on_path(const std::string& name) {
   const char* path = std::getenv("PATH");
   if (path == nullptr) return "";
   const std::string all = path;
@@ -310,13 +319,32 @@ std::string find_gnuplot() {
   while (start <= all.size()) {
     const std::size_t end = all.find(':', start);
     const std::string dir = all.substr(start, end == std::string::npos ? std::string::npos : end - start);
-    const std::filesystem::path candidate = std::filesystem::path(dir.empty() ? "." : dir) / "gnuplot";
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(candidate, ec)) return candidate.string();
+    const std::filesystem::path candidate = std::filesystem::path(dir.empty() ? "." : dir) / name;
+    if (is_executable_file(candidate)) return candidate.string();
     if (end == std::string::npos) break;
     start = end + 1;
   }
   return "";
+}
+
+}  // namespace
+
+std::string resolve_gnuplot(const std::string& requested) {
+  if (requested == "none") return "";
+  if (requested.empty()) return find_gnuplot();
+  if (requested.find('/') != std::string::npos) {
+    if (!is_executable_file(requested)) {
+      throw InputError(fmt::format("--gnuplot {}: no such executable file ('none' draws no figures)", requested));
+    }
+    return requested;
+  }
+  std::string found = on_path(requested);
+  if (found.empty()) throw InputError(fmt::format("--gnuplot {}: no such program on PATH ('none' draws no figures)", requested));
+  return found;
+}
+
+std::string find_gnuplot() {
+  return on_path("gnuplot");
 }
 
 RenderedFigure render(const GnuplotFigure& figure, const std::string& directory, const std::string& gnuplot) {

@@ -96,4 +96,9 @@ std::string figure_stem(const std::string& sweep, const std::string& what);
 // The gnuplot executable on PATH, or "" when there is none.
 std::string find_gnuplot();
 
+// The program a report's --gnuplot names: "" finds it on PATH (and is "" without one),
+// "none" is "" (no figures); a name with a '/' must be an executable file, any other name
+// one on PATH. Throws InputError naming it otherwise.
+std::string resolve_gnuplot(const std::string& requested);
+
 }  // namespace ctrlsweep::reports

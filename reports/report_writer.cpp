@@ -104,6 +104,8 @@ std::string progress_line(const SweepInfo& s) {
 }  // namespace
 
 ReportSummary write_report(const ReportOptions& options) {
+  // Before anything is read or written: a named program that is not there is an InputError.
+  const std::string gnuplot = resolve_gnuplot(options.gnuplot);
   const storage::Database db = storage::open_results_database_readonly(options.database);
   std::vector<SweepInfo> sweeps = load_sweeps(db);
   if (!options.sweep.empty()) {
@@ -155,7 +157,6 @@ ReportSummary write_report(const ReportOptions& options) {
                                    options.directory, (dir / sub).string()));
     }
   }
-  const std::string gnuplot = options.gnuplot == "none" ? "" : options.gnuplot.empty() ? find_gnuplot() : options.gnuplot;
 
   ReportSummary summary;
   std::vector<SweepSection> sections;

@@ -138,6 +138,8 @@ void merge_one(Database& out, const std::string& path, MergeSummary& summary) {
 void check_mergeable_shard(const std::string& shard_path) {
   // The file is ours (current schema, nothing added), and every name in it is one a spec
   // could give: names become file names and figure text wherever the merged file goes.
+  std::error_code ec;
+  if (!std::filesystem::exists(shard_path, ec)) throw InputError(fmt::format("merge: shard '{}': no such file", shard_path));
   const Database shard = open_results_database_readonly(shard_path);
   require_valid_names(shard, shard_path);
 }

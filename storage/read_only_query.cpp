@@ -165,7 +165,16 @@ void run_read_only_query(Database& db, std::string_view sql, RowSink& sink, cons
     if (code == SQLITE_NOMEM && limits.memory_bytes > 0) {
       return InputError(fmt::format("query stopped: it needs more than the memory limit of {} bytes", limits.memory_bytes));
     }
-    return InputError(fmt::format("SQL error: {}", sqlite3_errmsg(handle)));
+    // Near a column whose name is an SQL keyword (a transient sweep's `order`), say how to
+    // name it: "near "order": syntax error" alone does not.
+    const std::string message = sqlite3_errmsg(handle);
+    for (const char* keyword : {"order", "group", "index", "default", "values"}) {
+      if (message == fmt::format("near \"{}\": syntax error", keyword)) {
+        return InputError(fmt::format("SQL error: {} ({} is an SQL keyword: to name the column, quote it as \"{}\")",
+                                      message, keyword, keyword));
+      }
+    }
+    return InputError(fmt::format("SQL error: {}", message));
   };
 
   // Every statement is prepared, and so checked, before the first one runs.

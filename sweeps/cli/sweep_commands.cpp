@@ -240,11 +240,11 @@ void build_run_command(CLI::App& run, const CommandContext& context) {
   CLI::App* cmd = &run;
   cmd->add_option("spec", o->spec, "sweep spec (TOML)")->required();
   CLI::Option* db = cmd->add_option("--db", o->db, "SQLite results database (created if missing; required unless --check)");
-  cmd->add_flag("--check", o->check,
+  CLI::Option* check = cmd->add_flag("--check", o->check,
                 "validate the spec, print its size and a cost estimate from a timed sample of each method's points; "
                 "with --db also check it against that file (a different grid under the name, points already stored "
                 "or reusable). Runs no sweep and writes nothing");
-  cmd->add_flag("--no-estimate", o->no_estimate, "with --check: skip the timed sample");
+  cmd->add_flag("--no-estimate", o->no_estimate, "with --check: skip the timed sample")->needs(check);
   cmd->add_option("--threads", o->threads, "OpenMP threads, 1 to 1024; 0 (the default): OMP_NUM_THREADS or all cores")
       ->check(whole_number(0, 1024));
   cmd->add_option("--shard", o->shard, "compute only the points with index % N == i (i/N)")->capture_default_str();

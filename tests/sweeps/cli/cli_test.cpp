@@ -313,7 +313,11 @@ INSTANTIATE_TEST_SUITE_P(
                  "unknown option '--thread' for 'ctrlsweep run'; did you mean '--threads'?"},
         BadInput{{"design", "cra", "--ordr=4"}, "unknown option '--ordr' for 'ctrlsweep design cra'; did you mean '--order'?"},
         BadInput{{"run", "spec.toml", "--log-interval", "nan"}, "'nan' is not a finite number"},
-        BadInput{{"run", "/dev/zero", "--check"}, "/dev/zero: not a regular file"}));
+        BadInput{{"run", "/dev/zero", "--check"}, "/dev/zero: not a regular file"},
+        // An option that means nothing without another one is refused, not ignored.
+        BadInput{{"run", "spec.toml", "--no-estimate"}, "--no-estimate requires --check"},
+        BadInput{{"merge", "--out", "never-written.db", "/nonexistent/shard.db"},
+                 "merge: shard '/nonexistent/shard.db': no such file"}));
 
 // Only the command named on the line gets its option tree; the others must still be
 // listed by --help, and each one's own help must show its options.

@@ -323,6 +323,16 @@ order = [3, 4]
       EXPECT_NE(q.text.find(",'=1+1,1.5,-2\n"), std::string::npos) << q.text;  // the text defused, the numbers not
     }
   }
+  // Papercuts of the same commands: a column named by an SQL keyword gets the hint to
+  // quote it; a --gnuplot that is not there is an error before anything is written.
+  const Output order = shell(ctrlsweep("query --db " + db + " \"SELECT order FROM v_transient\""));
+  EXPECT_EQ(order.code, 2) << order.text;
+  EXPECT_NE(order.text.find("order is an SQL keyword: to name the column, quote it as \"order\""), std::string::npos)
+      << order.text;
+  const Output report = shell(ctrlsweep("report --db " + db + " --out " + path("report") + " --gnuplot /nonexistent/gp"));
+  EXPECT_EQ(report.code, 2) << report.text;
+  EXPECT_NE(report.text.find("--gnuplot /nonexistent/gp: no such executable file"), std::string::npos) << report.text;
+  EXPECT_FALSE(fs::exists(path("report")));
 }
 
 TEST_F(SweepCommands, ReadmeQueriesRunInTheSqliteShellAndPython) {
