@@ -9,8 +9,15 @@
 namespace ctrlsweep::storage {
 namespace {
 
+// The file a connection is on, for messages: a full disk or a read-only folder is an
+// error about that file ("database or disk is full" alone names none).
+std::string file_of(sqlite3* db) {
+  const char* name = db ? sqlite3_db_filename(db, "main") : nullptr;
+  return name && *name ? std::string(name) : std::string(":memory:");
+}
+
 [[noreturn]] void fail(sqlite3* db, std::string_view what) {
-  throw StorageError(fmt::format("SQLite: {}: {}", what, db ? sqlite3_errmsg(db) : "out of memory"),
+  throw StorageError(fmt::format("SQLite, {}: {}: {}", file_of(db), what, db ? sqlite3_errmsg(db) : "out of memory"),
                      db ? sqlite3_extended_errcode(db) : SQLITE_NOMEM);
 }
 
@@ -78,7 +85,7 @@ bool Statement::step() {
   const int rc = sqlite3_step(stmt_);
   if (rc == SQLITE_ROW) return true;
   if (rc == SQLITE_DONE) return false;
-  const std::string message = fmt::format("SQLite: {} (in '{}')", sqlite3_errmsg(db_),
+  const std::string message = fmt::format("SQLite, {}: {} (in '{}')", file_of(db_), sqlite3_errmsg(db_),
                                           std::string_view(sqlite3_sql(stmt_)).substr(0, 200));
   const int code = sqlite3_extended_errcode(db_);
   sqlite3_reset(stmt_);
@@ -175,7 +182,7 @@ void Database::execute(std::string_view sql) {
   const std::string text(sql);
   char* error = nullptr;
   if (sqlite3_exec(db_, text.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
-    const std::string message = fmt::format("SQLite: {} (in '{}')", error ? error : sqlite3_errmsg(db_),
+    const std::string message = fmt::format("SQLite, {}: {} (in '{}')", file_of(db_), error ? error : sqlite3_errmsg(db_),
                                             sql.substr(0, 200));
     sqlite3_free(error);
     throw StorageError(message, sqlite3_extended_errcode(db_));

@@ -35,6 +35,35 @@ TEST(Database, PathsWithUriCharactersOpenThatVeryFile) {
   std::filesystem::remove_all(dir);
 }
 
+// A write that fails names the file: "attempt to write a readonly database (in 'BEGIN
+// IMMEDIATE')" or "database or disk is full (in 'COMMIT')" alone named none.
+TEST(Database, EveryErrorNamesTheFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "ctrlsweep_test_error_file";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "results.db").string();
+  {
+    Database db(path, Database::Mode::kReadWriteCreate);
+    db.execute("CREATE TABLE t (x INTEGER)");
+  }
+  Database reader(path, Database::Mode::kReadOnly);
+  const auto message_of = [](auto&& action) {
+    try {
+      action();
+    } catch (const StorageError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  for (const std::string& message :
+       {message_of([&] { reader.execute("INSERT INTO t VALUES (1)"); }),
+        message_of([&] { Statement s = reader.prepare("INSERT INTO t VALUES (2)"); s.run(); }),
+        message_of([&] { (void)reader.prepare("SELECT * FROM no_such_table"); })}) {
+    EXPECT_NE(message.find(std::filesystem::canonical(path).string()), std::string::npos) << message;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Database, PointerFunctionsAndSchemaWritesAreRefused) {
   Database db(":memory:", Database::Mode::kReadWriteCreate);
   // The one-argument form returned a library address, the two-argument form accepted one
