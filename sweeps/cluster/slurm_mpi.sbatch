@@ -11,7 +11,17 @@
 # Five minutes before the time limit Slurm sends USR1 to this script (--signal=B:...);
 # the trap forwards it to mpirun, which forwards it to every rank: the run commits what
 # it has and exits 130, and the job requeues itself to go on (--requeue). A scancel
-# stops the job without requeueing (committed points stay; run again to go on).
+# stops the job without requeueing (committed points stay; run again to go on).#
+# Sizing: the #SBATCH lines below are defaults for a large node; options on the sbatch
+# command line override them, and a job asking for more cores than a node has pends
+# forever (PartitionConfig): e.g. `sbatch --cpus-per-task=2 --time=30:00 ...`.
+# Stopping early: `scancel --batch --signal=USR1 JOBID` (-b) sends USR1 to this script,
+# which stops the run cleanly (exit 130; the job then requeues itself and goes on); without
+# --batch the signal reaches only the job's steps, not this script, and with --full the
+# script gets it twice. A plain `scancel JOBID` ends the job (committed points stay: submit
+# it again to go on). A requeued job waits about the cluster's credential lifetime
+# (cred_expire, 120 s by default) before it starts again; its log is appended to, not
+# truncated (--open-mode=append).
 #
 # Environment: CTRLSWEEP (the program; default `ctrlsweep` on PATH), MPIRUN (default
 # `mpirun`), MPIRUN_ARGS (extra launcher options, e.g. --mca btl_tcp_if_include eth0).
@@ -21,6 +31,7 @@
 #SBATCH --time=12:00:00
 #SBATCH --signal=B:USR1@300
 #SBATCH --requeue
+#SBATCH --open-mode=append
 #SBATCH --output=ctrlsweep-mpi-%j.log
 set -euo pipefail
 

@@ -9,7 +9,17 @@
 #
 # N is given, not taken from the array: a task resubmitted alone (--array=3) must still
 # compute shard 3 of 16. Two minutes before the time limit Slurm sends USR1; the task
-# commits, exits 130 and requeues itself.
+# commits, exits 130 and requeues itself.#
+# Sizing: the #SBATCH lines below are defaults for a large node; options on the sbatch
+# command line override them, and a job asking for more cores than a node has pends
+# forever (PartitionConfig): e.g. `sbatch --cpus-per-task=2 --time=30:00 ...`.
+# Stopping early: `scancel --batch --signal=USR1 JOBID` (-b) sends USR1 to this script,
+# which stops the run cleanly (exit 130; the job then requeues itself and goes on); without
+# --batch the signal reaches only the job's steps, not this script, and with --full the
+# script gets it twice. A plain `scancel JOBID` ends the job (committed points stay: submit
+# it again to go on). A requeued job waits about the cluster's credential lifetime
+# (cred_expire, 120 s by default) before it starts again; its log is appended to, not
+# truncated (--open-mode=append).
 #
 # Environment: CTRLSWEEP (the program; default `ctrlsweep` on PATH).
 #SBATCH --job-name=ctrlsweep-shard
@@ -18,6 +28,7 @@
 #SBATCH --time=4:00:00
 #SBATCH --signal=B:USR1@120
 #SBATCH --requeue
+#SBATCH --open-mode=append
 #SBATCH --output=ctrlsweep-shard-%A_%a.log
 set -euo pipefail
 
