@@ -61,6 +61,10 @@ while :; do
   [ "$warnings" != "$seen" ] || break
 done
 if [ "$status" -eq 130 ] && [ "$warnings" -gt 0 ] && [ -n "${SLURM_JOB_ID:-}" ]; then
-  scontrol requeue "$SLURM_JOB_ID"
+  # Where requeueing is refused (--no-requeue, a site's policy) the job still ends as
+  # stopped (exit 130), not as failed: its points are committed.
+  if ! scontrol requeue "$SLURM_JOB_ID"; then
+    echo "slurm_mpi: requeue refused; the committed points stay: submit the job again to go on" >&2
+  fi
 fi
 exit "$status"

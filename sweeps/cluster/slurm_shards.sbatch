@@ -53,6 +53,10 @@ while :; do
   [ "$warnings" != "$seen" ] || break
 done
 if [ "$status" -eq 130 ] && [ "$warnings" -gt 0 ] && [ -n "${SLURM_ARRAY_JOB_ID:-}" ]; then
-  scontrol requeue "${SLURM_ARRAY_JOB_ID}_${shard}"
+  # Where requeueing is refused (--no-requeue, a site's policy) the task still ends as
+  # stopped (exit 130), not as failed: its points are committed.
+  if ! scontrol requeue "${SLURM_ARRAY_JOB_ID}_${shard}"; then
+    echo "slurm_shards: requeue refused; shard $shard is committed: submit it again (sbatch --array=$shard ...) to go on" >&2
+  fi
 fi
 exit "$status"
