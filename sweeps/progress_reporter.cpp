@@ -33,12 +33,22 @@ std::string ProgressReporter::bar_line(std::int64_t done, std::int64_t total, st
   return bar_line(done, total, failed, elapsed, plain_eta(done, total, elapsed));
 }
 
+double RecentRate::update(std::int64_t done, double elapsed) {
+  if (elapsed - start_time_ >= window_) {
+    rate_ = static_cast<double>(done - start_done_) / (elapsed - start_time_);
+    start_done_ = done;
+    start_time_ = elapsed;
+  }
+  if (rate_ >= 0.0) return rate_;
+  return elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+}
+
 std::string ProgressReporter::bar_line(std::int64_t done, std::int64_t total, std::int64_t failed, double elapsed,
-                                       double eta) {
+                                       double eta, double shown_rate) {
   constexpr int kWidth = 30;
   const double fraction = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
   const int filled = static_cast<int>(std::floor(fraction * kWidth));
-  const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+  const double rate = shown_rate >= 0.0 ? shown_rate : elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
   std::string line = fmt::format("[{}{}] {:5.1f}%  {}/{}  {:.0f} pt/s  ETA {}", std::string(filled, '#'),
                                  std::string(kWidth - filled, '-'), 100.0 * fraction, done, total, rate,
                                  format_duration(eta));
@@ -55,11 +65,11 @@ double ProgressReporter::eta(std::int64_t done, double elapsed) const {
 }
 
 void ProgressReporter::draw(std::int64_t done, std::int64_t failed, double elapsed) {
+  const double rate = rate_.update(done, elapsed);
   if (options_.terminal) {
-    out_ << "\r" << sweep_ << " " << bar_line(done, to_do_, failed, elapsed, eta(done, elapsed)) << "\x1b[K"
+    out_ << "\r" << sweep_ << " " << bar_line(done, to_do_, failed, elapsed, eta(done, elapsed), rate) << "\x1b[K"
          << std::flush;
   } else {
-    const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
     out_ << fmt::format("ctrlsweep: {}: {}/{} points ({:.1f}%), {:.0f} pt/s, elapsed {}, ETA {}, {} failed\n", sweep_,
                         done, to_do_, to_do_ > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(to_do_) : 100.0,
                         rate, format_duration(elapsed), format_duration(eta(done, elapsed)), failed)

@@ -1,6 +1,6 @@
 #pragma once
 // ProgressReporter: what a running sweep tells its user. On a terminal, a progress bar
-// redrawn in place (done/total, rate, ETA, failures); otherwise (a log file, CI) one line
+// redrawn in place (done/total, the rate over the last 10 s, ETA, failures); otherwise (a log file, CI) one line
 // every `log_interval` seconds. Call update() as often as convenient (it rate-limits
 // itself) from one thread; finish() once at the end.
 
@@ -22,6 +22,22 @@ struct ProgressOptions {
   const RemainingTime* remaining = nullptr;
 };
 
+// The rate a progress line shows: points per second over the last `window` seconds of
+// the run (the samples it is given), so that a run that slows down (a loaded machine,
+// costlier points) shows it; the mean since the start until one window has passed.
+class RecentRate {
+ public:
+  explicit RecentRate(double window = 10.0) : window_(window) {}
+  // The rate at `elapsed` seconds with `done` points done.
+  double update(std::int64_t done, double elapsed);
+
+ private:
+  double window_;
+  std::int64_t start_done_ = 0;
+  double start_time_ = 0.0;
+  double rate_ = -1.0;  // < 0: no window has passed yet
+};
+
 class ProgressReporter {
  public:
   ProgressReporter(std::ostream& out, std::string sweep, std::int64_t to_do, ProgressOptions options);
@@ -29,9 +45,11 @@ class ProgressReporter {
   void finish(std::int64_t done, std::int64_t failed);
 
   // "[#####-----]  50.0%  500/1000  1234 pt/s  ETA 0:00:01  3 failed" (for tests), with
-  // the ETA from the overall rate, or `eta` seconds (NaN: unknown).
+  // the ETA from the overall rate, or `eta` seconds (NaN: unknown), and the mean rate or
+  // `rate` (the reporter shows RecentRate's).
   static std::string bar_line(std::int64_t done, std::int64_t total, std::int64_t failed, double elapsed);
-  static std::string bar_line(std::int64_t done, std::int64_t total, std::int64_t failed, double elapsed, double eta);
+  static std::string bar_line(std::int64_t done, std::int64_t total, std::int64_t failed, double elapsed, double eta,
+                              double rate = -1.0);
 
  private:
   void draw(std::int64_t done, std::int64_t failed, double elapsed);
@@ -41,6 +59,7 @@ class ProgressReporter {
   std::int64_t to_do_;
   ProgressOptions options_;
   std::chrono::steady_clock::time_point started_, last_;
+  RecentRate rate_;
   bool drawn_ = false;
 };
 

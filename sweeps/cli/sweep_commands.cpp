@@ -209,7 +209,8 @@ void check_run(const SweepSpec& spec, const std::string& spec_path, const std::s
   text << fmt::format("estimate from {} sampled points ({:.2f} s):\n", cost.samples, cost.sampling_seconds)
        << table.render()
        << fmt::format("expected wall time on {} thread{}: {} ({} of computation, {} of storage, {} to start and to open "
-                      "and close the file; about {:.0f} points/s)\n",
+                      "and close the file; about {:.0f} points/s), on idle cores: on a loaded machine the wall time "
+                      "grows, the CPU time does not\n",
                       parallel, parallel == 1 ? "" : "s", seconds_text(wall), seconds_text(cpu), seconds_text(storage),
                       seconds_text(startup), wall > 0 ? static_cast<double>(remaining) / wall : 0.0);
   j["estimate"] = {{"to_compute", remaining},

@@ -14,6 +14,17 @@ TEST(ProgressReporter, BarShowsFractionRateAndEta) {
   EXPECT_EQ(ProgressReporter::bar_line(0, 10, 0, 0.0), "[------------------------------]   0.0%  0/10  0 pt/s  ETA ?");
 }
 
+// The rate shown is the last window's, not the mean since the start: a run that slows
+// from 100 to 10 points/s shows 10 once a window has passed at the slower rate.
+TEST(ProgressReporter, TheRateIsTheLastWindowsNotTheMean) {
+  RecentRate rate(10.0);
+  EXPECT_EQ(rate.update(0, 0.0), 0.0);
+  EXPECT_EQ(rate.update(100, 1.0), 100.0);    // within the first window: the mean
+  EXPECT_EQ(rate.update(1000, 10.0), 100.0);  // the first window closes
+  EXPECT_EQ(rate.update(1050, 15.0), 100.0);  // the last closed window's rate until the next closes
+  EXPECT_EQ(rate.update(1100, 20.0), 10.0);   // the mean would be 55
+}
+
 TEST(ProgressReporter, DurationsReadLikeClocks) {
   EXPECT_EQ(format_duration(0.4), "0:00:00");
   EXPECT_EQ(format_duration(245), "0:04:05");
