@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "engine/common/closest_name.hpp"
 #include "engine/common/input_error.hpp"
 #include "reports/csv_field.hpp"
 #include "reports/design_figures.hpp"
@@ -108,9 +109,15 @@ ReportSummary write_report(const ReportOptions& options) {
   const std::string gnuplot = resolve_gnuplot(options.gnuplot);
   const storage::Database db = storage::open_results_database_readonly(options.database);
   std::vector<SweepInfo> sweeps = load_sweeps(db);
+  const std::vector<SweepInfo> all_sweeps = sweeps;
   if (!options.sweep.empty()) {
     std::erase_if(sweeps, [&](const SweepInfo& s) { return s.name != options.sweep; });
-    if (sweeps.empty()) throw InputError(fmt::format("--sweep: no sweep named '{}' in {}", options.sweep, options.database));
+    if (sweeps.empty()) {
+      std::vector<std::string_view> names;
+      for (const SweepInfo& s : all_sweeps) names.push_back(s.name);
+      throw InputError(fmt::format("--sweep: no sweep named '{}' in {}{}", options.sweep, options.database,
+                                   did_you_mean(options.sweep, names)));
+    }
   }
   // The reader's --show, checked before anything is written: every key varied by a
   // reported sweep, every value one that a sweep has.

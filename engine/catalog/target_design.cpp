@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/common/closest_name.hpp"
 #include "engine/common/input_error.hpp"
 #include "engine/design/cdm.hpp"
 #include "engine/design/cra.hpp"
@@ -25,8 +26,7 @@ const Polynomial& base_polynomial(std::string_view name) {
   if (name == "butterworth6") return butterworth6;
   if (name == "chebyshev7") return chebyshev7;
   if (name == "arbitrary5") return arbitrary5;
-  throw InputError(fmt::format(
-      "unknown base polynomial '{}' (expected ex1_4th, butterworth6, chebyshev7 or arbitrary5)", name));
+  throw InputError(unknown_name("base polynomial", name, {"ex1_4th", "butterworth6", "chebyshev7", "arbitrary5"}));
 }
 
 TargetDesign build_target_design(const ParameterSet& v, int order, bool order_fixed) {

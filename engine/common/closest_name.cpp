@@ -46,4 +46,13 @@ std::string did_you_mean(std::string_view wanted, const std::vector<std::string_
   return "; did you mean '" + std::string(best_name) + "'?";
 }
 
+std::string unknown_name(std::string_view what, std::string_view name, const std::vector<std::string_view>& known) {
+  std::string expected;
+  for (std::size_t i = 0; i < known.size(); ++i) {
+    expected += (i == 0 ? "" : i + 1 == known.size() ? " or " : ", ") + std::string(known[i]);
+  }
+  return "unknown " + std::string(what) + " '" + std::string(name) + "' (expected " + expected + ")" +
+         did_you_mean(name, known);
+}
+
 }  // namespace ctrlsweep

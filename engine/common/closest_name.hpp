@@ -17,4 +17,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b);
 // closest two are equally close: no guess is better than a wrong one).
 std::string did_you_mean(std::string_view wanted, const std::vector<std::string_view>& known);
 
+// The message for a name that is none of `known` (in their order): "unknown WHAT 'NAME'
+// (expected a, b or c); did you mean 'b'?", the suggestion only where one is close.
+std::string unknown_name(std::string_view what, std::string_view name, const std::vector<std::string_view>& known);
+
 }  // namespace ctrlsweep

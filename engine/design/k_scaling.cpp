@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/common/closest_name.hpp"
 #include "engine/common/input_error.hpp"
 
 namespace ctrlsweep {
@@ -34,7 +35,7 @@ Polynomial scale_coefficients(const Polynomial& p, double k, Exponent exponent) 
 KScaling parse_k_scaling(std::string_view name) {
   if (name == "pulsatance") return KScaling::kPulsatance;
   if (name == "ratio") return KScaling::kRatio;
-  throw InputError(fmt::format("unknown scaling '{}' (expected ratio or pulsatance)", name));
+  throw InputError(unknown_name("scaling", name, {"ratio", "pulsatance"}));
 }
 
 std::string_view to_string(KScaling scaling) {

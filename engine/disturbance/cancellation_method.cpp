@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/common/closest_name.hpp"
 #include "engine/common/input_error.hpp"
 
 namespace ctrlsweep::disturbance {
@@ -25,9 +26,9 @@ std::string_view to_string(Method method) {
 
 Method parse_method(std::string_view name) {
   for (Method m : kAllMethods) if (to_string(m) == name) return m;
-  throw InputError(fmt::format("unknown method '{}' (expected none, didf, didf_averaged, "
-                               "afc_known, afc_fixed, adaptive_indirect or adaptive_pll)",
-                               name));
+  std::vector<std::string_view> known;
+  for (Method m : kAllMethods) known.push_back(to_string(m));
+  throw InputError(unknown_name("method", name, known));
 }
 
 bool is_didf(Method method) { return method == Method::kDidf || method == Method::kDidfAveraged; }

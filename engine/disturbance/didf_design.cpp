@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/common/closest_name.hpp"
 #include "engine/common/input_error.hpp"
 
 namespace ctrlsweep::disturbance {
@@ -64,19 +65,19 @@ CoefficientDesign parse_coefficient_design(std::string_view name) {
   if (name == "math") return CoefficientDesign::kMath;
   if (name == "nyquist") return CoefficientDesign::kNyquist;
   if (name == "manual") return CoefficientDesign::kManual;
-  throw InputError(fmt::format("unknown design '{}' (expected math, nyquist or manual)", name));
+  throw InputError(unknown_name("design", name, {"math", "nyquist", "manual"}));
 }
 
 Injection parse_injection(std::string_view name) {
   if (name == "subtract") return Injection::kSubtract;
   if (name == "add") return Injection::kAdd;
-  throw InputError(fmt::format("unknown injection '{}' (expected subtract or add)", name));
+  throw InputError(unknown_name("injection", name, {"subtract", "add"}));
 }
 
 PhaseShifter parse_phase_shifter(std::string_view name) {
   if (name == "allpass") return PhaseShifter::kAllpass;
   if (name == "derivative") return PhaseShifter::kDerivative;
-  throw InputError(fmt::format("unknown shifter '{}' (expected allpass or derivative)", name));
+  throw InputError(unknown_name("shifter", name, {"allpass", "derivative"}));
 }
 
 std::string_view to_string(CoefficientDesign design) {

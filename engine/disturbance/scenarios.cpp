@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/common/closest_name.hpp"
 #include "engine/common/input_error.hpp"
 #include "engine/models/model_expression.hpp"
 
@@ -167,7 +168,7 @@ const std::vector<DisturbanceScenario>& disturbance_scenarios() {
 
 const DisturbanceScenario& find_disturbance_scenario(const std::string& name) {
   for (const auto& s : disturbance_scenarios()) if (s.name == name) return s;
-  throw InputError(fmt::format("unknown scenario '{}' (expected loop, didf_ex1 or didf_ex2)", name));
+  throw InputError(unknown_name("scenario", name, {"loop", "didf_ex1", "didf_ex2"}));
 }
 
 std::pair<std::string, std::string> loop_texts(const DisturbanceScenario& scenario, const ParameterSet& values) {

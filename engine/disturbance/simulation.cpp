@@ -14,6 +14,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include "engine/common/closest_name.hpp"
 #include "engine/common/input_error.hpp"
 #include "engine/disturbance/dormand_prince.hpp"
 #include "engine/disturbance/run_recorder.hpp"
@@ -43,8 +44,7 @@ Integrator parse_integrator(std::string_view name) {
   if (name == "bdf") return Integrator::kBdf;
   if (name == "erk") return Integrator::kErk;
   if (name == "dopri5") return Integrator::kDopri5;
-  throw InputError(
-      fmt::format("unknown integrator '{}' (expected auto, exact, adams, bdf, erk or dopri5)", name));
+  throw InputError(unknown_name("integrator", name, {"auto", "exact", "adams", "bdf", "erk", "dopri5"}));
 }
 
 std::string_view to_string(Integrator integrator) {

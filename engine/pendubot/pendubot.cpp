@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "engine/common/downsample.hpp"
+#include "engine/common/closest_name.hpp"
 #include "engine/common/input_error.hpp"
 #include "engine/design/cdm.hpp"
 #include "engine/controller/state_feedback.hpp"
@@ -53,13 +54,12 @@ std::string_view to_string(PendubotDesign design) {
 
 PendubotLinearization parse_pendubot_linearization(std::string_view name) {
   for (auto l : kPendubotLinearizations) if (to_string(l) == name) return l;
-  throw InputError(fmt::format("unknown Pendubot linearization '{}' (expected top or mid)", name));
+  throw InputError(unknown_name("Pendubot linearization", name, {"top", "mid"}));
 }
 
 PendubotDesign parse_pendubot_design(std::string_view name) {
   for (auto d : kPendubotDesigns) if (to_string(d) == name) return d;
-  throw InputError(fmt::format(
-      "unknown Pendubot design '{}' (expected dominant, cdm, cra or proposed)", name));
+  throw InputError(unknown_name("Pendubot design", name, {"dominant", "cdm", "cra", "proposed"}));
 }
 
 PendubotModel pendubot_model(PendubotLinearization linearization) {

@@ -20,6 +20,7 @@
 #include "engine/common/input_error.hpp"
 #include "engine/scenario/parameter_schema.hpp"
 #include "reports/csv_field.hpp"
+#include "engine/common/closest_name.hpp"
 #include "storage/merge.hpp"
 #include "storage/read_only_query.hpp"
 #include "storage/schema.hpp"
@@ -507,7 +508,12 @@ void build_query_command(CLI::App& query, const CommandContext& context) {
       ->check(finite_number())
       ->check(CLI::Range(0.0, 1e9));
   cmd->add_option("--format", o->format, "table | csv | json")
-      ->check(CLI::IsMember({"table", "csv", "json"}))
+      ->check(CLI::Validator(
+          [](const std::string& value) -> std::string {
+            if (value == "table" || value == "csv" || value == "json") return "";
+            return unknown_name("format", value, {"table", "csv", "json"});
+          },
+          "table | csv | json"))
       ->capture_default_str();
   cmd->callback([o, &out] {
     storage::Database db = storage::open_results_database_readonly(o->db);

@@ -314,6 +314,14 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{{"design", "cra", "--ordr=4"}, "unknown option '--ordr' for 'ctrlsweep design cra'; did you mean '--order'?"},
         BadInput{{"run", "spec.toml", "--log-interval", "nan"}, "'nan' is not a finite number"},
         BadInput{{"run", "/dev/zero", "--check"}, "/dev/zero: not a regular file"},
+        // A mistyped value of an option with a fixed set of values: the closest one named.
+        BadInput{{"design", "scale", "--poly", "1,2,1", "--k", "2", "--mode", "ratoi"},
+                 "unknown scaling 'ratoi' (expected ratio or pulsatance); did you mean 'ratio'?"},
+        BadInput{{"design", "didf", "--scenario", "didf_ex1", "--injection", "subtrct"},
+                 "unknown injection 'subtrct' (expected subtract or add); did you mean 'subtract'?"},
+        BadInput{{"query", "--db", "x.db", "--format", "tabel", "SELECT 1"},
+                 "unknown format 'tabel' (expected table, csv or json); did you mean 'table'?"},
+        BadInput{{"simulate", "didf_ex1", "--set", "method=dldf"}, "did you mean 'didf'?"},
         // An option that means nothing without another one is refused, not ignored.
         BadInput{{"run", "spec.toml", "--no-estimate"}, "--no-estimate requires --check"},
         BadInput{{"merge", "--out", "never-written.db", "/nonexistent/shard.db"},
