@@ -617,7 +617,28 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& path) {
   try {
     root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
-    ctx.fail(e.source(), "TOML", e.description());
+    // toml++ reads a string left open as one that runs into the line break, and says so
+    // ("unescaped control characters ..."): name the real mistake.
+    const std::string_view description = e.description();
+    if (description.find("unescaped control characters") != std::string_view::npos && e.source().begin.line > 0) {
+      std::size_t start = 0;
+      for (std::size_t line = 1; line < e.source().begin.line && start != std::string::npos; ++line) {
+        start = text.find('\n', start);
+        if (start != std::string::npos) ++start;
+      }
+      const std::string line = start == std::string::npos ? "" : text.substr(start, text.find('\n', start) - start);
+      std::size_t quotes = 0;
+      for (std::size_t i = 0; i < line.size() && line[i] != '#'; ++i) {
+        if (line[i] == '\\') ++i;
+        else if (line[i] == '"') ++quotes;
+      }
+      if (quotes % 2 == 1) {
+        ctx.fail(e.source(), "TOML",
+                 "unterminated string: the '\"' opened on this line is not closed before its end (a TOML string "
+                 "ends on its line; use \"\"\" for one over several lines)");
+      }
+    }
+    ctx.fail(e.source(), "TOML", description);
   }
   SweepSpec spec;
   spec.path = path;

@@ -95,6 +95,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"[grid]", "[traces]\nkeep = \"some\"\n[grid]", "spec.toml:11: traces.keep: 'some': expected none, all or first:N"},
         BadCase{"w_d = { linspace", "w_d = { linspce", "spec.toml:11: grid.w_d: an axis table must be"},
         BadCase{"l = 1.0", "l = 1.0\nl = 2.0", "spec.toml:9: TOML:"},
+        // A string left open: said so, not "unescaped control characters".
+        BadCase{"scenario = \"didf_ex1\"", "scenario = \"didf_ex1", "spec.toml:4: TOML: unterminated string: the '\"'"},
         BadCase{"w_d = { linspace = [50.0, 150.0, 3] }",
                 "kp = [-1, -2]\nkq = [-1]\nzip = [[\"kp\", \"kq\"]]",
                 "spec.toml:13: grid.zip: zipped axes must have equal lengths"},
