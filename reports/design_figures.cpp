@@ -81,6 +81,18 @@ GnuplotFigure panel_of(std::string title, std::string xlabel, std::string ylabel
   return panel;
 }
 
+// Panels one above another on a shared horizontal axis, under one legend.
+GnuplotFigure stacked_figure(std::string name, std::string title, std::vector<GnuplotFigure> panels,
+                             std::vector<LegendEntry> legend) {
+  GnuplotFigure figure;
+  figure.name = std::move(name);
+  figure.title = std::move(title);
+  figure.panels = std::move(panels);
+  figure.panel_columns = 1;
+  figure.legend = std::move(legend);
+  return figure;
+}
+
 // Root locus in l and the Nyquist plot of G_n with -1/N(l), for a DIDF sweep whose l is an
 // axis at fixed (manual) kp, kq: the paper's Example 2 study.
 std::vector<GnuplotFigure> didf_locus(const storage::Database& db, const SweepInfo& sweep, const SeriesFilter& filter) {
@@ -478,12 +490,8 @@ std::vector<GnuplotFigure> polynomial_family_figures(const SweepInfo& sweep,
   magnitude.extra = {"set yrange [-80:*]", "set autoscale xfix", "set format x ''"};
   magnitude.clipped = "the magnitude axis ends at -80 dB";
   phase.extra = {"set ytics 90", "set autoscale xfix"};
-  GnuplotFigure bode;
-  bode.name = figure_stem(sweep.name, "frequency-response" + suffix);
-  bode.title = "Bode diagram of G = a_0/P(s)" + family;
-  bode.panels = {magnitude, phase};
-  bode.panel_columns = 1;
-  bode.legend = legend;
+  GnuplotFigure bode = stacked_figure(figure_stem(sweep.name, "frequency-response" + suffix),
+                                      "Bode diagram of G = a_0/P(s)" + family, {magnitude, phase}, legend);
   bode.caption = "Magnitude (down to -80 dB) and unwrapped phase of G = a_0/P(jw) (" + shown + ") on one frequency "
                  "axis; a monotone magnitude has no resonant peak, and an n-th order all-pole G ends at -90 n degrees.";
 
@@ -500,7 +508,8 @@ std::vector<GnuplotFigure> polynomial_family_figures(const SweepInfo& sweep,
   indices.extra = {x_range, "set xtics 1", "set arrow from graph 0, first 2 to graph 1, first 2 nohead back lc rgb '#555555' dt 2",
                    "set label 'CDM standard: 2' at graph 0.02, first 2 offset 0,0.6 font ',9' tc rgb '#555555'"};
   std::vector<LegendEntry> cdm_legend = legend;
-  bool every_tau = legend.size() == polys.size();
+  const bool every_tau = legend.size() == polys.size();
+  std::string taus;
   for (std::size_t i = 0; i < polys.size(); ++i) {
     const Polynomial& p = polys[i].second;
     std::vector<std::vector<double>> a_rows, gamma_rows;
@@ -512,20 +521,12 @@ std::vector<GnuplotFigure> polynomial_family_figures(const SweepInfo& sweep,
     coefficients.series.push_back(styled(i, "linespoints", std::move(a_rows)));
     indices.series.push_back(styled(i, "linespoints", std::move(gamma_rows)));
     const double tau = p.coefficient(1) / p.coefficient(0);
+    taus += fmt::format("{}{}: {:.4g} s", i ? "; " : "", polys[i].first, tau);
     if (every_tau && std::isfinite(tau)) cdm_legend[i].title = fmt::format("{}, tau={:.3g} s", legend[i].title, tau);
     if (every_tau) cdm_legend[i].point_type = poles.series[i].point_type;
   }
-  GnuplotFigure cdm;
-  cdm.name = figure_stem(sweep.name, "coefficient-diagram" + suffix);
-  cdm.title = "Coefficient diagram (Manabe)" + family;
-  cdm.panels = {coefficients, indices};
-  cdm.panel_columns = 1;
-  cdm.legend = cdm_legend;
-  std::string taus;
-  for (std::size_t i = 0; i < polys.size(); ++i) {
-    const Polynomial& p = polys[i].second;
-    taus += fmt::format("{}{}: {:.4g} s", i ? "; " : "", polys[i].first, p.coefficient(1) / p.coefficient(0));
-  }
+  GnuplotFigure cdm = stacked_figure(figure_stem(sweep.name, "coefficient-diagram" + suffix),
+                                     "Coefficient diagram (Manabe)" + family, {coefficients, indices}, cdm_legend);
   cdm.caption = "Coefficient diagram in Manabe's convention (" + shown + "): a_i on a log axis against i decreasing to "
                 "the right, and the stability indices gamma_i = a_i^2/(a_(i+1) a_(i-1)) below, with CDM's standard "
                 "gamma_i = 2; the curvature of the a_i line is set by the gamma_i (or the characteristic ratios). "

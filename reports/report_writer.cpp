@@ -109,14 +109,13 @@ ReportSummary write_report(const ReportOptions& options) {
   const std::string gnuplot = resolve_gnuplot(options.gnuplot);
   const storage::Database db = storage::open_results_database_readonly(options.database);
   std::vector<SweepInfo> sweeps = load_sweeps(db);
-  const std::vector<SweepInfo> all_sweeps = sweeps;
   if (!options.sweep.empty()) {
+    std::vector<std::string> names;  // for the suggestion
+    for (const SweepInfo& s : sweeps) names.push_back(s.name);
     std::erase_if(sweeps, [&](const SweepInfo& s) { return s.name != options.sweep; });
     if (sweeps.empty()) {
-      std::vector<std::string_view> names;
-      for (const SweepInfo& s : all_sweeps) names.push_back(s.name);
       throw InputError(fmt::format("--sweep: no sweep named '{}' in {}{}", options.sweep, options.database,
-                                   did_you_mean(options.sweep, names)));
+                                   did_you_mean(options.sweep, {names.begin(), names.end()})));
     }
   }
   // The reader's --show, checked before anything is written: every key varied by a
